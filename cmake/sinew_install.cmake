@@ -1,0 +1,1 @@
+# Installation and the relocatable package config (find_package(sinew ... COMPONENTS ...)).

@@ -1,0 +1,43 @@
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace sinew::engine {
+
+// 8-bit RGBA pixels, rows top to bottom (the first row is the top of the picture).
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba;  // width * height * 4
+
+    Image() = default;
+    Image(int w, int h) : width(w), height(h), rgba(std::size_t(w) * std::size_t(h) * 4, 0) {}
+
+    bool empty() const { return width <= 0 || height <= 0; }
+    std::uint8_t* pixel(int x, int y) { return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }
+    const std::uint8_t* pixel(int x, int y) const { return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }
+};
+
+// Through OpenImageIO; the format follows the extension (PNG, JPEG, TGA, EXR, ...).
+// Both throw sinew::Error naming the file. save_image writes to a temporary file beside
+// the target and renames it, so a failure never leaves a half-written image.
+Image load_image(const std::filesystem::path& path);
+void save_image(const Image& image, const std::filesystem::path& path);
+
+// ImageBufAlgo::compare on values in [0, 1]; a pixel fails when any channel differs by more
+// than fail_threshold.
+struct ImageComparison {
+    double max_error = 0;
+    double mean_error = 0;
+    double psnr = 0;
+    std::size_t failing_pixels = 0;
+    std::size_t pixels = 0;
+    int max_x = 0, max_y = 0;
+};
+ImageComparison compare_images(const Image& actual, const Image& expected, double fail_threshold);
+
+// Per-pixel absolute difference, scaled so small errors are visible.
+Image difference_image(const Image& a, const Image& b, float scale = 8.0f);
+
+}  // namespace sinew::engine

@@ -1,0 +1,46 @@
+#include "commands.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <string_view>
+
+namespace {
+
+struct Command {
+    std::string_view name;
+    int (*run)(sinew::cli::Args&);
+    std::string_view usage;
+};
+
+constexpr Command commands[] = {
+    {"compare", sinew::viewer::compare_command,
+     "compare A.png B.png [--fail T] [--fail-percent P] [--hard-fail H] [--diff OUT.png]"},
+};
+
+void print_usage(std::FILE* to) {
+    std::fputs("usage: sinew COMMAND ...\n", to);
+    for (auto& c : commands) std::fprintf(to, "  sinew %.*s\n", int(c.usage.size()), c.usage.data());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2 || std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h") {
+        print_usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    std::string_view name = argv[1];
+    for (auto& c : commands) {
+        if (c.name != name) continue;
+        try {
+            sinew::cli::Args args(argc, argv, 2);
+            return c.run(args);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "sinew %s: %s\n", argv[1], e.what());
+            return 2;
+        }
+    }
+    std::fprintf(stderr, "sinew: unknown command '%s'\n", argv[1]);
+    print_usage(stderr);
+    return 2;
+}
