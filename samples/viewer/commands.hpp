@@ -6,5 +6,7 @@
 namespace sinew::viewer {
 
 int compare_command(cli::Args& args);
+int info_command(cli::Args& args);
+int pose_command(cli::Args& args);
 
 }  // namespace sinew::viewer

@@ -15,6 +15,9 @@ struct Command {
 constexpr Command commands[] = {
     {"compare", sinew::viewer::compare_command,
      "compare A.png B.png [--fail T] [--fail-percent P] [--hard-fail H] [--diff OUT.png]"},
+    {"info", sinew::viewer::info_command, "info MODEL [--max-palette N]"},
+    {"pose", sinew::viewer::pose_command,
+     "pose MODEL --obj OUT.obj [--clip INDEX|NAME] [--time SECONDS] [--skinning linear|dq]"},
 };
 
 void print_usage(std::FILE* to) {

@@ -1,0 +1,75 @@
+#pragma once
+// A GL context behind one interface: headless EGL (no window, no display) or a GLFW window.
+// Both give OpenGL 3.3 core or OpenGL ES 3.0, chosen at run time. The context does not own a
+// loop: the caller draws, calls swap_buffers() and poll_events() when and if it likes.
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+
+struct GLFWwindow;
+
+namespace sinew::engine {
+
+enum class Api { gl33, gles30 };
+
+Api parse_api(std::string_view text);  // "gl33" | "gles30", else throws sinew::Error
+std::string_view api_name(Api api);
+
+using LogSink = std::function<void(std::string_view line)>;
+
+struct ContextDesc {
+    Api api = Api::gl33;
+    int width = 256;   // window size; headless contexts have no default framebuffer
+    int height = 256;
+    std::string title = "sinew";
+    bool debug = true;  // KHR_debug output into log; counted as errors when severe
+    LogSink log;         // defaults to stderr
+    bool visible = true;
+};
+
+class Context {
+public:
+    virtual ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    Api api() const { return api_; }
+    bool is_gles() const { return api_ == Api::gles30; }
+    virtual bool headless() const = 0;
+
+    virtual void make_current() = 0;
+    virtual void swap_buffers() {}
+    virtual void poll_events() {}
+    virtual bool should_close() const { return false; }
+    virtual void framebuffer_size(int& width, int& height) const;
+    virtual GLFWwindow* window() const { return nullptr; }
+
+    // GL errors seen so far: debug-output messages of type error plus glGetError results
+    // collected by check_errors(). Tests fail when this is not zero.
+    int error_count() const { return errors_; }
+    // Drains glGetError (the fallback where KHR_debug is absent); returns the new count.
+    int check_errors(std::string_view where);
+    // Renderer and version strings, for logs.
+    std::string description() const;
+
+    void log(std::string_view line) const;
+    void note_error() { ++errors_; }
+
+protected:
+    Context(Api api, LogSink log);
+    void install_debug_output();
+
+private:
+    Api api_;
+    LogSink log_;
+    int errors_ = 0;
+};
+
+// Headless: EGL on Mesa's surfaceless platform, else an EGL device, else the default display
+// with a pbuffer. Throws sinew::Error with one line naming what is missing.
+std::unique_ptr<Context> create_headless_context(const ContextDesc& desc);
+// A GLFW window (needs a display). Throws sinew::Error when none can be opened.
+std::unique_ptr<Context> create_window_context(const ContextDesc& desc);
+
+}  // namespace sinew::engine

@@ -1,0 +1,47 @@
+#pragma once
+// A mesh on the GPU: one interleaved vertex buffer, one index buffer, one vertex array.
+#include <sinew/engine/geometry.hpp>
+#include <sinew/engine/gl.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace sinew::engine {
+
+struct VertexAttribute {
+    GLuint location;
+    GLint components;
+    GLenum type;         // GL_FLOAT, GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, ...
+    std::size_t offset;  // bytes from the start of the vertex
+    bool integer = false;     // glVertexAttribIPointer (joint indices)
+    bool normalized = false;  // for integer data read as float
+};
+
+// Standard locations shared by every shader in shaders/.
+namespace attribute {
+constexpr GLuint position = 0, normal = 1, uv = 2, joints = 3, weights = 4, color = 5;
+}
+
+class Mesh {
+public:
+    Mesh() = default;
+    Mesh(std::span<const std::byte> vertices, GLsizei stride, std::span<const VertexAttribute> attributes,
+         std::span<const std::uint32_t> indices, GLenum primitive = GL_TRIANGLES);
+
+    void draw() const;
+    GLsizei index_count() const { return index_count_; }
+    GLuint vertex_array() const { return vao_.get(); }
+
+private:
+    VertexArrayHandle vao_;
+    BufferHandle vertices_;
+    BufferHandle indices_;
+    GLsizei index_count_ = 0;
+    GLenum primitive_ = GL_TRIANGLES;
+};
+
+// Position, normal, UV at the standard locations.
+Mesh upload(const MeshData& data);
+
+}  // namespace sinew::engine

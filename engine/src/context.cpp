@@ -1,0 +1,107 @@
+#include <sinew/engine/context.hpp>
+#include <sinew/engine/gl.hpp>
+#include <sinew/animation/error.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace sinew::engine {
+
+Api parse_api(std::string_view text) {
+    if (text == "gl33") return Api::gl33;
+    if (text == "gles30") return Api::gles30;
+    throw Error("--api: '" + std::string(text) + "' is not gl33 or gles30");
+}
+
+std::string_view api_name(Api api) { return api == Api::gl33 ? "gl33" : "gles30"; }
+
+Context::Context(Api api, LogSink log) : api_(api), log_(std::move(log)) {}
+Context::~Context() = default;
+
+void Context::log(std::string_view line) const {
+    if (log_)
+        log_(line);
+    else
+        std::fprintf(stderr, "%.*s\n", int(line.size()), line.data());
+}
+
+void Context::framebuffer_size(int& width, int& height) const { width = height = 0; }
+
+namespace {
+
+const char* gl_error_name(GLenum e) {
+    switch (e) {
+        case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+        case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+        case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+        case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+        case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+        default: return "unknown GL error";
+    }
+}
+
+void GLAPIENTRY debug_callback(GLenum, GLenum type, GLuint, GLenum severity, GLsizei length, const GLchar* message,
+                               const void* user) {
+    auto* context = static_cast<Context*>(const_cast<void*>(user));
+    if (severity == GL_DEBUG_SEVERITY_NOTIFICATION) return;
+    const bool error = type == GL_DEBUG_TYPE_ERROR;
+    std::string line = error ? "gl error: " : "gl: ";
+    line.append(message, length < 0 ? std::char_traits<char>::length(message) : std::size_t(length));
+    if (error) context->note_error();
+    context->log(line);
+}
+
+}  // namespace
+
+int Context::check_errors(std::string_view where) {
+    for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError()) {
+        ++errors_;
+        log("gl error: " + std::string(gl_error_name(e)) + " at " + std::string(where));
+    }
+    return errors_;
+}
+
+std::string Context::description() const {
+    auto text = [](GLenum name) {
+        auto s = reinterpret_cast<const char*>(glGetString(name));
+        return std::string(s ? s : "?");
+    };
+    return text(GL_RENDERER) + " | " + text(GL_VERSION);
+}
+
+void Context::install_debug_output() {
+    // KHR_debug is core in GL 4.3 and an extension on GL 3.3 / GLES 3.0 (Mesa has it);
+    // without it, errors are found by check_errors() through glGetError.
+    if (!epoxy_has_gl_extension("GL_KHR_debug")) return;
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+    glDebugMessageCallback(debug_callback, this);
+}
+
+BufferHandle make_buffer() {
+    GLuint n = 0;
+    glGenBuffers(1, &n);
+    return BufferHandle(n);
+}
+VertexArrayHandle make_vertex_array() {
+    GLuint n = 0;
+    glGenVertexArrays(1, &n);
+    return VertexArrayHandle(n);
+}
+TextureHandle make_texture() {
+    GLuint n = 0;
+    glGenTextures(1, &n);
+    return TextureHandle(n);
+}
+FramebufferHandle make_framebuffer() {
+    GLuint n = 0;
+    glGenFramebuffers(1, &n);
+    return FramebufferHandle(n);
+}
+RenderbufferHandle make_renderbuffer() {
+    GLuint n = 0;
+    glGenRenderbuffers(1, &n);
+    return RenderbufferHandle(n);
+}
+
+}  // namespace sinew::engine

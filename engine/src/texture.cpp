@@ -1,0 +1,32 @@
+#include <sinew/engine/texture.hpp>
+
+namespace sinew::engine {
+
+Texture::Texture(const Image& image, const TextureDesc& desc)
+    : handle_(make_texture()), width_(image.width), height_(image.height) {
+    glBindTexture(GL_TEXTURE_2D, handle_.get());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 image.rgba.data());
+    GLenum min_filter = desc.min_filter;
+    if (desc.mipmaps)
+        glGenerateMipmap(GL_TEXTURE_2D);
+    else if (min_filter != GL_NEAREST && min_filter != GL_LINEAR)
+        min_filter = GL_LINEAR;  // a mipmapped filter without mipmaps would leave the texture incomplete
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GLint(min_filter));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GLint(desc.mag_filter));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GLint(desc.wrap));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GLint(desc.wrap));
+    glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+void Texture::bind(int unit) const {
+    glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+    glBindTexture(GL_TEXTURE_2D, handle_.get());
+}
+
+Texture load_texture(const std::filesystem::path& path, const TextureDesc& desc) {
+    return Texture(load_image(path), desc);
+}
+
+}  // namespace sinew::engine
