@@ -15,7 +15,7 @@ function(sinew_unit_test module)
     SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
     SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
-  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${module}")
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
 sinew_unit_test(animation sinew::animation)
@@ -31,3 +31,16 @@ endif()
 if(SINEW_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# ---- Animation import (issue 3): the reference evaluator in import_tests reads Assimp's scene
+# graph itself; walk_models loads every file of assimp-testmodels in a child process with a time
+# limit each, so a crash or hang in any of them fails the test.
+if(TARGET import_tests)
+  find_package(assimp REQUIRED)
+  target_link_libraries(import_tests PRIVATE assimp::assimp)
+endif()
+add_executable(walk_models unit/walk_models.cpp)
+target_link_libraries(walk_models PRIVATE sinew::import)
+add_test(NAME import_walk_models COMMAND walk_models ${SINEW_ASSIMP_MODELS} --seconds 60 --jobs 2)
+set_tests_properties(import_walk_models PROPERTIES LABELS "import;slow" TIMEOUT 3000)
+# ---- end of animation import block

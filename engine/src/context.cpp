@@ -40,10 +40,11 @@ const char* gl_error_name(GLenum e) {
     }
 }
 
-void GLAPIENTRY debug_callback(GLenum, GLenum type, GLuint, GLenum severity, GLsizei length, const GLchar* message,
+void GLAPIENTRY debug_callback(GLenum source, GLenum type, GLuint, GLenum severity, GLsizei length, const GLchar* message,
                                const void* user) {
     auto* context = static_cast<Context*>(const_cast<void*>(user));
-    if (severity == GL_DEBUG_SEVERITY_NOTIFICATION) return;
+    // Compile and link failures reach the caller as sinew::Error with file and line already.
+    if (severity == GL_DEBUG_SEVERITY_NOTIFICATION || source == GL_DEBUG_SOURCE_SHADER_COMPILER) return;
     const bool error = type == GL_DEBUG_TYPE_ERROR;
     std::string line = error ? "gl error: " : "gl: ";
     line.append(message, length < 0 ? std::char_traits<char>::length(message) : std::size_t(length));

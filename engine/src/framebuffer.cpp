@@ -36,6 +36,8 @@ Image RenderTarget::read() const {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_.get());
     Image image = read_pixels(width_, height_);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    // A frame is what the screen would show: the alpha left by blending is not part of it.
+    for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
     return image;
 }
 

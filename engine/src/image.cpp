@@ -14,6 +14,8 @@ namespace {
 
 OIIO::ImageBuf to_buffer(const Image& image) {
     OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+    // Image holds straight (unassociated) alpha: PNG's own meaning, and what textures need.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     OIIO::ImageBuf buffer(spec);
     buffer.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, image.rgba.data());
     return buffer;
@@ -25,7 +27,10 @@ Image load_image(const std::filesystem::path& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
         throw Error("image: " + path.string() + ": no such file");
-    OIIO::ImageBuf buffer(path.string());
+    // Keep alpha straight as stored; by default OpenImageIO premultiplies PNG colors on read.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    OIIO::ImageBuf buffer(path.string(), 0, 0, nullptr, &config);
     if (!buffer.read(0, 0, true, OIIO::TypeDesc::UINT8))
         throw Error("image: " + path.string() + ": " + buffer.geterror());
     const auto& spec = buffer.spec();
@@ -88,6 +93,35 @@ ImageComparison compare_images(const Image& actual, const Image& expected, doubl
     c.max_x = result.maxx;
     c.max_y = result.maxy;
     return c;
+}
+
+Image contact_sheet(const std::vector<Image>& images, int columns, int cell_width) {
+    if (images.empty() || columns < 1 || cell_width < 1) throw Error("contact sheet: nothing to lay out");
+    const int gap = 4;
+    const int cell_height = std::max(1, cell_width * images.front().height / std::max(1, images.front().width));
+    const int count = int(images.size());
+    const int cols = std::min(columns, count), rows = (count + cols - 1) / cols;
+    Image sheet(gap + cols * (cell_width + gap), gap + rows * (cell_height + gap));
+    for (std::size_t i = 0; i < sheet.rgba.size(); i += 4) {
+        sheet.rgba[i] = sheet.rgba[i + 1] = sheet.rgba[i + 2] = 32;
+        sheet.rgba[i + 3] = 255;
+    }
+    for (int k = 0; k < count; ++k) {
+        const Image& image = images[std::size_t(k)];
+        if (image.empty()) continue;
+        // Fit inside the cell, keeping the image's own aspect.
+        const double scale = std::min(double(cell_width) / image.width, double(cell_height) / image.height);
+        const int w = std::max(1, int(image.width * scale)), h = std::max(1, int(image.height * scale));
+        OIIO::ImageBuf source = to_buffer(image);
+        OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::resize(source, "", 0, OIIO::ROI(0, w, 0, h, 0, 1, 0, 4));
+        std::vector<std::uint8_t> pixels(std::size_t(w) * h * 4);
+        scaled.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, pixels.data());
+        const int x0 = gap + (k % cols) * (cell_width + gap) + (cell_width - w) / 2;
+        const int y0 = gap + (k / cols) * (cell_height + gap) + (cell_height - h) / 2;
+        for (int y = 0; y < h; ++y)
+            std::copy_n(pixels.data() + std::size_t(y) * w * 4, std::size_t(w) * 4, sheet.pixel(x0, y0 + y));
+    }
+    return sheet;
 }
 
 Image difference_image(const Image& a, const Image& b, float scale) {

@@ -72,19 +72,24 @@ std::string map_log(const std::string& log, const std::vector<std::string>& file
     static const std::regex other(R"(^\s*(?:ERROR:\s*)?(\d+)[:(](\d+)\)?\s*:?\s*(?:error\s*:?)?\s*(.*)$)");
     std::istringstream lines(log);
     std::string line, result;
+    int more = 0;
     while (std::getline(lines, line)) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        // The first message is the cause; the rest usually follow from it, so only count them.
+        if (!result.empty()) {
+            ++more;
+            continue;
+        }
         std::smatch m;
         if (std::regex_match(line, m, mesa) || std::regex_match(line, m, other)) {
             const std::size_t file = std::stoul(m[1].str());
             const std::string name = file < files.size() ? files[file] : fallback;
-            line = name + ":" + m[2].str() + ": " + m[3].str();
+            result = name + ":" + m[2].str() + ": " + m[3].str();
         } else {
-            line = fallback + ": " + line;
+            result = fallback + ": " + line;
         }
-        if (!result.empty()) result += "; ";
-        result += line;
     }
+    if (more > 0) result += " (and " + std::to_string(more) + " more)";
     return result.empty() ? fallback + ": compilation failed with no log" : result;
 }
 

@@ -12,7 +12,7 @@ public:
     RenderTarget(int width, int height);  // throws sinew::Error when the FBO is incomplete
 
     void bind() const;  // binds it for drawing and sets the viewport
-    Image read() const;  // the color attachment, rows top to bottom
+    Image read() const;  // the color attachment, rows top to bottom, alpha set opaque
     int width() const { return width_; }
     int height() const { return height_; }
     GLuint color_texture() const { return color_.get(); }

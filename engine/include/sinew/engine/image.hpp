@@ -37,6 +37,10 @@ struct ImageComparison {
 };
 ImageComparison compare_images(const Image& actual, const Image& expected, double fail_threshold);
 
+// Images in a grid, each scaled to fit a cell of cell_width (height kept in proportion to the
+// first image), on a dark background with a gap between cells.
+Image contact_sheet(const std::vector<Image>& images, int columns, int cell_width);
+
 // Per-pixel absolute difference, scaled so small errors are visible.
 Image difference_image(const Image& a, const Image& b, float scale = 8.0f);
 

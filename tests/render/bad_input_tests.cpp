@@ -1,0 +1,99 @@
+// Bad input to the samples and the sinew command: one clear line naming what is wrong,
+// exit code 2, no crash, and no files written.
+#include "process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace {
+
+namespace fs = std::filesystem;
+using sinew::test::bin;
+using sinew::test::run_program;
+
+fs::path fresh_folder(const std::string& name) {
+    const fs::path p = fs::path(SINEW_TEST_OUT) / "bad_input" / name;
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+bool empty_folder(const fs::path& p) { return !fs::exists(p) || fs::is_empty(p); }
+
+void expect_one_line_error(const sinew::test::RunResult& r, const std::string& pattern) {
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(pattern))) << "expected /" << pattern << "/ in: " << r.output;
+}
+
+TEST(BadInput, MissingTextureFile) {
+    const auto out = fresh_folder("missing_texture");
+    const auto r = run_program(bin("03_textured_cube"),
+                               {"--headless", "--texture", "/nonexistent/crate.png", "--out", out.string()});
+    expect_one_line_error(r, R"(^03_textured_cube: image: /nonexistent/crate\.png: no such file)");
+    EXPECT_TRUE(empty_folder(out));
+}
+
+TEST(BadInput, ShaderSyntaxErrorNamesFileAndLine) {
+    const auto out = fresh_folder("broken_shader");
+    const auto shaders = fresh_folder("broken_shader_sources");
+    for (const auto& e : fs::directory_iterator(fs::path(SINEW_SOURCE_DIR) / "shaders")) fs::copy(e.path(), shaders);
+    {
+        // Line 3 of lit.frag gets an undeclared name.
+        std::ofstream broken(shaders / "lit.frag", std::ios::trunc);
+        broken << "out vec4 fragColor;\nvoid main() {\n    fragColor = vec4(undeclared_thing);\n}\n";
+    }
+    for (const char* api : {"gl33", "gles30"}) {
+        const auto r = run_program(bin("02_cube"),
+                                   {"--headless", "--api", api, "--shaders", shaders.string(), "--out", out.string()});
+        expect_one_line_error(r, R"(lit\.frag:3: .*undeclared_thing)");
+    }
+    EXPECT_TRUE(empty_folder(out));
+}
+
+TEST(BadInput, UnknownApi) {
+    const auto out = fresh_folder("bad_api");
+    const auto r = run_program(bin("01_triangle"), {"--headless", "--api", "vulkan", "--out", out.string()});
+    expect_one_line_error(r, R"(^01_triangle: --api: 'vulkan' is not gl33 or gles30)");
+    EXPECT_TRUE(empty_folder(out));
+}
+
+TEST(BadInput, ZeroSize) {
+    const auto out = fresh_folder("zero_size");
+    const auto r = run_program(bin("01_triangle"), {"--headless", "--size", "0x0", "--out", out.string()});
+    expect_one_line_error(r, R"(^01_triangle: --size: '0x0' must be 1\.\.16384)");
+    EXPECT_TRUE(empty_folder(out));
+}
+
+TEST(BadInput, UnwritableOutputFolder) {
+    // Root may write anywhere, so the folder is made impossible instead: its parent is a file.
+    const auto base = fresh_folder("unwritable");
+    std::ofstream(base / "a_file") << "x";
+    const auto r = run_program(bin("01_triangle"), {"--headless", "--out", (base / "a_file" / "frames").string()});
+    expect_one_line_error(r, R"(^01_triangle: --out: cannot create .*a_file/frames)");
+}
+
+TEST(BadInput, NoEglDisplay) {
+    // glvnd finds no EGL vendor library: the situation of a machine without any EGL driver.
+    const auto out = fresh_folder("no_egl");
+    const auto r = run_program(bin("01_triangle"), {"--headless", "--out", out.string()},
+                               {"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/vendor.json",
+                                "__EGL_VENDOR_LIBRARY_DIRS=/nonexistent"});
+    expect_one_line_error(r, R"(^01_triangle: egl: no EGL display available)");
+    EXPECT_TRUE(empty_folder(out));
+}
+
+TEST(BadInput, UnknownOption) {
+    const auto r = run_program(bin("01_triangle"), {"--headless", "--frobnicate", "--out", fresh_folder("unknown").string()});
+    expect_one_line_error(r, R"(^01_triangle: unknown option '--frobnicate')");
+}
+
+TEST(BadInput, CompareMissingImage) {
+    const auto r = run_program(bin("sinew"), {"compare", "/nonexistent/a.png", "/nonexistent/b.png"});
+    expect_one_line_error(r, R"(^sinew compare: image: /nonexistent/a\.png: no such file)");
+}
+
+}  // namespace
