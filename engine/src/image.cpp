@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,19 +24,12 @@ OIIO::ImageBuf to_buffer(const Image& image) {
 
 }  // namespace
 
-Image load_image(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw Error("image: " + path.string() + ": no such file");
-    // Keep alpha straight as stored; by default OpenImageIO premultiplies PNG colors on read.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    OIIO::ImageBuf buffer(path.string(), 0, 0, nullptr, &config);
-    if (!buffer.read(0, 0, true, OIIO::TypeDesc::UINT8))
-        throw Error("image: " + path.string() + ": " + buffer.geterror());
+namespace {
+
+Image read_buffer(OIIO::ImageBuf& buffer, const std::string& name) {
+    if (!buffer.read(0, 0, true, OIIO::TypeDesc::UINT8)) throw Error("image: " + name + ": " + buffer.geterror());
     const auto& spec = buffer.spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw Error("image: " + path.string() + ": empty image");
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw Error("image: " + name + ": empty image");
     Image image(spec.width, spec.height);
     // Grey, grey+alpha and RGB files become RGBA: channels are replicated or alpha set to 1.
     std::vector<std::uint8_t> raw(std::size_t(spec.width) * spec.height * spec.nchannels);
@@ -56,6 +50,30 @@ Image load_image(const std::filesystem::path& path) {
         }
     }
     return image;
+}
+
+}  // namespace
+
+Image load_image(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw Error("image: " + path.string() + ": no such file");
+    // Keep alpha straight as stored; by default OpenImageIO premultiplies PNG colors on read.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    OIIO::ImageBuf buffer(path.string(), 0, 0, nullptr, &config);
+    return read_buffer(buffer, path.string());
+}
+
+Image decode_image(const std::uint8_t* bytes, std::size_t size, const std::string& format, const std::string& name) {
+    if (!bytes || size == 0) throw Error("image: " + name + ": no data");
+    OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(bytes), size);
+    void* proxy = &reader;
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    // The made-up file name only tells OpenImageIO which reader to use.
+    OIIO::ImageBuf buffer("embedded." + (format.empty() ? std::string("png") : format), 0, 0, nullptr, &config);
+    return read_buffer(buffer, name);
 }
 
 void save_image(const Image& image, const std::filesystem::path& path) {

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace sinew::engine {
@@ -24,6 +25,9 @@ struct Image {
 // the target and renames it, so a failure never leaves a half-written image.
 Image load_image(const std::filesystem::path& path);
 void save_image(const Image& image, const std::filesystem::path& path);
+// An image file held in memory (a texture embedded in a model file); `format` is the file
+// type's extension, e.g. "png" or "jpg". `name` is only for the error message.
+Image decode_image(const std::uint8_t* bytes, std::size_t size, const std::string& format, const std::string& name);
 
 // ImageBufAlgo::compare on values in [0, 1]; a pixel fails when any channel differs by more
 // than fail_threshold.

@@ -1,0 +1,78 @@
+#include <sinew/animation/animator.hpp>
+#include <sinew/animation/blending.hpp>
+#include <sinew/animation/hierarchy.hpp>
+
+#include <algorithm>
+
+namespace sinew::animation {
+
+Animator::Animator(const Model& model)
+    : model_(&model),
+      base_(model.skeleton),
+      target_(model.skeleton),
+      layer_(model.skeleton),
+      blended_(model.skeleton),
+      result_(model.skeleton),
+      layer_mask_(model.skeleton.size()),
+      below_mask_(model.skeleton.size()),
+      models_(model.skeleton.size(), glm::mat4(1.0f)) {
+    // One context per clip and slot, so switching clips never allocates in update().
+    contexts_.resize(model.clips.size() * 3);
+    for (std::size_t slot = 0; slot < 3; ++slot)
+        for (std::size_t c = 0; c < model.clips.size(); ++c) contexts_[slot * model.clips.size() + c].bind(model.clips[c]);
+}
+
+void Animator::sample(const ClipPlayback& playback, std::size_t slot, Pose& out) {
+    const auto& rest = model_->skeleton.rest();
+    if (playback.clip < 0 || std::size_t(playback.clip) >= model_->clips.size()) {
+        std::copy(rest.begin(), rest.end(), out.joints.begin());
+        return;
+    }
+    SamplingJob job;
+    job.clip = &model_->clips[std::size_t(playback.clip)];
+    job.time = playback.time;
+    job.wrap = playback.wrap;
+    job.context = &contexts_[slot * model_->clips.size() + std::size_t(playback.clip)];
+    job.rest = rest;
+    job.output = out.joints;
+    job.run();
+}
+
+void Animator::update(const AnimatorInput& input) {
+    sample(input.base, 0, base_);
+    if (input.fade_duration > 0.0f && input.target.clip >= 0) {
+        sample(input.target, 1, target_);
+        CrossFadeJob fade;
+        fade.from = base_.joints;
+        fade.to = target_.joints;
+        fade.elapsed = input.fade_elapsed;
+        fade.duration = input.fade_duration;
+        fade.output = blended_.joints;
+        fade.run();
+    } else {
+        std::copy(base_.joints.begin(), base_.joints.end(), blended_.joints.begin());
+    }
+    if (input.layer.clip >= 0 && input.layer_mask.size() == result_.size()) {
+        sample(input.layer, 2, layer_);
+        // Per joint: mix(pose so far, layer, mask * weight), as two normalised layers.
+        for (std::size_t j = 0; j < result_.size(); ++j) {
+            layer_mask_[j] = std::clamp(input.layer_mask[j] * input.layer_weight, 0.0f, 1.0f);
+            below_mask_[j] = 1.0f - layer_mask_[j];
+        }
+        const BlendLayer layers[] = {{blended_.joints, 1.0f, below_mask_}, {layer_.joints, 1.0f, layer_mask_}};
+        BlendingJob blend;
+        blend.layers = layers;
+        blend.rest = model_->skeleton.rest();
+        blend.output = result_.joints;
+        blend.run();
+    } else {
+        std::copy(blended_.joints.begin(), blended_.joints.end(), result_.joints.begin());
+    }
+    LocalToModelJob hierarchy;
+    hierarchy.skeleton = &model_->skeleton;
+    hierarchy.locals = result_.joints;
+    hierarchy.models = models_;
+    hierarchy.run();
+}
+
+}  // namespace sinew::animation

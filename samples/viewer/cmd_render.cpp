@@ -1,0 +1,84 @@
+// sinew render (MODEL | --demo): headless frames of a model playing a clip, plus a contact sheet.
+#include "commands.hpp"
+#include "progress.hpp"
+#include "scene.hpp"
+
+#include <sinew/engine/framebuffer.hpp>
+#include <sinew/engine/image.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace sinew::viewer {
+
+namespace {
+
+std::string frame_name(int index) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", index);
+    return name;
+}
+
+}  // namespace
+
+int render_command(cli::Args& args) {
+    const auto time_text = args.value("--time");
+    const auto frames_text = args.value("--frames");
+    const int frames = frames_text ? cli::parse_int("--frames", *frames_text, 1, 100000) : 1;
+    const double fps = cli::parse_double("--fps", args.value_or("--fps", "30"));
+    const auto size = cli::parse_size("--size", args.value_or("--size", "640x480"));
+    const auto api = engine::parse_api(args.value_or("--api", "gl33"));
+    const auto out_text = args.value("--out");
+    const auto shader_folder = args.value("--shaders");
+    const SceneOptions scene_options = parse_scene_options(args);
+    args.finish();
+    if (!out_text) throw Error("--out DIR is required");
+    if (time_text && frames_text) throw Error("--time and --frames: give one (a still, or frames from time 0)");
+    if (fps <= 0) throw Error("--fps: must be positive");
+    const double start = time_text ? cli::parse_double("--time", *time_text) : 0.0;
+
+    const std::filesystem::path out(*out_text);
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw Error("--out: cannot create " + out.string() + " (" + ec.message() + ")");
+    if (!std::ofstream(out / ".sinew-write-test")) throw Error("--out: cannot write to " + out.string());
+    std::filesystem::remove(out / ".sinew-write-test", ec);
+
+    engine::ContextDesc desc;
+    desc.api = api;
+    auto context = engine::create_headless_context(desc);
+    const engine::ShaderLibrary shaders(shader_folder ? std::filesystem::path(*shader_folder) : std::filesystem::path());
+    Scene scene(*context, shaders, scene_options);
+    for (const auto& warning : scene.model().warnings) context->log("warning: " + warning);
+
+    engine::RenderTarget target(size.width, size.height);
+    std::vector<std::filesystem::path> written;
+    std::vector<engine::Image> thumbnails;
+    const Progress progress("render", frames);
+    try {
+        for (int k = 0; k < frames; ++k) {
+            target.bind();
+            scene.draw(float(start + double(k) / fps), size.width, size.height);
+            auto image = target.read();
+            if (context->check_errors("render frame " + std::to_string(k)) > 0)
+                throw Error(std::to_string(context->error_count()) + " GL errors while rendering");
+            written.push_back(out / frame_name(k));
+            engine::save_image(image, written.back());
+            thumbnails.push_back(std::move(image));
+            progress.step(k + 1);
+        }
+        if (frames > 1) {
+            written.push_back(out / "contact_sheet.png");
+            const int columns = int(std::ceil(std::sqrt(double(frames))));
+            engine::save_image(engine::contact_sheet(thumbnails, columns, std::min(size.width, 240)), written.back());
+        }
+    } catch (...) {
+        for (auto& p : written) std::filesystem::remove(p, ec);
+        throw;
+    }
+    return 0;
+}
+
+}  // namespace sinew::viewer

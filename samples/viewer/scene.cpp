@@ -1,0 +1,162 @@
+#include "scene.hpp"
+
+#include <sinew/animation/demo_character.hpp>
+#include <sinew/animation/model_pose.hpp>
+#include <sinew/engine/geometry.hpp>
+#include <sinew/import/load.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <charconv>
+#include <limits>
+
+namespace sinew::viewer {
+
+SceneOptions parse_scene_options(cli::Args& args) {
+    SceneOptions o;
+    const bool demo = args.flag("--demo");
+    o.clip = args.value_or("--clip", "");
+    const auto camera = args.value_or("--camera", "auto");
+    if (camera != "auto") {
+        const auto v = cli::parse_numbers("--camera", camera, 3);
+        o.camera = glm::vec3(float(v[0]), float(v[1]), float(v[2]));
+    }
+    o.skeleton = args.flag("--skeleton");
+    if (!demo) {
+        auto model = args.positional();
+        if (!model) throw Error("needs a MODEL file or --demo");
+        o.model = *model;
+    }
+    return o;
+}
+
+int find_clip(const animation::Model& model, const std::string& clip) {
+    if (model.clips.empty()) {
+        if (!clip.empty()) throw Error("clip '" + clip + "': " + model.source + " has no clips");
+        return -1;
+    }
+    if (clip.empty()) return 0;
+    int index = -1;
+    auto [end, ec] = std::from_chars(clip.data(), clip.data() + clip.size(), index);
+    if (ec == std::errc() && end == clip.data() + clip.size() && index >= 0 && std::size_t(index) < model.clips.size())
+        return index;
+    const int named = model.find_clip(clip);
+    if (named >= 0) return named;
+    std::string names;
+    for (std::size_t i = 0; i < model.clips.size(); ++i)
+        names += (i ? ", " : "") + std::to_string(i) + " '" + model.clips[i].name() + "'";
+    throw Error("clip '" + clip + "' not found; the clips are: " + names);
+}
+
+namespace {
+
+animation::Model load_model(const SceneOptions& options) {
+    if (options.model.empty()) return animation::make_demo_character();
+    import::Options import_options;
+    import_options.max_palette_joints = std::size_t(std::max(1, engine::palette_capacity()));
+    return import::load(options.model, import_options);
+}
+
+Bounds animated_bounds(const animation::Model& model, int clip) {
+    Bounds b{glm::vec3(std::numeric_limits<float>::max()), glm::vec3(-std::numeric_limits<float>::max())};
+    const float duration = clip >= 0 ? model.clips[std::size_t(clip)].duration() : 0.0f;
+    const int samples = duration > 0.0f ? 16 : 1;
+    for (int k = 0; k < samples; ++k) {
+        for (const auto& mesh : animation::pose_model(model, clip, duration * float(k) / float(samples))) {
+            for (const auto& p : mesh.positions) {
+                b.min = glm::min(b.min, p);
+                b.max = glm::max(b.max, p);
+            }
+        }
+    }
+    if (b.min.x > b.max.x) b.min = b.max = glm::vec3(0.0f);
+    return b;
+}
+
+engine::Image checker(int size, int cells) {
+    engine::Image image(size, size);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const bool dark = ((x * cells / size) + (y * cells / size)) % 2 == 0;
+            auto* p = image.pixel(x, y);
+            p[0] = dark ? 120 : 165;
+            p[1] = dark ? 128 : 170;
+            p[2] = dark ? 118 : 158;
+            p[3] = 255;
+        }
+    return image;
+}
+
+}  // namespace
+
+Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, const SceneOptions& options)
+    : model_(load_model(options)),
+      clip_(find_clip(model_, options.clip)),
+      bounds_(animated_bounds(model_, clip_)),
+      animator_(model_),
+      skinned_(context, shaders, model_),
+      palettes_(engine::make_palettes(model_)),
+      ground_program_(engine::build_program(shaders, context.api(), {"lit.vert", "lit.frag"})),
+      ground_(engine::upload(engine::make_plane(1.0f, 3.0f))),
+      ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}) {
+    const float radius = std::max(bounds_.radius(), 1e-3f);
+    const glm::vec3 center = bounds_.center();
+    camera_.target = center;
+    camera_.fov_y_degrees = 40.0f;
+    if (options.camera) {
+        camera_.position = *options.camera;
+    } else {
+        // Front, a little to the right and above: the bounding sphere fits the vertical field.
+        const float distance = radius / std::sin(glm::radians(camera_.fov_y_degrees * 0.5f)) * 1.05f;
+        camera_.position = center + distance * glm::normalize(glm::vec3(0.45f, 0.3f, 1.0f));
+    }
+    const float distance = glm::length(camera_.position - center);
+    camera_.near_plane = std::max(1e-3f, (distance - radius) * 0.25f);
+    camera_.far_plane = distance + radius * 40.0f;
+    light_.position = center + radius * 6.0f * glm::normalize(glm::vec3(0.6f, 1.0f, 0.8f));
+    // The ground under the lowest animated point, 12 radii on a side, a checker cell per radius/2.
+    const float half = radius * 6.0f;
+    ground_model_ = glm::scale(glm::translate(glm::mat4(1.0f), {center.x, bounds_.min.y, center.z}), glm::vec3(half));
+    if (options.skeleton)
+        skeleton_lines_ = std::make_unique<engine::SkeletonLines>(context, shaders, model_.skeleton);
+}
+
+void Scene::draw(float seconds, int width, int height) {
+    animation::AnimatorInput input;
+    input.base = {clip_, seconds, animation::Wrap::loop};
+    animator_.update(input);
+    engine::compute_palettes(model_, animator_.models(), palettes_);
+
+    glClearColor(0.55f, 0.65f, 0.78f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    // Imported meshes are not always closed or consistently wound: draw both sides.
+    glDisable(GL_CULL_FACE);
+    const float aspect = float(width) / float(std::max(1, height));
+    const glm::mat4 view = camera_.view(), projection = camera_.projection(aspect);
+
+    ground_program_.use();
+    const glm::mat4 model_view = view * ground_model_;
+    const glm::mat4 normal = glm::transpose(glm::inverse(model_view));
+    glUniformMatrix4fv(ground_program_.uniform("uModelView"), 1, GL_FALSE, glm::value_ptr(model_view));
+    glUniformMatrix4fv(ground_program_.uniform("uProjection"), 1, GL_FALSE, glm::value_ptr(projection));
+    glUniformMatrix4fv(ground_program_.uniform("uNormalMat"), 1, GL_FALSE, glm::value_ptr(normal));
+    const glm::vec3 light_view = glm::vec3(view * glm::vec4(light_.position, 1.0f));
+    glUniform3fv(ground_program_.uniform("uLightPosViewSpace"), 1, glm::value_ptr(light_view));
+    glUniform4f(ground_program_.uniform("uColor"), 1.0f, 1.0f, 1.0f, 1.0f);
+    glUniform3f(ground_program_.uniform("uEmissive"), 0.0f, 0.0f, 0.0f);
+    glUniform1f(ground_program_.uniform("uAmbient"), light_.ambient);
+    glUniform1f(ground_program_.uniform("uDiffuse"), light_.diffuse);
+    glUniform1f(ground_program_.uniform("uSpecular"), 0.0f);
+    glUniform1f(ground_program_.uniform("uShininess"), light_.shininess);
+    glUniform1i(ground_program_.uniform("uUseTexture"), 1);
+    glUniform1i(ground_program_.uniform("uTexture"), 0);
+    ground_texture_.bind(0);
+    ground_.draw();
+
+    skinned_.draw(palettes_, glm::mat4(1.0f), view, projection, light_);
+    if (skeleton_lines_) skeleton_lines_->draw(animator_.models(), glm::mat4(1.0f), projection * view);
+}
+
+}  // namespace sinew::viewer

@@ -1,0 +1,71 @@
+#pragma once
+// The scene `sinew render`, `sinew view` and `sinew validate` draw: a model (a file, or the
+// demo character) playing a clip on a checkered ground plane, lit by one light, framed by a
+// camera that fits the model's animated bounds.
+#include "../common/cli.hpp"
+
+#include <sinew/animation/animator.hpp>
+#include <sinew/animation/model.hpp>
+#include <sinew/engine/camera.hpp>
+#include <sinew/engine/context.hpp>
+#include <sinew/engine/framebuffer.hpp>
+#include <sinew/engine/mesh.hpp>
+#include <sinew/engine/skinned_model.hpp>
+
+#include <glm/glm.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace sinew::viewer {
+
+struct SceneOptions {
+    std::string model;  // a file; empty for the demo character
+    std::string clip;   // name or index; empty: the first clip (or the rest pose without clips)
+    std::optional<glm::vec3> camera;  // position; empty: framed automatically
+    bool skeleton = false;             // draw the joints as lines over the model
+};
+
+// Animated bounds of a model playing a clip: the CPU-skinned vertices at 16 times.
+struct Bounds {
+    glm::vec3 min{0.0f}, max{0.0f};
+    glm::vec3 center() const { return 0.5f * (min + max); }
+    float radius() const { return 0.5f * glm::length(max - min); }
+};
+
+// Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`.
+SceneOptions parse_scene_options(cli::Args& args);
+
+class Scene {
+public:
+    Scene(engine::Context& context, const engine::ShaderLibrary& shaders, const SceneOptions& options);
+
+    void draw(float seconds, int width, int height);  // into the bound framebuffer
+    engine::Camera camera() const { return camera_; }
+    const animation::Model& model() const { return model_; }
+    const Bounds& bounds() const { return bounds_; }
+    int clip() const { return clip_; }
+    // The pose of the last draw: model-space joint matrices.
+    std::span<const glm::mat4> joint_models() const { return animator_.models(); }
+
+private:
+    animation::Model model_;
+    int clip_ = -1;
+    Bounds bounds_;
+    engine::Camera camera_;
+    engine::Light light_;
+    animation::Animator animator_;
+    engine::SkinnedModel skinned_;
+    engine::ModelPalettes palettes_;
+    engine::Program ground_program_;
+    engine::Mesh ground_;
+    engine::Texture ground_texture_;
+    glm::mat4 ground_model_{1.0f};
+    std::unique_ptr<engine::SkeletonLines> skeleton_lines_;
+};
+
+// "walk", "1": the clip's index; throws naming the clips there are.
+int find_clip(const animation::Model& model, const std::string& clip);
+
+}  // namespace sinew::viewer
