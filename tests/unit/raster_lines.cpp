@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <set>
 #include <utility>
@@ -168,6 +169,20 @@ TEST(RasterLines, ClippedGivesTheSamePixelsInside) {
     Image image(8, 8);
     sinew::engine::draw_line(image, {-1000000, 3}, {1000000, 3}, {255, 255, 255, 255});
     for (int x = 0; x < 8; ++x) EXPECT_EQ(sinew::engine::get_pixel(image, x, 3).r, 255);
+}
+
+TEST(RasterLines, EndsAtTheIntLimits) {
+    constexpr int max = std::numeric_limits<int>::max(), min = std::numeric_limits<int>::min();
+    const Pixels tail = line_pixels({max - 5, 0}, {max, 3});
+    ASSERT_EQ(tail.size(), 6u);
+    EXPECT_EQ(tail.back(), std::pair(max, 3));
+    Image image(16, 16);
+    sinew::engine::draw_line(image, {min, min}, {max, max}, {255, 255, 255, 255});
+    sinew::engine::draw_line(image, {min, max}, {max, min}, {255, 255, 255, 255});
+    int lit = 0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) lit += sinew::engine::get_pixel(image, x, y).r == 255;
+    EXPECT_EQ(lit, 16);  // the main diagonal; the other one passes the image's corner
 }
 
 TEST(RasterLines, SinglePoint) {

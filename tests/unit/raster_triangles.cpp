@@ -102,8 +102,11 @@ TEST(RasterTriangles, FanCoversItsDiskExactlyOnce) {
                 const int count = counts[std::size_t(y * size.x + x)];
                 ASSERT_LE(count, 1) << "pixel " << x << "," << y << " painted twice, variant " << variant;
                 const int side = side_of_polygon(rim, {x + 0.5, y + 0.5}, 1e-3);
-                if (side == 1) EXPECT_EQ(count, 1) << "hole at " << x << "," << y << ", variant " << variant;
-                if (side == -1) EXPECT_EQ(count, 0) << "outside " << x << "," << y << ", variant " << variant;
+                if (side == 1) {
+                    EXPECT_EQ(count, 1) << "hole at " << x << "," << y << ", variant " << variant;
+                } else if (side == -1) {
+                    EXPECT_EQ(count, 0) << "outside " << x << "," << y << ", variant " << variant;
+                }
                 inside += count;
             }
         EXPECT_GT(inside, 7500);
@@ -237,7 +240,34 @@ TEST(RasterTriangles, FlatIntensityIsTheDotOfFaceNormalAndLight) {
     EXPECT_EQ(c.r, c.g);
     EXPECT_EQ(c.g, c.b);
     for (std::size_t i = 0; i < target.depth.size(); ++i)
-        if (target.color.rgba[i * 4] != 0) EXPECT_NEAR(target.color.rgba[i * 4], expected, 0.5f);
+        if (target.color.rgba[i * 4] != 0) {
+            EXPECT_NEAR(target.color.rgba[i * 4], expected, 0.5f);
+        }
+}
+
+TEST(RasterTriangles, FlatNormalIsTakenInWorldSpace) {
+    // Non-uniform scale and a rotation (and a mirror): the face normal is cross(p1 - p0, p2 - p0)
+    // of the world-space positions.
+    const std::vector<glm::vec3> positions = {{-0.5f, -0.4f, 0.0f}, {0.4f, -0.3f, 0.3f}, {0.0f, 0.5f, 0.1f}};
+    const std::vector<std::uint32_t> indices = {0, 1, 2};
+    for (float mirror : {1.0f, -1.0f}) {
+        const glm::mat4 model = glm::rotate(glm::mat4(1), 0.5f, glm::vec3(0.2f, 1, 0.3f)) *
+                                glm::scale(glm::mat4(1), glm::vec3(1.2f, 0.8f * mirror, 0.5f));
+        glm::vec3 world[3];
+        for (int i = 0; i < 3; ++i) world[i] = glm::vec3(model * glm::vec4(positions[std::size_t(i)], 1));
+        const glm::vec3 n = glm::normalize(glm::cross(world[1] - world[0], world[2] - world[0]));
+        RasterOptions options;
+        options.cull_back_faces = false;
+        options.light_direction = n.z > 0 ? glm::vec3(0.4f, -0.3f, 1.0f) : glm::vec3(0.4f, -0.3f, -1.0f);
+        const float expected = 255.0f * glm::dot(n, glm::normalize(options.light_direction));
+        ASSERT_GT(expected, 50.0f);
+        RasterTarget target(64, 64);
+        target.clear();
+        render_mesh(target, {positions, {}, indices}, glm::mat4(1), model, options);
+        const glm::vec3 centre = (world[0] + world[1] + world[2]) / 3.0f;
+        const int x = int((centre.x * 0.5f + 0.5f) * 64), y = int((0.5f - centre.y * 0.5f) * 64);
+        EXPECT_NEAR(float(get_pixel(target.color, x, y).r), expected, 0.5f) << "mirror " << mirror;
+    }
 }
 
 TEST(RasterTriangles, BackFacesAreSkipped) {
@@ -280,7 +310,7 @@ TEST(RasterTriangles, ClipsAtTheNearPlane) {
     const float fovy = glm::radians(70.0f);
     const glm::mat4 projection = glm::perspective(fovy, 1.0f, 0.5f, 50.0f);
     // A floor triangle that reaches behind the camera (z > 0 in view space).
-    const std::vector<glm::vec3> positions = {{-3, -1, -6}, {3, -1, -6}, {0, -1, 4}};
+    const std::vector<glm::vec3> positions = {{-3, -1, -6}, {0, -1, 4}, {3, -1, -6}};  // CCW from above
     const std::vector<std::uint32_t> indices = {0, 1, 2};
     RasterTarget target(size, size);
     target.clear();
