@@ -3,6 +3,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -75,6 +76,9 @@ SkinnedModel::SkinnedModel(Context& context, const ShaderLibrary& shaders, const
     defines_ = max_joints_define(max_joints_);
     lit_ = build_program(shaders, context.api(), {"skinned.vert", "lit.frag", defines_});
     palette_location_ = lit_.uniform("uPalette");
+    const char* const captured[] = {"vSkinnedPosition"};
+    capture_ = build_program(shaders, context.api(),
+                             {"skinned.vert", "color.frag", defines_ + "#define SINEW_CAPTURE 1\n", captured});
 
     // Textures: a file beside the model, or one embedded in it; a missing one is a warning.
     std::vector<int> material_texture(model.materials.size(), -1);
@@ -146,6 +150,39 @@ void SkinnedModel::draw(const ModelPalettes& palettes, const glm::mat4& world, c
         upload_palette(palette_location_, palettes.meshes[i]);
         part.mesh.draw();
     }
+}
+
+std::vector<glm::vec3> SkinnedModel::capture_positions(const ModelPalettes& palettes, std::size_t mesh) const {
+    const auto& source = model_->meshes.at(mesh);
+    const auto count = GLsizei(source.vertex_count());
+    std::vector<glm::vec3> positions(source.vertex_count());
+    if (count == 0) return positions;
+    BufferHandle feedback = make_buffer();
+    glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, feedback.get());
+    glBufferData(GL_TRANSFORM_FEEDBACK_BUFFER, GLsizeiptr(positions.size() * sizeof(glm::vec3)), nullptr, GL_STATIC_READ);
+    glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback.get());
+    capture_.use();
+    const glm::mat4 identity(1.0f);
+    glUniformMatrix4fv(capture_.uniform("uModel"), 1, GL_FALSE, glm::value_ptr(identity));
+    glUniformMatrix4fv(capture_.uniform("uView"), 1, GL_FALSE, glm::value_ptr(identity));
+    glUniformMatrix4fv(capture_.uniform("uProjection"), 1, GL_FALSE, glm::value_ptr(identity));
+    upload_palette(capture_.uniform("uPalette"), palettes.meshes[mesh]);
+    // One point per vertex, in vertex order, nothing rasterized.
+    glEnable(GL_RASTERIZER_DISCARD);
+    glBindVertexArray(meshes_[mesh].mesh.vertex_array());
+    glBeginTransformFeedback(GL_POINTS);
+    glDrawArrays(GL_POINTS, 0, count);
+    glEndTransformFeedback();
+    glBindVertexArray(0);
+    glDisable(GL_RASTERIZER_DISCARD);
+    const void* mapped = glMapBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0,
+                                          GLsizeiptr(positions.size() * sizeof(glm::vec3)), GL_MAP_READ_BIT);
+    if (mapped) std::memcpy(positions.data(), mapped, positions.size() * sizeof(glm::vec3));
+    glUnmapBuffer(GL_TRANSFORM_FEEDBACK_BUFFER);
+    glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+    glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, 0);
+    if (!mapped) throw Error("skinning: transform feedback buffer could not be read");
+    return positions;
 }
 
 SkeletonLines::SkeletonLines(Context& context, const ShaderLibrary& shaders, const animation::Skeleton& skeleton)

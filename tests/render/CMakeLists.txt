@@ -2,8 +2,8 @@
 # in tests/golden/ and checked for something semantic. Regenerate goldens with
 #   SINEW_UPDATE_GOLDEN=1 ctest --test-dir build -L render
 # and open every changed PNG before committing it.
-add_executable(render_tests sample_tests.cpp bad_input_tests.cpp process.cpp)
-target_link_libraries(render_tests PRIVATE sinew::engine GTest::gtest_main)
+add_executable(render_tests sample_tests.cpp bad_input_tests.cpp skinning_tests.cpp process.cpp)
+target_link_libraries(render_tests PRIVATE sinew::engine sinew::import GTest::gtest_main)
 foreach(sample ${SINEW_SAMPLE_NAMES})
   add_dependencies(render_tests ${sample})
 endforeach()
@@ -11,6 +11,7 @@ add_dependencies(render_tests sinew)
 target_compile_definitions(render_tests PRIVATE
   SINEW_BIN_DIR="$<TARGET_FILE_DIR:sinew>"
   SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
   SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300)
 

@@ -70,6 +70,11 @@ public:
     // setting uModel: the hook the depth passes use.
     void draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world) const;
 
+    // The GPU's skinned positions of one mesh in model space (before `world`), captured from
+    // the vertex stage by transform feedback: what the tests compare with the CPU reference.
+    // Needs a complete draw framebuffer bound (headless contexts have no default one).
+    std::vector<glm::vec3> capture_positions(const ModelPalettes& palettes, std::size_t mesh) const;
+
     const Program& lit_program() const { return lit_; }
     std::size_t mesh_count() const { return meshes_.size(); }
     int max_joints() const { return max_joints_; }
@@ -88,6 +93,7 @@ private:
     int max_joints_ = 1;
     std::string defines_;
     Program lit_;
+    Program capture_;
     GLint palette_location_ = -1;
 };
 
