@@ -113,6 +113,18 @@ ImageComparison compare_images(const Image& actual, const Image& expected, doubl
     return c;
 }
 
+ImageComparison compare_images(const Image& actual, const Image& expected, const CompareThresholds& thresholds) {
+    return compare_images(actual, expected, thresholds.fail);
+}
+
+double failing_percent(const ImageComparison& c) {
+    return c.pixels ? 100.0 * double(c.failing_pixels) / double(c.pixels) : 0.0;
+}
+
+bool passes(const ImageComparison& c, const CompareThresholds& t) {
+    return failing_percent(c) <= t.fail_percent && c.max_error <= t.hard_fail;
+}
+
 Image contact_sheet(const std::vector<Image>& images, int columns, int cell_width) {
     if (images.empty() || columns < 1 || cell_width < 1) throw Error("contact sheet: nothing to lay out");
     const int gap = 4;

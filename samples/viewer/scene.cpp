@@ -107,8 +107,9 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
     if (options.camera) {
         camera_.position = *options.camera;
     } else {
-        // Front, a little to the right and above: the bounding sphere fits the vertical field.
-        const float distance = radius / std::sin(glm::radians(camera_.fov_y_degrees * 0.5f)) * 1.05f;
+        // Front, a little to the right and above, with the bounding sphere filling about 80% of
+        // the vertical field so some ground shows around the model.
+        const float distance = radius / std::sin(glm::radians(camera_.fov_y_degrees * 0.5f)) * 1.25f;
         camera_.position = center + distance * glm::normalize(glm::vec3(0.45f, 0.3f, 1.0f));
     }
     const float distance = glm::length(camera_.position - center);
@@ -120,6 +121,12 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
     ground_model_ = glm::scale(glm::translate(glm::mat4(1.0f), {center.x, bounds_.min.y, center.z}), glm::vec3(half));
     if (options.skeleton)
         skeleton_lines_ = std::make_unique<engine::SkeletonLines>(context, shaders, model_.skeleton);
+}
+
+glm::vec2 Scene::project(const glm::vec3& world, int width, int height) const {
+    const glm::vec4 clip = camera_.view_projection(float(width) / float(height)) * glm::vec4(world, 1.0f);
+    const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return {(ndc.x * 0.5f + 0.5f) * float(width), (0.5f - ndc.y * 0.5f) * float(height)};
 }
 
 void Scene::draw(float seconds, int width, int height) {
@@ -155,6 +162,7 @@ void Scene::draw(float seconds, int width, int height) {
     ground_texture_.bind(0);
     ground_.draw();
 
+    if (!model_visible_) return;
     skinned_.draw(palettes_, glm::mat4(1.0f), view, projection, light_);
     if (skeleton_lines_) skeleton_lines_->draw(animator_.models(), glm::mat4(1.0f), projection * view);
 }

@@ -42,6 +42,10 @@ public:
     Scene(engine::Context& context, const engine::ShaderLibrary& shaders, const SceneOptions& options);
 
     void draw(float seconds, int width, int height);  // into the bound framebuffer
+    // Leaves the model out of draw() (the ground alone), for checks that need the background.
+    void set_model_visible(bool visible) { model_visible_ = visible; }
+    // Pixel (x right, y down from the top) where a world point lands in a frame of that size.
+    glm::vec2 project(const glm::vec3& world, int width, int height) const;
     engine::Camera camera() const { return camera_; }
     const animation::Model& model() const { return model_; }
     const Bounds& bounds() const { return bounds_; }
@@ -63,6 +67,7 @@ private:
     engine::Texture ground_texture_;
     glm::mat4 ground_model_{1.0f};
     std::unique_ptr<engine::SkeletonLines> skeleton_lines_;
+    bool model_visible_ = true;
 };
 
 // "walk", "1": the clip's index; throws naming the clips there are.

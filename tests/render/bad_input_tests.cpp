@@ -97,3 +97,65 @@ TEST(BadInput, CompareMissingImage) {
 }
 
 }  // namespace
+
+namespace {
+
+// sinew render's bad input: each one line and exit 2, or a warning and a frame.
+TEST(RenderInput, ModelFileThatDoesNotExist) {
+    const auto out = fresh_folder("render_missing_model");
+    const auto r = run_program(bin("sinew"), {"render", "/nonexistent/hero.fbx", "--out", out.string()});
+    expect_one_line_error(r, R"(^sinew render: import: /nonexistent/hero\.fbx: )");
+    EXPECT_TRUE(empty_folder(out));
+}
+
+TEST(RenderInput, ClipThatDoesNotExistListsTheClips) {
+    const auto out = fresh_folder("render_missing_clip");
+    const auto r = run_program(bin("sinew"), {"render", "--demo", "--clip", "run", "--out", out.string()});
+    expect_one_line_error(r, R"(^sinew render: clip 'run' not found; the clips are: 0 'walk', 1 'idle', 2 'wave')");
+    EXPECT_TRUE(empty_folder(out));
+}
+
+TEST(RenderInput, ModelWithoutSkinRendersStatic) {
+    const auto out = fresh_folder("render_static");
+    const auto r = run_program(bin("sinew"), {"render", std::string(SINEW_ASSIMP_MODELS) + "/OBJ/box.obj", "--size",
+                                              "64x48", "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(out / "frame_0000.png"));
+}
+
+TEST(RenderInput, MissingTextureWarnsAndStillRenders) {
+    // The glTF and its buffer without the PNG it names.
+    const auto model = fresh_folder("render_missing_texture_model");
+    const fs::path source = fs::path(SINEW_ASSIMP_MODELS) / "glTF2/BoxTextured-glTF";
+    fs::copy(source / "BoxTextured.gltf", model);
+    fs::copy(source / "BoxTextured0.bin", model);
+    const auto out = fresh_folder("render_missing_texture");
+    const auto r = run_program(bin("sinew"), {"render", (model / "BoxTextured.gltf").string(), "--size", "64x48",
+                                              "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(warning: .*CesiumLogoFlat\.png.*not found)"))) << r.output;
+    EXPECT_TRUE(fs::exists(out / "frame_0000.png"));
+}
+
+TEST(ValidateInput, FrameUnlikeItsGoldenFailsWithExitOne) {
+    // The walking demo checked against the golden of the waving one.
+    const auto folder = fresh_folder("validate_mismatch");
+    std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "walk", "demo": true, "clip": "walk", "time": 0.25,
+        "size": [320, 240], "golden": "demo_wave_skeleton_gl33.png"}]})";
+    const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden",
+                                              std::string(SINEW_SOURCE_DIR) + "/tests/golden/validate", "--report",
+                                              (folder / "report").string()});
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(FAIL walk)"))) << r.output;
+    EXPECT_TRUE(fs::exists(folder / "report/index.html"));
+    EXPECT_TRUE(fs::exists(folder / "report/walk.diff.png"));
+}
+
+TEST(ValidateInput, BrokenSpecIsOneLine) {
+    const auto folder = fresh_folder("validate_broken");
+    std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "x", "demo": true, "size": [0, 10]}]})";
+    const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden", folder.string()});
+    expect_one_line_error(r, R"(^sinew validate: .*spec\.json: case 0: 'size' must be 1\.\.8192)");
+}
+
+}  // namespace

@@ -41,6 +41,17 @@ struct ImageComparison {
 };
 ImageComparison compare_images(const Image& actual, const Image& expected, double fail_threshold);
 
+// idiff's verdict: at most fail_percent of the pixels fail, and none is off by more than
+// hard_fail. `sinew compare`, `sinew validate` and the golden tests all decide with this.
+struct CompareThresholds {
+    double fail = 1.0 / 255.0;
+    double fail_percent = 0.0;
+    double hard_fail = 1.0;
+};
+ImageComparison compare_images(const Image& actual, const Image& expected, const CompareThresholds& thresholds);
+bool passes(const ImageComparison& comparison, const CompareThresholds& thresholds);
+double failing_percent(const ImageComparison& comparison);
+
 // Images in a grid, each scaled to fit a cell of cell_width (height kept in proportion to the
 // first image), on a dark background with a gap between cells.
 Image contact_sheet(const std::vector<Image>& images, int columns, int cell_width);
