@@ -5,8 +5,13 @@
 
 namespace sinew::viewer {
 
+int cascades_command(cli::Args& args);
 int compare_command(cli::Args& args);
+int contact_sheet_command(cli::Args& args);
 int info_command(cli::Args& args);
 int pose_command(cli::Args& args);
+int render_command(cli::Args& args);
+int validate_command(cli::Args& args);
+int view_command(cli::Args& args);
 
 }  // namespace sinew::viewer

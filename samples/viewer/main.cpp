@@ -13,9 +13,19 @@ struct Command {
 };
 
 constexpr Command commands[] = {
+    {"cascades", sinew::viewer::cascades_command,
+     "cascades [--near N --far F --count M --lambda L --fov DEG --aspect A --light-dir X,Y,Z --resolution R "
+     "--splits S0,..,SM --unstable] [--json] [--diagram OUT.png]  (camera at the origin looking down -Z)"},
     {"compare", sinew::viewer::compare_command,
      "compare A.png B.png [--fail T] [--fail-percent P] [--hard-fail H] [--diff OUT.png]"},
+    {"contact-sheet", sinew::viewer::contact_sheet_command, "contact-sheet OUT.png IMAGE... [--columns N] [--cell WIDTH]"},
     {"info", sinew::viewer::info_command, "info MODEL [--max-palette N]"},
+    {"render", sinew::viewer::render_command,
+     "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
+     "        [--camera auto|x,y,z] [--skeleton] --out DIR"},
+    {"view", sinew::viewer::view_command,
+     "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--frames N [--screenshot OUT.png]]"},
+    {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},
     {"pose", sinew::viewer::pose_command,
      "pose MODEL --obj OUT.obj [--clip INDEX|NAME] [--time SECONDS] [--skinning linear|dq]"},
 };

@@ -119,8 +119,9 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
     // The ground under the lowest animated point, 12 radii on a side, a checker cell per radius/2.
     const float half = radius * 6.0f;
     ground_model_ = glm::scale(glm::translate(glm::mat4(1.0f), {center.x, bounds_.min.y, center.z}), glm::vec3(half));
-    if (options.skeleton)
-        skeleton_lines_ = std::make_unique<engine::SkeletonLines>(context, shaders, model_.skeleton);
+    skeleton_lines_ = std::make_unique<engine::SkeletonLines>(context, shaders, model_.skeleton);
+    skeleton_visible_ = options.skeleton;
+    gles_ = context.is_gles();
 }
 
 glm::vec2 Scene::project(const glm::vec3& world, int width, int height) const {
@@ -132,6 +133,10 @@ glm::vec2 Scene::project(const glm::vec3& world, int width, int height) const {
 void Scene::draw(float seconds, int width, int height) {
     animation::AnimatorInput input;
     input.base = {clip_, seconds, animation::Wrap::loop};
+    draw(input, width, height);
+}
+
+void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
     animator_.update(input);
     engine::compute_palettes(model_, animator_.models(), palettes_);
 
@@ -163,8 +168,10 @@ void Scene::draw(float seconds, int width, int height) {
     ground_.draw();
 
     if (!model_visible_) return;
+    if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     skinned_.draw(palettes_, glm::mat4(1.0f), view, projection, light_);
-    if (skeleton_lines_) skeleton_lines_->draw(animator_.models(), glm::mat4(1.0f), projection * view);
+    if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    if (skeleton_visible_) skeleton_lines_->draw(animator_.models(), glm::mat4(1.0f), projection * view);
 }
 
 }  // namespace sinew::viewer

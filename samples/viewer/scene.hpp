@@ -42,6 +42,12 @@ public:
     Scene(engine::Context& context, const engine::ShaderLibrary& shaders, const SceneOptions& options);
 
     void draw(float seconds, int width, int height);  // into the bound framebuffer
+    // The same with a full animator input (cross-fades, layers), for the interactive viewer.
+    void draw(const animation::AnimatorInput& input, int width, int height);
+    void set_camera(const engine::Camera& camera) { camera_ = camera; }
+    void set_skeleton_visible(bool visible) { skeleton_visible_ = visible; }
+    // Lines instead of filled triangles for the model (desktop GL only: GLES has no polygon mode).
+    void set_wireframe(bool wireframe) { wireframe_ = wireframe; }
     // Leaves the model out of draw() (the ground alone), for checks that need the background.
     void set_model_visible(bool visible) { model_visible_ = visible; }
     // Pixel (x right, y down from the top) where a world point lands in a frame of that size.
@@ -68,6 +74,9 @@ private:
     glm::mat4 ground_model_{1.0f};
     std::unique_ptr<engine::SkeletonLines> skeleton_lines_;
     bool model_visible_ = true;
+    bool skeleton_visible_ = false;
+    bool wireframe_ = false;
+    bool gles_ = false;
 };
 
 // "walk", "1": the clip's index; throws naming the clips there are.

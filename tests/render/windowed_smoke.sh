@@ -15,4 +15,16 @@ for sample in "$@"; do
     fi
   done
 done
+# The viewer with its panel (desktop GL) and without (GLES): a few frames and a screenshot.
+shots=$(mktemp -d)
+for api in gl33 gles30; do
+  if xvfb-run -a -s "-screen 0 640x480x24" "$bin/sinew" view --demo --api "$api" --size 640x480 --frames 5 \
+       --screenshot "$shots/view_$api.png" && [ -s "$shots/view_$api.png" ]; then
+    echo "ok   sinew view $api"
+  else
+    echo "FAIL sinew view $api"
+    status=1
+  fi
+done
+rm -rf "$shots"
 exit $status
