@@ -35,10 +35,11 @@ std::string frame_name(std::string_view name, int index) {
     return std::string(name) + number;
 }
 
-int run(int argc, char** argv, std::string_view name, const SampleFactory& factory) {
-    cli::Args args(argc, argv);
+// The flags every sample shares; --shaders is the GL runner's own. A sample without a
+// window takes --headless and ignores it.
+SampleOptions parse_sample_options(cli::Args& args, bool always_headless) {
     SampleOptions options;
-    options.headless = args.flag("--headless");
+    options.headless = args.flag("--headless") || always_headless;
     if (auto v = args.value("--frames")) options.frames = cli::parse_int("--frames", *v, 1, 100000);
     if (auto v = args.value("--size")) options.size = cli::parse_size("--size", *v);
     if (auto v = args.value("--api")) options.api = engine::parse_api(*v);
@@ -48,9 +49,43 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
         if (options.fps <= 0) throw Error("--fps: must be positive");
     }
     if (auto v = args.value("--out")) options.out = *v;
-    const auto shader_folder = args.value("--shaders");
     if (options.headless && options.frames == 0) options.frames = 1;
     if (options.headless) check_writable(options.out);
+    return options;
+}
+
+Frame frame_at(const SampleOptions& options, int k, int width, int height) {
+    return Frame{k, options.time + double(k) / options.fps, width, height};
+}
+
+// Called once every frame has rendered; a failure removes the frames already written.
+void write_frames(const std::vector<engine::Image>& images, const std::filesystem::path& out, std::string_view name) {
+    std::vector<std::filesystem::path> written;
+    try {
+        for (std::size_t k = 0; k < images.size(); ++k) {
+            written.push_back(out / frame_name(name, int(k)));
+            engine::save_image(images[k], written.back());
+        }
+    } catch (...) {
+        std::error_code ec;
+        for (auto& p : written) std::filesystem::remove(p, ec);
+        throw;
+    }
+}
+
+int report_errors(std::string_view name, const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%.*s: %s\n", int(name.size()), name.data(), e.what());
+        return 2;
+    }
+}
+
+int run(int argc, char** argv, std::string_view name, const SampleFactory& factory) {
+    cli::Args args(argc, argv);
+    const SampleOptions options = parse_sample_options(args, false);
+    const auto shader_folder = args.value("--shaders");
 
     engine::ContextDesc desc;
     desc.api = options.api;
@@ -64,16 +99,12 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
     auto sample = factory(sample_context);
     args.finish();
 
-    const auto frame_at = [&](int k, int w, int h) {
-        return Frame{k, options.time + double(k) / options.fps, w, h};
-    };
-
     if (options.headless) {
         engine::RenderTarget target(options.size.width, options.size.height);
         std::vector<engine::Image> images;
         for (int k = 0; k < options.frames; ++k) {
             target.bind();
-            sample->draw(frame_at(k, target.width(), target.height()));
+            sample->draw(frame_at(options, k, target.width(), target.height()));
             images.push_back(target.read());
             context->check_errors(std::string(name) + " frame " + std::to_string(k));
         }
@@ -82,17 +113,7 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
                          context->error_count());
             return 1;
         }
-        std::vector<std::filesystem::path> written;
-        try {
-            for (int k = 0; k < options.frames; ++k) {
-                written.push_back(options.out / frame_name(name, k));
-                engine::save_image(images[std::size_t(k)], written.back());
-            }
-        } catch (...) {
-            std::error_code ec;
-            for (auto& p : written) std::filesystem::remove(p, ec);
-            throw;
-        }
+        write_frames(images, options.out, name);
         return 0;
     }
 
@@ -102,7 +123,7 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
         context->framebuffer_size(w, h);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         glViewport(0, 0, w, h);
-        Frame frame = frame_at(k, w, h);
+        Frame frame = frame_at(options, k, w, h);
         if (options.frames == 0)
             frame.time = options.time + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         sample->draw(frame);
@@ -116,12 +137,23 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
 }  // namespace
 
 int run_sample(int argc, char** argv, std::string_view name, const SampleFactory& factory) {
-    try {
-        return run(argc, argv, name, factory);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "%.*s: %s\n", int(name.size()), name.data(), e.what());
-        return 2;
-    }
+    return report_errors(name, [&] { return run(argc, argv, name, factory); });
+}
+
+int run_software_sample(int argc, char** argv, std::string_view name, const SoftwareSampleFactory& factory) {
+    return report_errors(name, [&] {
+        cli::Args args(argc, argv);
+        const SampleOptions options = parse_sample_options(args, true);
+        // Taken here so that its value is not read as the sample's positional argument.
+        if (args.value("--shaders")) throw Error("--shaders: this sample draws without GL shaders");
+        auto sample = factory(options, args);
+        args.finish();
+        std::vector<engine::Image> images;
+        for (int k = 0; k < options.frames; ++k)
+            images.push_back(sample->render(frame_at(options, k, options.size.width, options.size.height)));
+        write_frames(images, options.out, name);
+        return 0;
+    });
 }
 
 }  // namespace sinew::samples

@@ -9,9 +9,12 @@
 // DIR/NAME_kkkk.png once every frame has rendered (a failure leaves no files behind).
 // Windowed, the loop runs until the window closes, or for N frames when --frames is given.
 // Bad input prints one line "NAME: what is wrong" and exits 2; GL errors exit 1.
+// run_software_sample is the same without GL (the software rasterizer): always headless,
+// --headless and --api accepted and ignored, --shaders refused.
 #include "cli.hpp"
 
 #include <sinew/engine/context.hpp>
+#include <sinew/engine/image.hpp>
 #include <sinew/engine/shader.hpp>
 
 #include <filesystem>
@@ -54,6 +57,17 @@ struct SampleContext {
 using SampleFactory = std::function<std::unique_ptr<Sample>(SampleContext&)>;
 
 int run_sample(int argc, char** argv, std::string_view name, const SampleFactory& factory);
+
+class SoftwareSample {
+public:
+    virtual ~SoftwareSample() = default;
+    virtual engine::Image render(const Frame& frame) = 0;
+};
+
+// Takes the sample's own flags from args.
+using SoftwareSampleFactory = std::function<std::unique_ptr<SoftwareSample>(const SampleOptions&, cli::Args&)>;
+
+int run_software_sample(int argc, char** argv, std::string_view name, const SoftwareSampleFactory& factory);
 
 // The folder of the images the samples ship (samples/assets), for their default textures.
 std::filesystem::path assets_folder();

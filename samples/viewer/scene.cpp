@@ -8,8 +8,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include <charconv>
-#include <limits>
 
 namespace sinew::viewer {
 
@@ -17,11 +15,7 @@ SceneOptions parse_scene_options(cli::Args& args) {
     SceneOptions o;
     const bool demo = args.flag("--demo");
     o.clip = args.value_or("--clip", "");
-    const auto camera = args.value_or("--camera", "auto");
-    if (camera != "auto") {
-        const auto v = cli::parse_numbers("--camera", camera, 3);
-        o.camera = glm::vec3(float(v[0]), float(v[1]), float(v[2]));
-    }
+    o.camera = samples::parse_camera(args);
     o.skeleton = args.flag("--skeleton");
     if (!demo) {
         auto model = args.positional();
@@ -31,24 +25,6 @@ SceneOptions parse_scene_options(cli::Args& args) {
     return o;
 }
 
-int find_clip(const animation::Model& model, const std::string& clip) {
-    if (model.clips.empty()) {
-        if (!clip.empty()) throw Error("clip '" + clip + "': " + model.source + " has no clips");
-        return -1;
-    }
-    if (clip.empty()) return 0;
-    int index = -1;
-    auto [end, ec] = std::from_chars(clip.data(), clip.data() + clip.size(), index);
-    if (ec == std::errc() && end == clip.data() + clip.size() && index >= 0 && std::size_t(index) < model.clips.size())
-        return index;
-    const int named = model.find_clip(clip);
-    if (named >= 0) return named;
-    std::string names;
-    for (std::size_t i = 0; i < model.clips.size(); ++i)
-        names += (i ? ", " : "") + std::to_string(i) + " '" + model.clips[i].name() + "'";
-    throw Error("clip '" + clip + "' not found; the clips are: " + names);
-}
-
 namespace {
 
 animation::Model load_model(const SceneOptions& options) {
@@ -56,22 +32,6 @@ animation::Model load_model(const SceneOptions& options) {
     import::Options import_options;
     import_options.max_palette_joints = std::size_t(std::max(1, engine::palette_capacity()));
     return import::load(options.model, import_options);
-}
-
-Bounds animated_bounds(const animation::Model& model, int clip) {
-    Bounds b{glm::vec3(std::numeric_limits<float>::max()), glm::vec3(-std::numeric_limits<float>::max())};
-    const float duration = clip >= 0 ? model.clips[std::size_t(clip)].duration() : 0.0f;
-    const int samples = duration > 0.0f ? 16 : 1;
-    for (int k = 0; k < samples; ++k) {
-        for (const auto& mesh : animation::pose_model(model, clip, duration * float(k) / float(samples))) {
-            for (const auto& p : mesh.positions) {
-                b.min = glm::min(b.min, p);
-                b.max = glm::max(b.max, p);
-            }
-        }
-    }
-    if (b.min.x > b.max.x) b.min = b.max = glm::vec3(0.0f);
-    return b;
 }
 
 engine::Image checker(int size, int cells) {
@@ -93,7 +53,8 @@ engine::Image checker(int size, int cells) {
 Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, const SceneOptions& options)
     : model_(load_model(options)),
       clip_(find_clip(model_, options.clip)),
-      bounds_(animated_bounds(model_, clip_)),
+      bounds_(samples::animated_bounds(model_, clip_)),
+      camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
       animator_(model_),
       skinned_(context, shaders, model_),
       palettes_(engine::make_palettes(model_)),
@@ -102,19 +63,6 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}) {
     const float radius = std::max(bounds_.radius(), 1e-3f);
     const glm::vec3 center = bounds_.center();
-    camera_.target = center;
-    camera_.fov_y_degrees = 40.0f;
-    if (options.camera) {
-        camera_.position = *options.camera;
-    } else {
-        // Front, a little to the right and above, with the bounding sphere filling about 80% of
-        // the vertical field so some ground shows around the model.
-        const float distance = radius / std::sin(glm::radians(camera_.fov_y_degrees * 0.5f)) * 1.25f;
-        camera_.position = center + distance * glm::normalize(glm::vec3(0.45f, 0.3f, 1.0f));
-    }
-    const float distance = glm::length(camera_.position - center);
-    camera_.near_plane = std::max(1e-3f, (distance - radius) * 0.25f);
-    camera_.far_plane = distance + radius * 40.0f;
     light_.position = center + radius * 6.0f * glm::normalize(glm::vec3(0.6f, 1.0f, 0.8f));
     // The ground under the lowest animated point, 12 radii on a side, a checker cell per radius/2.
     const float half = radius * 6.0f;

@@ -3,6 +3,7 @@
 // demo character) playing a clip on a checkered ground plane, lit by one light, framed by a
 // camera that fits the model's animated bounds.
 #include "../common/cli.hpp"
+#include "../common/framing.hpp"
 
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/model.hpp>
@@ -27,12 +28,7 @@ struct SceneOptions {
     bool skeleton = false;             // draw the joints as lines over the model
 };
 
-// Animated bounds of a model playing a clip: the CPU-skinned vertices at 16 times.
-struct Bounds {
-    glm::vec3 min{0.0f}, max{0.0f};
-    glm::vec3 center() const { return 0.5f * (min + max); }
-    float radius() const { return 0.5f * glm::length(max - min); }
-};
+using Bounds = samples::Bounds;
 
 // Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`.
 SceneOptions parse_scene_options(cli::Args& args);
@@ -79,7 +75,6 @@ private:
     bool gles_ = false;
 };
 
-// "walk", "1": the clip's index; throws naming the clips there are.
-int find_clip(const animation::Model& model, const std::string& clip);
+using samples::find_clip;
 
 }  // namespace sinew::viewer

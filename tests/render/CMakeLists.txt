@@ -2,7 +2,7 @@
 # in tests/golden/ and checked for something semantic. Regenerate goldens with
 #   SINEW_UPDATE_GOLDEN=1 ctest --test-dir build -L render
 # and open every changed PNG before committing it.
-add_executable(render_tests sample_tests.cpp bad_input_tests.cpp skinning_tests.cpp silhouette_tests.cpp process.cpp)
+add_executable(render_tests sample_tests.cpp bad_input_tests.cpp skinning_tests.cpp silhouette_tests.cpp software_raster_sample_tests.cpp process.cpp)
 target_link_libraries(render_tests PRIVATE sinew::engine sinew::import GTest::gtest_main)
 foreach(sample ${SINEW_SAMPLE_NAMES})
   add_dependencies(render_tests ${sample})
@@ -15,8 +15,10 @@ target_compile_definitions(render_tests PRIVATE
   SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300)
 
-# Opens and closes every sample in a real window under Xvfb.
-add_test(NAME windowed_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/windowed_smoke.sh $<TARGET_FILE_DIR:sinew> ${SINEW_SAMPLE_NAMES})
+# Opens and closes every windowed sample in a real window under Xvfb (08 has no window).
+set(windowed_samples ${SINEW_SAMPLE_NAMES})
+list(FILTER windowed_samples EXCLUDE REGEX "08_software_raster")
+add_test(NAME windowed_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/windowed_smoke.sh $<TARGET_FILE_DIR:sinew> ${windowed_samples})
 set_tests_properties(windowed_smoke PROPERTIES LABELS "render;window" TIMEOUT 300)
 
 # The project's own golden frames of skinned models go through `sinew validate`, the path

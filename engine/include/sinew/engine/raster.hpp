@@ -156,6 +156,18 @@ struct TriangleOptions {
 void draw_triangle(RasterTarget& target, const std::array<ClipVertex, 3>& vertices,
                    const std::function<Color(const Fragment&)>& fragment, const TriangleOptions& options = {});
 
+// ---- Silhouettes ---------------------------------------------------------------------------
+// How far two same-sized images agree on where something was drawn (inside(colour) says
+// where): the software rasterizer's second opinion on a GPU frame. Throws sinew::Error when
+// the sizes differ.
+struct SilhouetteOverlap {
+    std::size_t both = 0, only_first = 0, only_second = 0;
+    // Intersection over union; 1 when both silhouettes are empty.
+    double iou() const;
+};
+SilhouetteOverlap compare_silhouettes(const Image& first, const Image& second,
+                                      const std::function<bool(Color)>& inside);
+
 // ---- Implementation of the templates -----------------------------------------------------
 namespace detail {
 
