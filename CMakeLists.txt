@@ -30,7 +30,7 @@ endif()
 include(GNUInstallDirs)
 include(cmake/sinew_shaders.cmake)
 
-find_package(glm REQUIRED)
+include(cmake/sinew_dependencies.cmake)
 
 add_subdirectory(animation)
 add_subdirectory(engine)

@@ -1,1 +1,33 @@
-# Installation and the relocatable package config (find_package(sinew ... COMPONENTS ...)).
+# cmake --install puts the libraries, their headers, the shaders and a relocatable package
+# config under the prefix; find_package(sinew 0.1 COMPONENTS ...) then gives sinew::animation,
+# sinew::import, sinew::engine and sinew::shadows.
+include(CMakePackageConfigHelpers)
+
+set(SINEW_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/sinew)
+set(SINEW_INSTALL_SHADERDIR ${CMAKE_INSTALL_DATADIR}/sinew/shaders)
+
+set(sinew_installed_targets sinew_animation sinew_import sinew_engine)
+if(TARGET sinew_shadows)
+  list(APPEND sinew_installed_targets sinew_shadows)
+endif()
+install(TARGETS ${sinew_installed_targets} EXPORT sinewTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(dir animation/include animation/assimp/include engine/include shadows/include)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir})
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endforeach()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/shaders/ DESTINATION ${SINEW_INSTALL_SHADERDIR})
+install(EXPORT sinewTargets NAMESPACE sinew:: DESTINATION ${SINEW_INSTALL_CMAKEDIR})
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/sinewConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/sinewConfig.cmake
+  INSTALL_DESTINATION ${SINEW_INSTALL_CMAKEDIR}
+  PATH_VARS SINEW_INSTALL_SHADERDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/sinewConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/sinewConfig.cmake ${PROJECT_BINARY_DIR}/sinewConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/sinew_dependencies.cmake
+  DESTINATION ${SINEW_INSTALL_CMAKEDIR})

@@ -1,5 +1,4 @@
 # sinew::import: Assimp -> sinew::animation::Model.
-find_package(assimp REQUIRED)
 file(GLOB import_sources CONFIGURE_DEPENDS src/*.cpp)
 add_library(sinew_import ${import_sources})
 add_library(sinew::import ALIAS sinew_import)

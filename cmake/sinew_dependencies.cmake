@@ -1,0 +1,32 @@
+# The system packages sinew's libraries link, found the same way in the build and in an
+# installed sinewConfig.cmake (the static libraries carry these in their link interface).
+# SINEW_NEEDS lists the components to find packages for (all when unset): a game that asks
+# only for sinew::animation needs only GLM.
+include(CMakeFindDependencyMacro)
+if(NOT DEFINED SINEW_NEEDS)
+  set(SINEW_NEEDS animation import engine shadows)
+endif()
+find_dependency(glm)
+if(import IN_LIST SINEW_NEEDS)
+  find_dependency(assimp)
+endif()
+if(engine IN_LIST SINEW_NEEDS OR shadows IN_LIST SINEW_NEEDS)
+  find_dependency(PkgConfig)
+  if(NOT TARGET PkgConfig::epoxy)
+    pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)
+  endif()
+  find_dependency(OpenImageIO)
+  find_dependency(glfw3)
+else()
+  return()
+endif()
+
+# Debian's OpenImageIO config names /usr/include/opencv4 although sinew needs no OpenCV;
+# drop that path so the package works without libopencv-dev installed.
+foreach(property INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(sinew_oiio_dirs OpenImageIO::OpenImageIO ${property})
+  if(sinew_oiio_dirs)
+    list(FILTER sinew_oiio_dirs EXCLUDE REGEX "opencv")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${property} "${sinew_oiio_dirs}")
+  endif()
+endforeach()
