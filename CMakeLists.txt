@@ -5,6 +5,7 @@ option(SINEW_SAMPLES "Build the course samples and the sinew command" ${PROJECT_
 option(SINEW_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(SINEW_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
 option(SINEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SINEW_FUZZ "Build the libFuzzer targets only (needs clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,9 +23,16 @@ endif()
 
 # Directory-scoped, so a game that add_subdirectory()s sinew keeps its own flags.
 add_compile_options(-Wall -Wextra)
-if(SINEW_SANITIZE)
+if(SINEW_SANITIZE OR SINEW_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SINEW_FUZZ)
+  # Coverage for the fuzzer in every library it drives; the targets add the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(SINEW_SAMPLES OFF)
+  set(SINEW_TESTS OFF)
+  set(SINEW_BENCHMARKS OFF)
 endif()
 
 include(GNUInstallDirs)
@@ -36,8 +44,17 @@ add_subdirectory(animation)
 add_subdirectory(engine)
 add_subdirectory(shadows)
 
+# The command-line parser of the samples and the sinew command (fuzzed on its own).
+if(SINEW_SAMPLES OR SINEW_FUZZ)
+  add_library(sinew_cli STATIC samples/common/cli.cpp)
+  target_include_directories(sinew_cli PUBLIC ${PROJECT_SOURCE_DIR}/samples/common)
+  target_link_libraries(sinew_cli PUBLIC sinew::animation)
+endif()
 if(SINEW_SAMPLES)
   add_subdirectory(samples)
+endif()
+if(SINEW_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SINEW_TESTS)
   enable_testing()

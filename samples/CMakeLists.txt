@@ -1,8 +1,5 @@
-add_library(sinew_cli STATIC common/cli.cpp)
-target_include_directories(sinew_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(sinew_cli PUBLIC sinew::animation)
 
-add_library(sinew_sample_support STATIC common/sample.cpp)
+add_library(sinew_sample_support STATIC common/sample.cpp common/framing.cpp)
 target_link_libraries(sinew_sample_support PUBLIC sinew_cli sinew::engine)
 target_compile_definitions(sinew_sample_support PRIVATE SINEW_SAMPLE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
@@ -18,6 +15,16 @@ foreach(dir ${sample_dirs})
   endif()
 endforeach()
 
+# The software rasterizer's sample reads model files too.
+target_link_libraries(08_software_raster PRIVATE sinew::import)
+
 file(GLOB sinew_command_sources CONFIGURE_DEPENDS viewer/*.cpp)
 add_executable(sinew ${sinew_command_sources})
-target_link_libraries(sinew PRIVATE sinew_sample_support sinew::import)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
+find_package(glfw3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+# Dear ImGui's GLFW and OpenGL 3 backends are inside Debian's libimgui.a; their headers are here.
+target_include_directories(sinew PRIVATE /usr/include/imgui/backends)
+target_link_libraries(sinew PRIVATE sinew_sample_support sinew::import sinew::shadows
+  PkgConfig::imgui glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

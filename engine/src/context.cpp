@@ -1,5 +1,8 @@
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/gl.hpp>
+
+#include <epoxy/egl.h>
+#include <epoxy/glx.h>
 #include <sinew/animation/error.hpp>
 
 #include <cstdio>
@@ -78,6 +81,28 @@ void Context::install_debug_output() {
     glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
     glDebugMessageCallback(debug_callback, this);
 }
+
+namespace {
+
+class AdoptedContext final : public Context {
+public:
+    explicit AdoptedContext(const ContextDesc& desc) : Context(desc.api, desc.log) {
+        // Asking GL anything without a current context is undefined: check EGL and GLX first.
+        const bool current = (epoxy_has_egl() && eglGetCurrentContext() != EGL_NO_CONTEXT) ||
+                             (epoxy_has_glx(nullptr) && glXGetCurrentContext() != nullptr);
+        if (!current || epoxy_gl_version() == 0) throw Error("context: no GL context is current on this thread");
+        if (epoxy_is_desktop_gl() != (desc.api == Api::gl33))
+            throw Error(std::string("context: the current context is ") + (epoxy_is_desktop_gl() ? "desktop GL" : "GLES") +
+                        ", not " + std::string(api_name(desc.api)));
+        if (desc.debug) install_debug_output();
+    }
+    bool headless() const override { return true; }
+    void make_current() override {}
+};
+
+}  // namespace
+
+std::unique_ptr<Context> adopt_current_context(const ContextDesc& desc) { return std::make_unique<AdoptedContext>(desc); }
 
 BufferHandle make_buffer() {
     GLuint n = 0;

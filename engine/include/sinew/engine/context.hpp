@@ -71,5 +71,9 @@ private:
 std::unique_ptr<Context> create_headless_context(const ContextDesc& desc);
 // A GLFW window (needs a display). Throws sinew::Error when none can be opened.
 std::unique_ptr<Context> create_window_context(const ContextDesc& desc);
+// The game's own context, current on this thread: sinew creates nothing and owns nothing, it
+// only learns the API, logs, and installs debug output when desc.debug is set. The caller keeps
+// the context current while sinew draws and destroys it after sinew's objects.
+std::unique_ptr<Context> adopt_current_context(const ContextDesc& desc);
 
 }  // namespace sinew::engine
