@@ -15,7 +15,7 @@ function(sinew_unit_test module)
     SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
     SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
-  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${module}_tests TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
 sinew_unit_test(animation sinew::animation)
@@ -43,4 +43,20 @@ add_executable(walk_models unit/walk_models.cpp)
 target_link_libraries(walk_models PRIVATE sinew::import)
 add_test(NAME import_walk_models COMMAND walk_models ${SINEW_ASSIMP_MODELS} --seconds 60 --jobs 2)
 set_tests_properties(import_walk_models PROPERTIES LABELS "import;slow" TIMEOUT 3000)
+# The `sinew info` and `sinew pose` commands on a real file and on bad input (exit 2, one line).
+if(TARGET sinew)
+  set(out ${CMAKE_BINARY_DIR}/test-out)
+  add_test(NAME import_info_anim_test COMMAND sinew info ${SINEW_ASSIMP_MODELS}/X/anim_test.x)
+  set_tests_properties(import_info_anim_test PROPERTIES LABELS import
+    PASS_REGULAR_EXPRESSION "bone 'joint3' has no node in the hierarchy; its vertices keep their bind pose")
+  add_test(NAME import_pose_simple_skin COMMAND sinew pose ${SINEW_ASSIMP_MODELS}/glTF2/simple_skin/simple_skin.gltf
+    --clip 0 --time 1.0 --obj ${out}/simple_skin_1s.obj)
+  set_tests_properties(import_pose_simple_skin PROPERTIES LABELS import PASS_REGULAR_EXPRESSION "wrote .*: 1 meshes, 10 vertices")
+  add_test(NAME import_pose_missing_file COMMAND sinew pose ${out}/no_such_file.fbx --obj ${out}/never.obj)
+  set_tests_properties(import_pose_missing_file PROPERTIES LABELS import WILL_FAIL TRUE)
+  add_test(NAME import_pose_bad_clip COMMAND sinew pose ${SINEW_ASSIMP_MODELS}/X/anim_test.x --clip walk --obj ${out}/never.obj)
+  set_tests_properties(import_pose_bad_clip PROPERTIES LABELS import PASS_REGULAR_EXPRESSION "^sinew pose: --clip: no clip named 'walk'")
+  add_test(NAME import_info_invalid_off COMMAND sinew info ${SINEW_ASSIMP_MODELS}/invalid/OutOfMemory.off)
+  set_tests_properties(import_info_invalid_off PROPERTIES LABELS import PASS_REGULAR_EXPRESSION "^sinew info: import: .*OutOfMemory.off: the OFF header promises")
+endif()
 # ---- end of animation import block

@@ -1,0 +1,36 @@
+#pragma once
+// Assimp -> sinew::animation::Model, following the world-space semantics of DESIGN.md.
+#include <sinew/animation/model.hpp>
+
+#include <cstddef>
+#include <string>
+
+namespace sinew::import {
+
+enum class MissingBoneNode {
+    // Vertices weighted to a bone whose node is not in the hierarchy follow the mesh's node,
+    // i.e. they stay at their bind pose relative to the mesh; Model::warnings names the bone.
+    bind_pose,
+    // Throw sinew::Error naming the bone.
+    refuse,
+};
+
+struct Options {
+    // Most palette slots one mesh may use (the uniform array size of the GPU path), >= 2.
+    // Meshes with more bones are split by Assimp's SplitByBoneCount to limit - 1 bones (one
+    // slot stays free for the mesh's own node), but never below 12 (one triangle can carry
+    // 3 x 4 bones, and Assimp does not stop on such a triangle); a mesh that still needs more
+    // than the limit is refused with the numbers.
+    std::size_t max_palette_joints = 64;
+    MissingBoneNode missing_bone_node = MissingBoneNode::bind_pose;
+    // Key times that go backwards are sorted (stably) and reported in Model::warnings; set
+    // this to refuse such files instead. Equal times are always accepted (a step).
+    bool refuse_unsorted_keys = false;
+};
+
+// Reads a model file. Throws sinew::Error "import: PATH: what" on anything it cannot use:
+// a file Assimp cannot read (with Assimp's message), non-finite keys (naming clip and joint),
+// a palette over the limit, a skeleton over Skeleton::max_joints joints.
+animation::Model load(const std::string& path, const Options& options = {});
+
+}  // namespace sinew::import

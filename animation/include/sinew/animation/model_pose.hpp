@@ -1,0 +1,22 @@
+#pragma once
+// A whole model posed at one time, for tools and tests (allocates; a game runs the jobs).
+#include <sinew/animation/model.hpp>
+#include <sinew/animation/sampling.hpp>
+#include <sinew/animation/skinning.hpp>
+
+#include <vector>
+
+namespace sinew::animation {
+
+struct PosedMesh {
+    std::vector<glm::vec3> positions;  // world (scene root) space
+    std::vector<glm::vec3> normals;
+};
+
+// Samples clip `clip` at `seconds` (clip < 0, or a model without clips: the rest pose), runs
+// local-to-model, each mesh's palette and the skinning job. One PosedMesh per Model::meshes.
+// Throws sinew::Error for a clip index out of range.
+std::vector<PosedMesh> pose_model(const Model& model, int clip, float seconds,
+                                  SkinningMethod method = SkinningMethod::linear, Wrap wrap = Wrap::loop);
+
+}  // namespace sinew::animation

@@ -1,0 +1,58 @@
+#pragma once
+// Sampling a clip at a time into a local pose.
+#include <sinew/animation/clip.hpp>
+#include <sinew/animation/transform.hpp>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sinew::animation {
+
+enum class Wrap : std::uint8_t {
+    loop,   // time is taken modulo the duration (negative times wrap too)
+    clamp,  // time is clamped to [0, duration]
+};
+
+// Per-playback state: the key each track was at last time. With it, playing forward costs
+// O(1) per track; a jump backwards or far ahead falls back to a binary search. One context per
+// playing clip per character. Allocates only in bind()/constructor.
+class SamplingContext {
+public:
+    SamplingContext() = default;
+    explicit SamplingContext(const Clip& clip) { bind(clip); }
+    void bind(const Clip& clip);  // sizes for the clip and forgets all cursors
+    void reset();                 // forgets all cursors, keeps the size
+
+    const Clip* clip() const { return clip_; }
+    std::span<std::uint32_t> cursors() { return cursors_; }
+
+private:
+    const Clip* clip_ = nullptr;
+    std::vector<std::uint32_t> cursors_;
+};
+
+// Wraps a time in seconds onto [0, duration] the way SamplingJob does.
+float wrap_time(float seconds, float duration, Wrap wrap);
+
+// Samples `clip` at `time` seconds. Joints whose track has no keys take the component from
+// `rest` (usually Skeleton::rest(), or identity transforms for an additive clip).
+// Clamped at both ends of each track: before the first key its value, after the last key its.
+// No allocation, no throw.
+struct SamplingJob {
+    const Clip* clip = nullptr;
+    float time = 0.0f;
+    Wrap wrap = Wrap::loop;
+    SamplingContext* context = nullptr;       // bound to `clip`
+    std::span<const Transform> rest;          // clip->joint_count() entries
+    std::span<Transform> output;              // clip->joint_count() entries
+
+    bool validate() const;
+    bool run() const;  // false (output untouched) when validate() fails
+};
+
+// Shortest-path slerp. Up to a 100 degree turn it is a polynomial without trigonometry
+// (Eberly's form, error about 2e-7 per component); beyond, acos and sin. Unit inputs.
+glm::quat slerp_shortest(const glm::quat& a, const glm::quat& b, float t);
+
+}  // namespace sinew::animation

@@ -1,0 +1,28 @@
+#include <sinew/animation/model.hpp>
+
+#include <algorithm>
+
+namespace sinew::animation {
+
+int SkinnedMesh::max_influences() const {
+    int most = 0;
+    for (const glm::vec4& w : weights) {
+        int n = int(w.x > 0.0f) + int(w.y > 0.0f) + int(w.z > 0.0f) + int(w.w > 0.0f);
+        most = std::max(most, n);
+    }
+    return most;
+}
+
+std::int32_t Model::find_clip(std::string_view name) const {
+    for (std::size_t i = 0; i < clips.size(); ++i)
+        if (clips[i].name() == name) return std::int32_t(i);
+    return -1;
+}
+
+std::size_t Model::max_palette_size() const {
+    std::size_t most = 0;
+    for (const SkinnedMesh& m : meshes) most = std::max(most, m.joints.size());
+    return most;
+}
+
+}  // namespace sinew::animation

@@ -1,0 +1,63 @@
+#include <sinew/animation/palette.hpp>
+
+#include "affine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sinew::animation {
+
+AffineRows to_rows(const glm::mat4& m) {
+    AffineRows r;
+    for (int i = 0; i < 3; ++i) r.rows[i] = glm::vec4(m[0][i], m[1][i], m[2][i], m[3][i]);
+    return r;
+}
+
+glm::mat4 from_rows(const AffineRows& r) {
+    glm::mat4 m(1.0f);
+    for (int c = 0; c < 4; ++c)
+        for (int i = 0; i < 3; ++i) m[c][i] = r.rows[i][c];
+    return m;
+}
+
+glm::mat3 normal_matrix(const glm::mat4& affine) {
+    glm::mat3 a(affine);
+    float l0 = glm::dot(a[0], a[0]), l1 = glm::dot(a[1], a[1]), l2 = glm::dot(a[2], a[2]);
+    float largest = std::max({l0, l1, l2});
+    float tol = 1e-5f * largest;
+    bool orthogonal = std::abs(glm::dot(a[0], a[1])) <= tol && std::abs(glm::dot(a[0], a[2])) <= tol &&
+                      std::abs(glm::dot(a[1], a[2])) <= tol;
+    if (orthogonal && std::abs(l0 - l1) <= tol && std::abs(l0 - l2) <= tol && l0 > 0.0f) {
+        float inv = 1.0f / std::sqrt(l0);
+        return a * inv;  // (s R)^-T = R / s; normalised: R
+    }
+    float det = glm::determinant(a);
+    if (det == 0.0f || !std::isfinite(det)) return a;
+    return glm::transpose(glm::inverse(a));
+}
+
+bool PaletteJob::validate() const {
+    std::size_t n = joints.size();
+    if (inverse_bind.size() < n) return false;
+    if (palette.empty() && rows.empty() && normals.empty()) return false;
+    if (!palette.empty() && palette.size() < n) return false;
+    if (!rows.empty() && rows.size() < n) return false;
+    if (!normals.empty() && normals.size() < n) return false;
+    for (std::uint16_t j : joints)
+        if (j >= models.size()) return false;
+    return true;
+}
+
+bool PaletteJob::run() const {
+    if (!validate()) return false;
+    const std::size_t n = joints.size();
+    for (std::size_t s = 0; s < n; ++s) {
+        glm::mat4 m = detail::affine_multiply(models[joints[s]], inverse_bind[s]);
+        if (!palette.empty()) palette[s] = m;
+        if (!rows.empty()) rows[s] = to_rows(m);
+        if (!normals.empty()) normals[s] = normal_matrix(m);
+    }
+    return true;
+}
+
+}  // namespace sinew::animation

@@ -1,0 +1,189 @@
+#include <sinew/animation/sampling.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sinew::animation {
+
+void SamplingContext::bind(const Clip& clip) {
+    clip_ = &clip;
+    cursors_.assign(clip.track_count(), 0u);
+}
+
+void SamplingContext::reset() { std::fill(cursors_.begin(), cursors_.end(), 0u); }
+
+float wrap_time(float seconds, float duration, Wrap wrap) {
+    if (!(duration > 0.0f) || !std::isfinite(seconds)) return 0.0f;
+    if (wrap == Wrap::clamp) return std::clamp(seconds, 0.0f, duration);
+    float t = std::fmod(seconds, duration);
+    if (t < 0.0f) t += duration;
+    return t;
+}
+
+glm::quat slerp_shortest(const glm::quat& q0, const glm::quat& q1, float t) {
+    // Eberly, "A Fast and Accurate Algorithm for Computing SLERP" (2011): the slerp weights
+    // sin(t a)/sin(a) as a polynomial in cos(a), last coefficient tuned (mu). Measured error
+    // is about 2e-7 up to a 100 degree turn between keys and grows to 3e-5 near 180, so larger
+    // turns (rare between keys) take the trigonometric path.
+    constexpr float mu = 1.90110745351730037f;
+    constexpr float u[8] = {1.f / (1 * 3), 1.f / (2 * 5), 1.f / (3 * 7),  1.f / (4 * 9),
+                            1.f / (5 * 11), 1.f / (6 * 13), 1.f / (7 * 15), mu / (8 * 17)};
+    constexpr float v[8] = {1.f / 3, 2.f / 5, 3.f / 7, 4.f / 9, 5.f / 11, 6.f / 13, 7.f / 15, mu * 8 / 17};
+    float x = q0.w * q1.w + q0.x * q1.x + q0.y * q1.y + q0.z * q1.z;
+    float sign = x >= 0.0f ? 1.0f : -1.0f;
+    x *= sign;
+    if (x < 0.64f) {
+        float angle = std::acos(x);
+        float inv = 1.0f / std::sin(angle);
+        float cd = std::sin((1.0f - t) * angle) * inv, ct = sign * std::sin(t * angle) * inv;
+        return glm::quat(q0.w * cd + q1.w * ct, q0.x * cd + q1.x * ct, q0.y * cd + q1.y * ct,
+                         q0.z * cd + q1.z * ct);
+    }
+    float xm1 = x - 1.0f;
+    float d = 1.0f - t;
+    float tt = t * t, dd = d * d;
+    float bt = 1.0f, bd = 1.0f;
+    // Keys a few frames apart turn by a few degrees: below 16 degrees (x > 0.99) the terms
+    // fall by |x - 1| < 0.01 each, so 4 plain terms reach float precision and halve the
+    // dependency chain.
+    if (x > 0.99f) {
+        for (int i = 3; i >= 0; --i) {
+            const float ui = 1.0f / float((i + 1) * (2 * i + 3)), vi = float(i + 1) / float(2 * i + 3);
+            bt = 1.0f + (ui * tt - vi) * xm1 * bt;
+            bd = 1.0f + (ui * dd - vi) * xm1 * bd;
+        }
+        float ct = sign * t * bt, cd = d * bd;
+        return glm::quat(q0.w * cd + q1.w * ct, q0.x * cd + q1.x * ct, q0.y * cd + q1.y * ct,
+                         q0.z * cd + q1.z * ct);
+    }
+    for (int i = 7; i >= 0; --i) {
+        bt = 1.0f + (u[i] * tt - v[i]) * xm1 * bt;
+        bd = 1.0f + (u[i] * dd - v[i]) * xm1 * bd;
+    }
+    float ct = sign * t * bt;
+    float cd = d * bd;
+    return glm::quat(q0.w * cd + q1.w * ct, q0.x * cd + q1.x * ct, q0.y * cd + q1.y * ct,
+                     q0.z * cd + q1.z * ct);
+}
+
+namespace {
+
+// Finds k with times[k] <= t < times[k + 1] (0 <= k < n - 1), starting from the cursor:
+// forward play moves it by at most a key or two, anything else is a binary search.
+inline std::uint32_t find_key(const float* times, std::uint32_t n, float t, std::uint32_t cursor) {
+    std::uint32_t k = cursor;
+    if (k + 1 < n && times[k] <= t) {
+        if (t < times[k + 1]) return k;
+        if (k + 2 < n && t < times[k + 2]) return k + 1;
+    }
+    const float* it = std::upper_bound(times, times + n, t);
+    std::uint32_t i = std::uint32_t(it - times);
+    return i == 0 ? 0 : std::min(i - 1, n - 2);
+}
+
+inline glm::vec3 hermite(const glm::vec3& p0, const glm::vec3& m0, const glm::vec3& p1,
+                         const glm::vec3& m1, float s) {
+    float s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
+}
+
+inline glm::quat hermite(const glm::quat& p0, const glm::quat& m0, const glm::quat& p1,
+                         const glm::quat& m1, float s) {
+    float s2 = s * s, s3 = s2 * s;
+    glm::quat q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 +
+                  (s3 - s2) * m1;
+    return glm::normalize(q);
+}
+
+inline glm::vec3 interpolate(const glm::vec3& a, const glm::vec3& b, float s) { return a + (b - a) * s; }
+inline glm::quat interpolate(const glm::quat& a, const glm::quat& b, float s) { return slerp_shortest(a, b, s); }
+
+template <class V>
+inline V sample(const TrackHeader& h, const float* all_times, const V* all_values, std::uint32_t& cursor,
+                float t, const V& rest) {
+    const std::uint32_t n = h.key_count;
+    if (n == 0) return rest;
+    const float* times = all_times + h.first_time;
+    const V* values = all_values + h.first_value;
+    const bool cubic = h.interpolation == Interpolation::cubic;
+    if (n == 1 || t <= times[0]) return values[cubic ? 1 : 0];
+    if (t >= times[n - 1]) return values[cubic ? 3 * (n - 1) + 1 : n - 1];
+    std::uint32_t k = find_key(times, n, t, cursor);
+    cursor = k;
+    float t0 = times[k], t1 = times[k + 1];
+    float dt = t1 - t0;
+    float s = dt > 0.0f ? (t - t0) / dt : 1.0f;
+    switch (h.interpolation) {
+    case Interpolation::step:
+        return values[k];
+    case Interpolation::linear:
+        return interpolate(values[k], values[k + 1], s);
+    case Interpolation::cubic:
+        // glTF layout per key: in-tangent, value, out-tangent; tangents are per second.
+        return hermite(values[3 * k + 1], values[3 * k + 2] * dt, values[3 * (k + 1) + 1],
+                       values[3 * (k + 1)] * dt, s);
+    }
+    return values[k];
+}
+
+}  // namespace
+
+bool SamplingJob::validate() const {
+    if (!clip || !context || context->clip() != clip) return false;
+    std::size_t n = clip->joint_count();
+    return rest.size() >= n && output.size() >= n && context->cursors().size() == clip->track_count();
+}
+
+bool SamplingJob::run() const {
+    if (!validate()) return false;
+    const float t = wrap_time(time, clip->duration(), wrap);
+    const TrackHeader* tracks = clip->tracks().data();
+    const float* times = clip->times().data();
+    const glm::vec3* translations = clip->translations().data();
+    const glm::quat* rotations = clip->rotations().data();
+    const glm::vec3* scales = clip->scales().data();
+    std::uint32_t* cursors = context->cursors().data();
+    const std::size_t n = clip->joint_count();
+    for (std::size_t j = 0; j < n; ++j) {
+        const TrackHeader* h = tracks + 3 * j;
+        std::uint32_t* c = cursors + 3 * j;
+        const Transform& r = rest[j];
+        Transform& out = output[j];
+        // The usual case: T, R and S linear on one shared time array. One key search and one
+        // division serve all three.
+        if (h[0].first_time == h[1].first_time && h[0].first_time == h[2].first_time &&
+            h[0].key_count == h[1].key_count && h[0].key_count == h[2].key_count && h[0].key_count > 1 &&
+            h[0].interpolation == Interpolation::linear && h[1].interpolation == Interpolation::linear &&
+            h[2].interpolation == Interpolation::linear) {
+            const std::uint32_t keys = h[0].key_count;
+            const float* ts = times + h[0].first_time;
+            std::uint32_t k;
+            float s;
+            if (t <= ts[0]) {
+                k = 0;
+                s = 0.0f;
+            } else if (t >= ts[keys - 1]) {
+                k = keys - 2;
+                s = 1.0f;
+            } else {
+                k = find_key(ts, keys, t, c[0]);
+                float dt = ts[k + 1] - ts[k];
+                s = dt > 0.0f ? (t - ts[k]) / dt : 1.0f;
+            }
+            c[0] = c[1] = c[2] = k;
+            const glm::vec3* tv = translations + h[0].first_value + k;
+            const glm::quat* rv = rotations + h[1].first_value + k;
+            const glm::vec3* sv = scales + h[2].first_value + k;
+            out.translation = tv[0] + (tv[1] - tv[0]) * s;
+            out.rotation = s == 1.0f ? rv[1] : slerp_shortest(rv[0], rv[1], s);
+            out.scale = sv[0] + (sv[1] - sv[0]) * s;
+            continue;
+        }
+        out.translation = sample(h[0], times, translations, c[0], t, r.translation);
+        out.rotation = sample(h[1], times, rotations, c[1], t, r.rotation);
+        out.scale = sample(h[2], times, scales, c[2], t, r.scale);
+    }
+    return true;
+}
+
+}  // namespace sinew::animation

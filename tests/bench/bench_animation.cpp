@@ -1,0 +1,346 @@
+// sample + local-to-model + palette, and CPU skinning: sinew's jobs against the way most
+// tutorials do it, in the same binary. Setup fixed by issue 3 so figures compare with other
+// runtimes: 64 joints (a root and 3 chains of 21), one 2 s clip with 61 keys (30/s) on every
+// T, R and S track, time advancing 1/60 s per call, 1 and 1000 characters each with its own
+// playback state and time phase; skinning 10,000 vertices with 4 influences, positions and
+// normals. Run: bench_animation --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// The ratios of the medians are printed at the end. Allocations in the timed loops are counted
+// through the replaced operator new below and reported as allocs_per_iter.
+#include <sinew/animation/clip.hpp>
+#include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/palette.hpp>
+#include <sinew/animation/pose.hpp>
+#include <sinew/animation/sampling.hpp>
+#include <sinew/animation/skeleton.hpp>
+#include <sinew/animation/skinning.hpp>
+
+#include <benchmark/benchmark.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <new>
+#include <random>
+#include <string>
+#include <vector>
+
+// GCC sees the replaced operator new below as malloc-backed and warns at every inlined
+// delete; the pairing is correct since both replacements are global.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
+namespace {
+std::atomic<std::size_t> allocations{0};
+}
+
+void* operator new(std::size_t size) {
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    if (void* p = std::malloc(size ? size : 1)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace sinew::animation;
+
+namespace {
+
+constexpr int joint_count = 64;
+constexpr int key_count = 61;
+constexpr float duration = 2.0f;
+constexpr float frame = 1.0f / 60.0f;
+constexpr int vertex_count = 10000;
+
+struct Setup {
+    Skeleton skeleton;
+    Clip clip;
+    std::vector<std::uint16_t> palette_joints;
+    std::vector<glm::mat4> inverse_bind;
+    // The tutorial's data: a vector of keys per track.
+    struct VectorKey {
+        float time;
+        glm::vec3 value;
+    };
+    struct RotationKey {
+        float time;
+        glm::quat value;
+    };
+    struct Track {
+        std::vector<VectorKey> translation, scale;
+        std::vector<RotationKey> rotation;
+    };
+    std::vector<Track> tracks;
+    // Skinning input.
+    std::vector<glm::u16vec4> slots;
+    std::vector<glm::vec4> weights;
+    std::vector<glm::vec3> positions, normals;
+};
+
+const Setup& setup() {
+    static const Setup s = [] {
+        Setup s;
+        std::vector<std::string> names;
+        std::vector<std::int32_t> parents;
+        std::vector<Transform> rest;
+        names.push_back("root");
+        parents.push_back(-1);
+        rest.push_back({});
+        for (int chain = 0; chain < 3; ++chain)
+            for (int i = 0; i < 21; ++i) {
+                names.push_back("c" + std::to_string(chain) + "_" + std::to_string(i));
+                parents.push_back(i == 0 ? 0 : std::int32_t(names.size() - 2));
+                rest.push_back({{0.0f, 0.1f, 0.0f}, glm::angleAxis(0.3f * float(chain), glm::vec3(0, 1, 0)), glm::vec3(1.0f)});
+            }
+        std::vector<glm::mat4> models(joint_count);
+        Skeleton bind(names, parents, rest);
+        LocalToModelJob{&bind, bind.rest(), models}.run();
+        for (auto& m : models) s.inverse_bind.push_back(glm::inverse(m));
+        s.skeleton = Skeleton(names, parents, rest, s.inverse_bind);
+        for (int j = 0; j < joint_count; ++j) s.palette_joints.push_back(std::uint16_t(j));
+
+        s.clip = Clip("bench", duration, joint_count);
+        s.tracks.resize(joint_count);
+        std::vector<float> times(key_count);
+        for (int k = 0; k < key_count; ++k) times[k] = float(k) / 30.0f;
+        for (int j = 0; j < joint_count; ++j) {
+            std::vector<glm::vec3> t(key_count), sc(key_count);
+            std::vector<glm::quat> r(key_count);
+            for (int k = 0; k < key_count; ++k) {
+                float a = times[k] * 3.14159f + 0.1f * float(j);
+                t[k] = glm::vec3(0.01f * std::sin(a), 0.1f + 0.01f * std::cos(a), 0.005f * std::sin(2 * a));
+                r[k] = glm::angleAxis(0.6f * std::sin(a), glm::normalize(glm::vec3(std::cos(a), 1.0f, std::sin(0.5f * a))));
+                sc[k] = glm::vec3(1.0f + 0.05f * std::sin(a));
+                s.tracks[j].translation.push_back({times[k], t[k]});
+                s.tracks[j].rotation.push_back({times[k], r[k]});
+                s.tracks[j].scale.push_back({times[k], sc[k]});
+            }
+            s.clip.set_translation(j, times, t);
+            s.clip.set_rotation(j, times, r);
+            s.clip.set_scale(j, times, sc);
+        }
+
+        std::mt19937 rng(42);
+        std::uniform_int_distribution<int> joint(0, joint_count - 1);
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
+        for (int v = 0; v < vertex_count; ++v) {
+            glm::u16vec4 slot;
+            for (int i = 0; i < 4; ++i) slot[i] = std::uint16_t(joint(rng));
+            glm::vec4 w(w01(rng), w01(rng), w01(rng), w01(rng));
+            w /= w.x + w.y + w.z + w.w;
+            s.slots.push_back(slot);
+            s.weights.push_back(w);
+            s.positions.push_back({u(rng), 2.0f * u(rng), u(rng)});
+            s.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0.001f)));
+        }
+        return s;
+    }();
+    return s;
+}
+
+// ---- sinew ----
+
+struct Character {
+    SamplingContext context;
+    Pose locals;
+    std::vector<glm::mat4> models, palette;
+    float time;
+};
+
+void BM_Sinew_SampleHierarchyPalette(benchmark::State& state) {
+    const Setup& s = setup();
+    const int characters = int(state.range(0));
+    std::vector<Character> crowd(characters);
+    for (int i = 0; i < characters; ++i) {
+        crowd[i].context.bind(s.clip);
+        crowd[i].locals = Pose(s.skeleton);
+        crowd[i].models.resize(joint_count);
+        crowd[i].palette.resize(joint_count);
+        crowd[i].time = std::fmod(0.37f * float(i), duration);
+    }
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (Character& c : crowd) {
+            c.time += frame;
+            if (c.time >= duration) c.time -= duration;
+            SamplingJob{&s.clip, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.run();
+            LocalToModelJob{&s.skeleton, c.locals, c.models}.run();
+            PaletteJob{c.models, s.palette_joints, s.inverse_bind, c.palette, {}, {}}.run();
+            benchmark::DoNotOptimize(c.palette.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    std::size_t after = allocations.load();
+    state.counters["ns_per_joint"] = benchmark::Counter(double(characters * joint_count),
+                                                         benchmark::Counter::kIsIterationInvariantRate |
+                                                             benchmark::Counter::kInvert);
+    state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
+}
+
+void BM_Sinew_Skinning(benchmark::State& state) {
+    const Setup& s = setup();
+    std::vector<glm::mat4> models(joint_count), palette(joint_count);
+    Pose locals(s.skeleton);
+    SamplingContext context(s.clip);
+    SamplingJob{&s.clip, 0.5f, Wrap::loop, &context, s.skeleton.rest(), locals}.run();
+    LocalToModelJob{&s.skeleton, locals, models}.run();
+    PaletteJob{models, s.palette_joints, s.inverse_bind, palette, {}, {}}.run();
+    std::vector<glm::vec3> out_p(vertex_count), out_n(vertex_count);
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        SkinningJob{SkinningMethod::linear, palette, {}, s.slots, s.weights, s.positions, s.normals, out_p, out_n}.run();
+        benchmark::DoNotOptimize(out_p.data());
+        benchmark::DoNotOptimize(out_n.data());
+        benchmark::ClobberMemory();
+    }
+    std::size_t after = allocations.load();
+    state.counters["ns_per_vertex"] = benchmark::Counter(double(vertex_count), benchmark::Counter::kIsIterationInvariantRate |
+                                                                                  benchmark::Counter::kInvert);
+    state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
+}
+
+// ---- the tutorial way ----
+
+template <class Key>
+std::size_t find_linear(const std::vector<Key>& keys, float t) {
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i)
+        if (t < keys[i + 1].time) return i;
+    return keys.size() - 2;
+}
+
+struct BaselineCharacter {
+    std::vector<glm::mat4> globals, palette;
+    float time;
+};
+
+void BM_Baseline_SampleHierarchyPalette(benchmark::State& state) {
+    const Setup& s = setup();
+    const int characters = int(state.range(0));
+    std::vector<BaselineCharacter> crowd(characters);
+    for (int i = 0; i < characters; ++i) {
+        crowd[i].globals.resize(joint_count);
+        crowd[i].palette.resize(joint_count);
+        crowd[i].time = std::fmod(0.37f * float(i), duration);
+    }
+    const auto parents = s.skeleton.parents();
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (BaselineCharacter& c : crowd) {
+            c.time += frame;
+            if (c.time >= duration) c.time -= duration;
+            const float t = c.time;
+            for (int j = 0; j < joint_count; ++j) {
+                const Setup::Track& track = s.tracks[j];
+                std::size_t k = find_linear(track.translation, t);
+                float f = (t - track.translation[k].time) / (track.translation[k + 1].time - track.translation[k].time);
+                glm::vec3 p = glm::mix(track.translation[k].value, track.translation[k + 1].value, f);
+                k = find_linear(track.rotation, t);
+                f = (t - track.rotation[k].time) / (track.rotation[k + 1].time - track.rotation[k].time);
+                glm::quat r = glm::normalize(glm::slerp(track.rotation[k].value, track.rotation[k + 1].value, f));
+                k = find_linear(track.scale, t);
+                f = (t - track.scale[k].time) / (track.scale[k + 1].time - track.scale[k].time);
+                glm::vec3 sc = glm::mix(track.scale[k].value, track.scale[k + 1].value, f);
+                glm::mat4 local = glm::translate(glm::mat4(1.0f), p) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.0f), sc);
+                c.globals[j] = parents[j] < 0 ? local : c.globals[parents[j]] * local;
+                c.palette[j] = c.globals[j] * s.inverse_bind[j];
+            }
+            benchmark::DoNotOptimize(c.palette.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    std::size_t after = allocations.load();
+    state.counters["ns_per_joint"] = benchmark::Counter(double(characters * joint_count),
+                                                         benchmark::Counter::kIsIterationInvariantRate |
+                                                             benchmark::Counter::kInvert);
+    state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
+}
+
+void BM_Baseline_Skinning(benchmark::State& state) {
+    const Setup& s = setup();
+    std::vector<glm::mat4> models(joint_count), palette(joint_count);
+    Pose locals(s.skeleton);
+    SamplingContext context(s.clip);
+    SamplingJob{&s.clip, 0.5f, Wrap::loop, &context, s.skeleton.rest(), locals}.run();
+    LocalToModelJob{&s.skeleton, locals, models}.run();
+    PaletteJob{models, s.palette_joints, s.inverse_bind, palette, {}, {}}.run();
+    std::vector<glm::vec3> out_p(vertex_count), out_n(vertex_count);
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (int v = 0; v < vertex_count; ++v) {
+            const glm::u16vec4 j = s.slots[v];
+            const glm::vec4 w = s.weights[v];
+            glm::mat4 skin = palette[j.x] * w.x + palette[j.y] * w.y + palette[j.z] * w.z + palette[j.w] * w.w;
+            out_p[v] = glm::vec3(skin * glm::vec4(s.positions[v], 1.0f));
+            out_n[v] = glm::normalize(glm::mat3(skin) * s.normals[v]);
+        }
+        benchmark::DoNotOptimize(out_p.data());
+        benchmark::DoNotOptimize(out_n.data());
+        benchmark::ClobberMemory();
+    }
+    std::size_t after = allocations.load();
+    state.counters["ns_per_vertex"] = benchmark::Counter(double(vertex_count), benchmark::Counter::kIsIterationInvariantRate |
+                                                                                  benchmark::Counter::kInvert);
+    state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
+}
+
+BENCHMARK(BM_Baseline_SampleHierarchyPalette)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Sinew_SampleHierarchyPalette)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Baseline_Skinning);
+BENCHMARK(BM_Sinew_Skinning);
+
+// Keeps the console output and remembers each run's CPU time (the median when aggregates are
+// reported), so the ratios can be printed from the same run. CPU time, not wall time, so a
+// busy machine (other builds preempting the benchmark) does not skew the ratio.
+class RatioReporter : public benchmark::ConsoleReporter {
+public:
+    std::map<std::string, double> time;  // name without the aggregate suffix -> ns per iteration
+    std::map<std::string, std::string> kind;
+
+    void ReportRuns(const std::vector<Run>& runs) override {
+        ConsoleReporter::ReportRuns(runs);
+        for (const Run& r : runs) {
+            if (r.error_occurred) continue;
+            std::string name = r.run_name.str();
+            bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+            bool single = r.run_type == Run::RT_Iteration;
+            if (median || (single && !kind.count(name))) {
+                time[name] = r.GetAdjustedCPUTime();
+                kind[name] = median ? "median" : "single run";
+            }
+        }
+    }
+};
+
+void print_ratio(const RatioReporter& r, const std::string& base, const std::string& mine, const char* what) {
+    auto b = r.time.find(base), m = r.time.find(mine);
+    if (b == r.time.end() || m == r.time.end() || m->second <= 0) return;
+    std::printf("%-48s %6.2fx  (%s: baseline %.0f, sinew %.0f per iteration)\n", what, b->second / m->second,
+                r.kind.at(mine).c_str(), b->second, m->second);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    setup();
+    RatioReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    std::printf("\nspeedup over the tutorial way (baseline time / sinew time):\n");
+    print_ratio(reporter, "BM_Baseline_SampleHierarchyPalette/1", "BM_Sinew_SampleHierarchyPalette/1",
+                "sample+hierarchy+palette, 1 character");
+    print_ratio(reporter, "BM_Baseline_SampleHierarchyPalette/1000", "BM_Sinew_SampleHierarchyPalette/1000",
+                "sample+hierarchy+palette, 1000 characters");
+    print_ratio(reporter, "BM_Baseline_Skinning", "BM_Sinew_Skinning", "skinning 10,000 vertices");
+    std::printf("clip: %zu key bytes + %zu header bytes for %zu keys = %.2f bytes per key\n", setup().clip.key_bytes(),
+                setup().clip.header_bytes(), std::size_t(3 * joint_count * key_count),
+                double(setup().clip.key_bytes()) / double(3 * joint_count * key_count));
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,0 +1,473 @@
+// The runtime against hand-computed values: interpolation, hierarchy, blending, palette, skinning.
+#include <sinew/animation/blending.hpp>
+#include <sinew/animation/clip.hpp>
+#include <sinew/animation/error.hpp>
+#include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/model_pose.hpp>
+#include <sinew/animation/palette.hpp>
+#include <sinew/animation/pose.hpp>
+#include <sinew/animation/sampling.hpp>
+#include <sinew/animation/skeleton.hpp>
+#include <sinew/animation/skinning.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+using namespace sinew::animation;
+
+namespace {
+
+constexpr float pi = 3.14159265358979f;
+
+glm::quat axis_angle(float degrees, glm::vec3 axis) { return glm::angleAxis(glm::radians(degrees), glm::normalize(axis)); }
+
+void expect_near(const glm::vec3& a, const glm::vec3& b, float tol = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, tol);
+    EXPECT_NEAR(a.y, b.y, tol);
+    EXPECT_NEAR(a.z, b.z, tol);
+}
+
+// Same rotation (q or -q).
+void expect_same_rotation(const glm::quat& a, const glm::quat& b, float tol = 1e-5f) {
+    EXPECT_NEAR(std::abs(glm::dot(a, b)), 1.0f, tol) << "a=(" << a.w << "," << a.x << "," << a.y << "," << a.z
+                                                      << ") b=(" << b.w << "," << b.x << "," << b.y << "," << b.z << ")";
+}
+
+Skeleton single_joint() { return Skeleton({"root"}, {-1}, {Transform{}}); }
+
+Transform sample_one(const Clip& clip, float t, Wrap wrap = Wrap::loop) {
+    Skeleton s = single_joint();
+    SamplingContext ctx(clip);
+    Pose out(1);
+    SamplingJob job{&clip, t, wrap, &ctx, s.rest(), out};
+    EXPECT_TRUE(job.run());
+    return out.joints[0];
+}
+
+}  // namespace
+
+TEST(Sampling, StepHoldsTheEarlierKey) {
+    Clip clip("step", 2.0f, 1);
+    std::vector<float> times{0.0f, 1.0f, 2.0f};
+    std::vector<glm::vec3> values{{0, 0, 0}, {10, 0, 0}, {20, 0, 0}};
+    clip.set_translation(0, times, values, Interpolation::step);
+    expect_near(sample_one(clip, 0.5f).translation, {0, 0, 0});
+    expect_near(sample_one(clip, 1.0f).translation, {10, 0, 0});
+    expect_near(sample_one(clip, 1.99f).translation, {10, 0, 0});
+    expect_near(sample_one(clip, 2.0f, Wrap::clamp).translation, {20, 0, 0});
+}
+
+TEST(Sampling, LinearAndClampedAtTheEnds) {
+    Clip clip("lerp", 3.0f, 1);
+    std::vector<float> times{0.5f, 1.5f};
+    std::vector<glm::vec3> values{{1, 2, 3}, {3, 2, 1}};
+    clip.set_translation(0, times, values);
+    expect_near(sample_one(clip, 1.0f).translation, {2, 2, 2});
+    expect_near(sample_one(clip, 0.75f).translation, {1.5f, 2, 2.5f});
+    expect_near(sample_one(clip, 0.1f).translation, {1, 2, 3});  // before the first key
+    expect_near(sample_one(clip, 2.9f).translation, {3, 2, 1});  // after the last key
+    // Missing channels keep the rest value.
+    EXPECT_EQ(sample_one(clip, 1.0f).scale, glm::vec3(1.0f));
+}
+
+TEST(Sampling, LoopAndClampWrapTime) {
+    EXPECT_NEAR(wrap_time(2.5f, 2.0f, Wrap::loop), 0.5f, 1e-6f);
+    EXPECT_NEAR(wrap_time(-0.5f, 2.0f, Wrap::loop), 1.5f, 1e-6f);
+    EXPECT_NEAR(wrap_time(2.5f, 2.0f, Wrap::clamp), 2.0f, 1e-6f);
+    EXPECT_NEAR(wrap_time(-1.0f, 2.0f, Wrap::clamp), 0.0f, 1e-6f);
+    EXPECT_EQ(wrap_time(5.0f, 0.0f, Wrap::loop), 0.0f);
+    EXPECT_EQ(wrap_time(std::numeric_limits<float>::quiet_NaN(), 1.0f, Wrap::loop), 0.0f);
+}
+
+TEST(Sampling, ZeroDurationClipIsOnePose) {
+    Clip clip("still", 0.0f, 1);
+    std::vector<float> times{0.0f};
+    std::vector<glm::vec3> values{{4, 5, 6}};
+    clip.set_translation(0, times, values);
+    for (float t : {0.0f, 0.3f, 7.0f, -2.0f}) expect_near(sample_one(clip, t).translation, {4, 5, 6});
+}
+
+TEST(Sampling, SlerpTakesTheShortPathAcrossTheFlip) {
+    // 170 degrees and 190 degrees about Z: the short way round passes through 180, not 0.
+    Clip clip("flip", 1.0f, 1);
+    std::vector<float> times{0.0f, 1.0f};
+    glm::quat a = axis_angle(170.0f, {0, 0, 1});
+    // Files often store the next key with the opposite sign (q and -q are the same rotation).
+    glm::quat b = -axis_angle(190.0f, {0, 0, 1});
+    ASSERT_LT(glm::dot(a, b), 0.0f);
+    std::vector<glm::quat> values{a, b};
+    clip.set_rotation(0, times, values);
+    expect_same_rotation(sample_one(clip, 0.5f).rotation, axis_angle(180.0f, {0, 0, 1}));
+    expect_same_rotation(sample_one(clip, 0.25f).rotation, axis_angle(175.0f, {0, 0, 1}));
+}
+
+TEST(Sampling, PolynomialSlerpMatchesTrigonometricSlerp) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), t01(0.0f, 1.0f);
+    float worst = 0.0f;
+    for (int i = 0; i < 20000; ++i) {
+        glm::quat a = glm::normalize(glm::quat(u(rng), u(rng), u(rng), u(rng)));
+        glm::quat b = glm::normalize(glm::quat(u(rng), u(rng), u(rng), u(rng)));
+        // Half the pairs close together, as keys a frame or a few apart are.
+        if (i % 2) b = glm::normalize(a * glm::angleAxis(0.3f * u(rng), glm::normalize(glm::vec3(u(rng), u(rng), 1.0f))));
+        if (glm::dot(a, b) < 0.0f) b = -b;
+        float t = t01(rng);
+        glm::quat expected = glm::slerp(a, b, t);
+        glm::quat got = slerp_shortest(a, b, t);
+        for (int k = 0; k < 4; ++k) worst = std::max(worst, std::abs(expected[k] - got[k]));
+    }
+    EXPECT_LT(worst, 1e-6f);
+}
+
+TEST(Sampling, CubicSplineMatchesHandValues) {
+    // One segment 0..2 s: p0 = 0, p1 = 1, out-tangent of key 0 = 1/s, in-tangent of key 1 = 0.
+    // Hermite with dt = 2: p(s) = h00*0 + h10*2*1 + h01*1 + h11*2*0.
+    Clip clip("cubic", 2.0f, 1);
+    std::vector<float> times{0.0f, 2.0f};
+    std::vector<glm::vec3> values{{9, 9, 9}, {0, 0, 0}, {1, 0, 0},    // in, value, out
+                                  {0, 0, 0}, {1, 1, 1}, {9, 9, 9}};
+    clip.set_translation(0, times, values, Interpolation::cubic);
+    auto hand = [](float s) {
+        float h10 = s * s * s - 2 * s * s + s, h01 = -2 * s * s * s + 3 * s * s;
+        return glm::vec3(h10 * 2.0f * 1.0f + h01, h01, h01);
+    };
+    for (float s : {0.0f, 0.25f, 0.5f, 0.75f}) expect_near(sample_one(clip, 2.0f * s).translation, hand(s));
+    // s = 0.5: h10 = 0.125, h01 = 0.5 -> x = 0.75, y = z = 0.5.
+    expect_near(sample_one(clip, 1.0f).translation, {0.75f, 0.5f, 0.5f});
+    expect_near(sample_one(clip, 2.0f, Wrap::clamp).translation, {1, 1, 1});
+}
+
+TEST(Sampling, CursorGivesTheSameAnswerAsASeek) {
+    Clip clip("many", 2.0f, 1);
+    std::vector<float> times;
+    std::vector<glm::vec3> values;
+    for (int k = 0; k <= 60; ++k) {
+        times.push_back(k / 30.0f);
+        values.push_back({std::sin(k * 0.3f), std::cos(k * 0.7f), float(k)});
+    }
+    clip.set_translation(0, times, values);
+    // Rotation and scale on the same times: the sampler's shared-key path.
+    std::vector<glm::quat> rotations;
+    for (int k = 0; k <= 60; ++k) rotations.push_back(axis_angle(float(k * 37 % 360), {1, float(k % 3), 0.5f}));
+    clip.set_rotation(0, times, rotations);
+    clip.set_scale(0, times, values);
+    Skeleton s = single_joint();
+    SamplingContext playing(clip);
+    Pose a(1), b(1);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> jump(-3.0f, 3.0f);
+    float t = 0.0f;
+    for (int i = 0; i < 2000; ++i) {
+        t += (i % 50 == 49) ? jump(rng) : 1.0f / 60.0f;
+        SamplingJob{&clip, t, Wrap::loop, &playing, s.rest(), a}.run();
+        SamplingContext fresh(clip);
+        SamplingJob{&clip, t, Wrap::loop, &fresh, s.rest(), b}.run();
+        ASSERT_EQ(a.joints[0].translation, b.joints[0].translation) << "t=" << t;
+        ASSERT_EQ(a.joints[0].rotation, b.joints[0].rotation) << "t=" << t;
+        ASSERT_EQ(a.joints[0].scale, b.joints[0].scale) << "t=" << t;
+    }
+}
+
+TEST(Sampling, ValidateRejectsMismatchedInputs) {
+    Clip clip("c", 1.0f, 2);
+    Skeleton s = single_joint();
+    SamplingContext ctx(clip);
+    Pose out(1);
+    EXPECT_FALSE((SamplingJob{&clip, 0.0f, Wrap::loop, &ctx, s.rest(), out}.validate()));
+    SamplingContext other;
+    Pose two(2);
+    EXPECT_FALSE((SamplingJob{&clip, 0.0f, Wrap::loop, &other, two.joints, two}.validate()));
+    EXPECT_TRUE((SamplingJob{&clip, 0.0f, Wrap::loop, &ctx, two.joints, two}.validate()));
+}
+
+TEST(Clip, RefusesBadKeys) {
+    Clip clip("bad", 1.0f, 1);
+    std::vector<float> unsorted{0.0f, 1.0f, 0.5f};
+    std::vector<glm::vec3> three(3, glm::vec3(0.0f));
+    EXPECT_THROW(clip.set_translation(0, unsorted, three), sinew::Error);
+    std::vector<float> times{0.0f, 1.0f};
+    std::vector<glm::vec3> nan{{0, 0, 0}, {std::numeric_limits<float>::quiet_NaN(), 0, 0}};
+    EXPECT_THROW(clip.set_translation(0, times, nan), sinew::Error);
+    std::vector<glm::vec3> one(1, glm::vec3(0.0f));
+    EXPECT_THROW(clip.set_translation(0, times, one), sinew::Error);
+    EXPECT_THROW(clip.set_translation(1, times, nan), sinew::Error);
+    EXPECT_THROW(Clip("neg", -1.0f, 1), sinew::Error);
+}
+
+TEST(Clip, TracksOfAJointShareTheirTimes) {
+    Clip clip("shared", 1.0f, 1);
+    std::vector<float> times{0.0f, 0.5f, 1.0f};
+    std::vector<glm::vec3> v(3, glm::vec3(1.0f));
+    std::vector<glm::quat> q(3, glm::quat(1, 0, 0, 0));
+    clip.set_translation(0, times, v);
+    clip.set_rotation(0, times, q);
+    clip.set_scale(0, times, v);
+    EXPECT_EQ(clip.times().size(), 3u);
+    EXPECT_EQ(clip.key_bytes(), 3 * 4 + 3 * (12 + 16 + 12));
+}
+
+TEST(Skeleton, ParentsMustComeFirst) {
+    EXPECT_THROW(Skeleton({"a", "b"}, {1, -1}, {Transform{}, Transform{}}), sinew::Error);
+    EXPECT_THROW(Skeleton({"a", "b"}, {-1, 1}, {Transform{}, Transform{}}), sinew::Error);
+    EXPECT_THROW(Skeleton({"a", "b"}, {-1}, {Transform{}, Transform{}}), sinew::Error);
+    Skeleton ok({"a", "b", "c"}, {-1, 0, 0}, {Transform{}, Transform{}, Transform{}});
+    EXPECT_EQ(ok.find("c"), 2);
+    EXPECT_EQ(ok.find("d"), -1);
+    EXPECT_EQ(ok.depths(), (std::vector<int>{0, 1, 1}));
+}
+
+TEST(Hierarchy, ModelMatricesFollowParentOrder) {
+    // root translated (1,0,0); child rotated 90 about Z and translated (0,2,0) in the root;
+    // grandchild translated (3,0,0) and scaled 2 in the child.
+    Transform root{{1, 0, 0}, glm::quat(1, 0, 0, 0), {1, 1, 1}};
+    Transform child{{0, 2, 0}, axis_angle(90, {0, 0, 1}), {1, 1, 1}};
+    Transform grand{{3, 0, 0}, glm::quat(1, 0, 0, 0), {2, 2, 2}};
+    Skeleton s({"root", "child", "grand"}, {-1, 0, 1}, {root, child, grand});
+    std::vector<glm::mat4> models(3);
+    ASSERT_TRUE((LocalToModelJob{&s, s.rest(), models}.run()));
+    expect_near(glm::vec3(models[1][3]), {1, 2, 0});
+    // (3,0,0) rotated 90 about Z is (0,3,0): grandchild origin at (1,5,0).
+    expect_near(glm::vec3(models[2][3]), {1, 5, 0});
+    // A point (1,0,0) in the grandchild: scaled to 2, rotated to (0,2), at (1,7,0).
+    expect_near(glm::vec3(models[2] * glm::vec4(1, 0, 0, 1)), {1, 7, 0});
+    // Same as glm's general product.
+    glm::mat4 expected = to_matrix(root) * to_matrix(child) * to_matrix(grand);
+    for (int c = 0; c < 4; ++c) expect_near(glm::vec3(models[2][c]), glm::vec3(expected[c]));
+}
+
+TEST(Transform, DecomposeRoundTrips) {
+    Transform t{{1, -2, 3}, axis_angle(33, {1, 2, 3}), {0.5f, 2.0f, 1.5f}};
+    Transform back = decompose(to_matrix(t));
+    expect_near(back.translation, t.translation);
+    expect_near(back.scale, t.scale);
+    expect_same_rotation(back.rotation, t.rotation);
+}
+
+TEST(Blending, WeightedAverageOfTwoPoses) {
+    Pose a(1), b(1), out(1), rest(1);
+    a.joints[0] = {{0, 0, 0}, axis_angle(0, {0, 0, 1}), {1, 1, 1}};
+    b.joints[0] = {{4, 0, 0}, axis_angle(90, {0, 0, 1}), {3, 3, 3}};
+    BlendLayer layers[] = {{a.joints, 1.0f, {}}, {b.joints, 1.0f, {}}};
+    ASSERT_TRUE((BlendingJob{layers, {}, rest.joints, out.joints}.run()));
+    expect_near(out.joints[0].translation, {2, 0, 0});
+    expect_near(out.joints[0].scale, {2, 2, 2});
+    expect_same_rotation(out.joints[0].rotation, axis_angle(45, {0, 0, 1}));
+    // 3:1 weights, and signs of the quaternions do not matter.
+    b.joints[0].rotation = -b.joints[0].rotation;
+    BlendLayer weighted[] = {{a.joints, 0.75f, {}}, {b.joints, 0.25f, {}}};
+    ASSERT_TRUE((BlendingJob{weighted, {}, rest.joints, out.joints}.run()));
+    expect_near(out.joints[0].translation, {1, 0, 0});
+    EXPECT_GT(std::abs(glm::dot(out.joints[0].rotation, axis_angle(22.5f, {0, 0, 1}))), 0.999f);
+}
+
+TEST(Blending, MasksSplitTheBody) {
+    // Joint 0 (legs) from A, joint 1 (upper body) from B; joint 2 weighted by neither: rest.
+    Pose a(3), b(3), out(3), rest(3);
+    for (int j = 0; j < 3; ++j) {
+        a.joints[j].translation = {1, 0, 0};
+        b.joints[j].translation = {0, 1, 0};
+        rest.joints[j].translation = {0, 0, 7};
+    }
+    std::vector<float> legs{1, 0, 0}, upper{0, 1, 0};
+    BlendLayer layers[] = {{a.joints, 1.0f, legs}, {b.joints, 1.0f, upper}};
+    ASSERT_TRUE((BlendingJob{layers, {}, rest.joints, out.joints}.run()));
+    expect_near(out.joints[0].translation, {1, 0, 0});
+    expect_near(out.joints[1].translation, {0, 1, 0});
+    expect_near(out.joints[2].translation, {0, 0, 7});
+}
+
+TEST(Blending, AdditiveLayerAddsTheDifference) {
+    Pose base(1), clip(1), reference(1), out(1);
+    base.joints[0] = {{1, 0, 0}, axis_angle(30, {0, 0, 1}), {2, 2, 2}};
+    reference.joints[0] = {{0, 5, 0}, axis_angle(10, {1, 0, 0}), {1, 1, 1}};
+    clip.joints[0] = {{0, 6, 0}, axis_angle(10, {1, 0, 0}) * axis_angle(40, {0, 1, 0}), {1.5f, 1.5f, 1.5f}};
+    BlendLayer layers[] = {{base.joints, 1.0f, {}}};
+    AdditiveLayer full[] = {{clip.joints, reference.joints, 1.0f, {}}};
+    ASSERT_TRUE((BlendingJob{layers, full, base.joints, out.joints}.run()));
+    expect_near(out.joints[0].translation, {1, 1, 0});
+    expect_near(out.joints[0].scale, {3, 3, 3});
+    expect_same_rotation(out.joints[0].rotation, axis_angle(30, {0, 0, 1}) * axis_angle(40, {0, 1, 0}));
+    AdditiveLayer half[] = {{clip.joints, reference.joints, 0.5f, {}}};
+    ASSERT_TRUE((BlendingJob{layers, half, base.joints, out.joints}.run()));
+    expect_near(out.joints[0].translation, {1, 0.5f, 0});
+    expect_near(out.joints[0].scale, {2.5f, 2.5f, 2.5f});
+    expect_same_rotation(out.joints[0].rotation, axis_angle(30, {0, 0, 1}) * axis_angle(20, {0, 1, 0}));
+    // Masked out: the base is untouched.
+    std::vector<float> none{0.0f};
+    AdditiveLayer masked[] = {{clip.joints, reference.joints, 1.0f, none}};
+    ASSERT_TRUE((BlendingJob{layers, masked, base.joints, out.joints}.run()));
+    expect_near(out.joints[0].translation, {1, 0, 0});
+}
+
+TEST(Blending, CrossFadeIsContinuous) {
+    Pose from(1), to(1), out(1), previous(1);
+    from.joints[0] = {{0, 0, 0}, axis_angle(0, {0, 1, 0}), {1, 1, 1}};
+    to.joints[0] = {{10, 0, 0}, axis_angle(120, {0, 1, 0}), {2, 2, 2}};
+    const float duration = 0.5f, dt = 1.0f / 600.0f;
+    CrossFadeJob{from.joints, to.joints, 0.0f, duration, previous.joints}.run();
+    expect_near(previous.joints[0].translation, from.joints[0].translation);
+    float largest_step = 0.0f;
+    for (float t = dt; t <= duration + 2 * dt; t += dt) {
+        ASSERT_TRUE((CrossFadeJob{from.joints, to.joints, t, duration, out.joints}.run()));
+        largest_step = std::max(largest_step, glm::length(out.joints[0].translation - previous.joints[0].translation));
+        EXPECT_GT(std::abs(glm::dot(out.joints[0].rotation, previous.joints[0].rotation)), 0.9999f);
+        previous = out;
+    }
+    // Smoothstep's steepest slope is 1.5 / duration: 10 units * 1.5 / 0.5 s * dt.
+    EXPECT_LT(largest_step, 10.0f * 1.5f / duration * dt * 1.01f);
+    expect_near(out.joints[0].translation, to.joints[0].translation);
+    expect_same_rotation(out.joints[0].rotation, to.joints[0].rotation);
+    EXPECT_FLOAT_EQ(crossfade_weight(0.25f, 0.5f), 0.5f);
+    EXPECT_FLOAT_EQ(crossfade_weight(1.0f, 0.0f), 1.0f);
+}
+
+TEST(Palette, ModelTimesInverseBind) {
+    std::vector<glm::mat4> models{glm::translate(glm::mat4(1.0f), {1, 2, 3}),
+                                  glm::rotate(glm::mat4(1.0f), pi / 2, {0, 0, 1})};
+    std::vector<std::uint16_t> joints{1, 0};
+    std::vector<glm::mat4> inverse_bind{glm::translate(glm::mat4(1.0f), {0, -1, 0}),
+                                        glm::scale(glm::mat4(1.0f), {2, 2, 2})};
+    std::vector<glm::mat4> palette(2);
+    std::vector<AffineRows> rows(2);
+    std::vector<glm::mat3> normals(2);
+    ASSERT_TRUE((PaletteJob{models, joints, inverse_bind, palette, rows, normals}.run()));
+    // Slot 0: rotate(translate(p - (0,1,0))): (1,1,0) -> (1,0,0) -> (0,1,0).
+    expect_near(glm::vec3(palette[0] * glm::vec4(1, 1, 0, 1)), {0, 1, 0});
+    // Slot 1: translate(scale(p)): (1,1,1) -> (3,4,5).
+    expect_near(glm::vec3(palette[1] * glm::vec4(1, 1, 1, 1)), {3, 4, 5});
+    glm::vec4 p(0.3f, -2.0f, 5.0f, 1.0f);
+    glm::vec3 from_rows_p(glm::dot(rows[0].rows[0], p), glm::dot(rows[0].rows[1], p), glm::dot(rows[0].rows[2], p));
+    expect_near(from_rows_p, glm::vec3(palette[0] * p));
+    // Uniform scale: the normal matrix is the rotation.
+    expect_near(normals[1] * glm::vec3(0, 0, 1), {0, 0, 1});
+    // Non-uniform: inverse transpose.
+    glm::mat4 squash = glm::scale(glm::mat4(1.0f), {1, 4, 1});
+    glm::vec3 n = glm::normalize(normal_matrix(squash) * glm::normalize(glm::vec3(1, 1, 0)));
+    expect_near(n, glm::normalize(glm::vec3(1, 0.25f, 0)));
+}
+
+TEST(Skinning, LinearBlendMatchesHand) {
+    std::vector<glm::mat4> palette{glm::translate(glm::mat4(1.0f), {2, 0, 0}),
+                                   glm::rotate(glm::mat4(1.0f), pi / 2, {0, 0, 1})};
+    std::vector<glm::u16vec4> slots{{0, 1, 0, 0}, {1, 0, 0, 0}};
+    std::vector<glm::vec4> weights{{0.5f, 0.5f, 0, 0}, {1, 0, 0, 0}};
+    std::vector<glm::vec3> positions{{1, 0, 0}, {1, 0, 0}}, normals{{1, 0, 0}, {1, 0, 0}};
+    std::vector<glm::vec3> out_p(2), out_n(2);
+    SkinningJob job{SkinningMethod::linear, palette, {}, slots, weights, positions, normals, out_p, out_n};
+    ASSERT_TRUE(job.validate());
+    ASSERT_TRUE(job.run());
+    // 0.5 * (3,0,0) + 0.5 * (0,1,0)
+    expect_near(out_p[0], {1.5f, 0.5f, 0});
+    expect_near(out_p[1], {0, 1, 0});
+    expect_near(out_n[1], {0, 1, 0});
+    expect_near(out_n[0], glm::normalize(glm::vec3(1, 1, 0)));
+    slots[1] = {5, 0, 0, 0};
+    EXPECT_FALSE(job.validate());
+}
+
+TEST(Skinning, NormalsUseTheInverseTransposeUnderNonUniformScale) {
+    std::vector<glm::mat4> palette{glm::scale(glm::mat4(1.0f), {1, 4, 1})};
+    std::vector<glm::u16vec4> slots{{0, 0, 0, 0}};
+    std::vector<glm::vec4> weights{{1, 0, 0, 0}};
+    std::vector<glm::vec3> positions{{1, 1, 0}}, normals{glm::normalize(glm::vec3(1, 1, 0))};
+    std::vector<glm::vec3> out_p(1), out_n(1);
+    ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, positions, normals, out_p, out_n}.run()));
+    expect_near(out_p[0], {1, 4, 0});
+    expect_near(out_n[0], glm::normalize(glm::vec3(1, 0.25f, 0)));
+    // A mirror keeps the normal on the right side.
+    palette[0] = glm::scale(glm::mat4(1.0f), {-1, 1, 1});
+    ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, positions, normals, out_p, out_n}.run()));
+    expect_near(out_n[0], glm::normalize(glm::vec3(-1, 1, 0)));
+}
+
+TEST(Skinning, DualQuaternionsEqualLinearOnRigidMotions) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<glm::mat4> palette;
+    for (int i = 0; i < 8; ++i) {
+        glm::mat4 m = glm::translate(glm::mat4(1.0f), {5 * u(rng), 5 * u(rng), 5 * u(rng)}) *
+                      glm::mat4_cast(glm::normalize(glm::quat(u(rng), u(rng), u(rng), u(rng))));
+        palette.push_back(m);
+    }
+    std::vector<DualQuat> dqs(palette.size());
+    ASSERT_TRUE(to_dual_quaternions(palette, dqs));
+    const int n = 500;
+    std::vector<glm::u16vec4> slots(n);
+    std::vector<glm::vec4> weights(n, glm::vec4(1, 0, 0, 0));
+    std::vector<glm::vec3> positions(n), normals(n);
+    for (int v = 0; v < n; ++v) {
+        // Rigid per vertex (one influence, or all four on the same joint): both methods agree.
+        std::uint16_t j = std::uint16_t(v % 8);
+        slots[v] = v % 2 ? glm::u16vec4(j, 0, 0, 0) : glm::u16vec4(j, j, j, j);
+        if (v % 2 == 0) weights[v] = {0.1f, 0.2f, 0.3f, 0.4f};
+        positions[v] = {3 * u(rng), 3 * u(rng), 3 * u(rng)};
+        normals[v] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0.01f));
+    }
+    std::vector<glm::vec3> lp(n), ln(n), dp(n), dn(n);
+    ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, positions, normals, lp, ln}.run()));
+    ASSERT_TRUE((SkinningJob{SkinningMethod::dual_quaternion, {}, dqs, slots, weights, positions, normals, dp, dn}.run()));
+    for (int v = 0; v < n; ++v) {
+        expect_near(lp[v], dp[v], 1e-4f);
+        expect_near(ln[v], dn[v], 1e-4f);
+    }
+    // Two joints, same rigid motion for both: still identical.
+    std::vector<glm::mat4> same{palette[3], palette[3]};
+    std::vector<DualQuat> same_dq(2);
+    to_dual_quaternions(same, same_dq);
+    std::vector<glm::u16vec4> two{{0, 1, 0, 0}};
+    std::vector<glm::vec4> half{{0.5f, 0.5f, 0, 0}};
+    std::vector<glm::vec3> p{{1, 2, 3}}, a(1), b(1);
+    SkinningJob{SkinningMethod::linear, same, {}, two, half, p, {}, a, {}}.run();
+    SkinningJob{SkinningMethod::dual_quaternion, {}, same_dq, two, half, p, {}, b, {}}.run();
+    expect_near(a[0], b[0], 1e-4f);
+}
+
+TEST(Skinning, DualQuaternionsKeepVolumeWhereLinearCollapses) {
+    // Two joints 180 degrees apart about X, half-half: linear blend collapses the point onto
+    // the axis, dual quaternions rotate it by 90 degrees and keep its distance.
+    std::vector<glm::mat4> palette{glm::mat4(1.0f), glm::rotate(glm::mat4(1.0f), pi * 0.999f, {1, 0, 0})};
+    std::vector<DualQuat> dqs(2);
+    to_dual_quaternions(palette, dqs);
+    std::vector<glm::u16vec4> slots{{0, 1, 0, 0}};
+    std::vector<glm::vec4> weights{{0.5f, 0.5f, 0, 0}};
+    std::vector<glm::vec3> p{{0, 1, 0}}, lin(1), dq(1);
+    SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, p, {}, lin, {}}.run();
+    SkinningJob{SkinningMethod::dual_quaternion, {}, dqs, slots, weights, p, {}, dq, {}}.run();
+    EXPECT_LT(glm::length(lin[0]), 0.01f);
+    EXPECT_NEAR(glm::length(dq[0]), 1.0f, 1e-4f);
+}
+
+TEST(ModelPose, BindPoseOfAHandBuiltModel) {
+    // Two joints; a mesh with one vertex on each and one vertex split half-half.
+    Transform root{};
+    Transform arm{{0, 1, 0}, glm::quat(1, 0, 0, 0), {1, 1, 1}};
+    Model model;
+    model.skeleton = Skeleton({"root", "arm"}, {-1, 0}, {root, arm});
+    SkinnedMesh mesh;
+    mesh.positions = {{0, 0, 0}, {0, 2, 0}, {1, 1, 0}};
+    mesh.normals.assign(3, {0, 0, 1});
+    mesh.uvs.assign(3, {0, 0});
+    mesh.joint_slots = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}};
+    mesh.weights = {{1, 0, 0, 0}, {1, 0, 0, 0}, {0.5f, 0.5f, 0, 0}};
+    mesh.indices = {0, 1, 2};
+    mesh.joints = {0, 1};
+    mesh.inverse_bind = {glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), {0, -1, 0})};
+    model.meshes.push_back(mesh);
+    Clip clip("bend", 1.0f, 2);
+    std::vector<float> times{0.0f, 1.0f};
+    std::vector<glm::quat> rotations{glm::quat(1, 0, 0, 0), axis_angle(90, {0, 0, 1})};
+    clip.set_rotation(1, times, rotations);
+    model.clips.push_back(clip);
+
+    auto bind = pose_model(model, -1, 0.0f);
+    for (int v = 0; v < 3; ++v) expect_near(bind[0].positions[v], mesh.positions[v]);
+    auto bent = pose_model(model, 0, 0.5f, SkinningMethod::linear, Wrap::clamp);
+    // Arm rotated 45 degrees at (0,1,0): (0,2,0) -> (0,1,0) + R45 (0,1,0).
+    expect_near(bent[0].positions[1], glm::vec3(0, 1, 0) + axis_angle(45, {0, 0, 1}) * glm::vec3(0, 1, 0));
+    EXPECT_THROW(pose_model(model, 3, 0.0f), sinew::Error);
+}
