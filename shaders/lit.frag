@@ -1,4 +1,12 @@
+// With SINEW_SHADOWS the cascaded shadow map darkens the diffuse and specular terms (ambient
+// stays), and uShowCascades tints each pixel by the cascade it reads (--show cascades).
 #include "phong.glsl"
+#ifdef SINEW_SHADOWS
+#include "shadow.glsl"
+in vec3 vWorldPosition;
+in vec3 vWorldNormal;
+uniform bool uShowCascades;
+#endif
 
 in vec3 vPosViewSpace;
 in vec3 vNormalViewSpace;
@@ -21,7 +29,15 @@ void main() {
     if (uUseTexture) {
         base *= texture(uTexture, vUV);
     }
-    float light = phong_light(vNormalViewSpace, vPosViewSpace, uLightPosViewSpace,
-                              uAmbient, uDiffuse, uSpecular, uShininess);
-    fragColor = vec4(base.rgb * light + uEmissive, base.a);
+    float direct = phong_light(vNormalViewSpace, vPosViewSpace, uLightPosViewSpace,
+                               0.0, uDiffuse, uSpecular, uShininess);
+    vec3 tint = vec3(1.0);
+#ifdef SINEW_SHADOWS
+    float view_depth = -vPosViewSpace.z;
+    direct *= shadow_visibility(vWorldPosition, vWorldNormal, view_depth);
+    if (uShowCascades) {
+        tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade(view_depth)), 0.55);
+    }
+#endif
+    fragColor = vec4(base.rgb * (uAmbient + direct) * tint + uEmissive, base.a);
 }

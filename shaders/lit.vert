@@ -11,11 +11,21 @@ uniform mat4 uNormalMat;
 out vec3 vPosViewSpace;
 out vec3 vNormalViewSpace;
 out vec2 vUV;
+#ifdef SINEW_SHADOWS
+// World space, for the shadow lookup: uModel places the mesh.
+uniform mat4 uModel;
+out vec3 vWorldPosition;
+out vec3 vWorldNormal;
+#endif
 
 void main() {
     vec4 position = uModelView * vec4(aPosition, 1.0);
     vPosViewSpace = position.xyz;
     vNormalViewSpace = normalize(vec3(uNormalMat * vec4(aNormal, 0.0)));
     vUV = aUV;
+#ifdef SINEW_SHADOWS
+    vWorldPosition = vec3(uModel * vec4(aPosition, 1.0));
+    vWorldNormal = normalize(transpose(inverse(mat3(uModel))) * aNormal);
+#endif
     gl_Position = uProjection * position;
 }

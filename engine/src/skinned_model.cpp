@@ -65,7 +65,8 @@ std::string max_joints_define(int joints) { return "#define SINEW_MAX_JOINTS " +
 
 }  // namespace
 
-SkinnedModel::SkinnedModel(Context& context, const ShaderLibrary& shaders, const animation::Model& model)
+SkinnedModel::SkinnedModel(Context& context, const ShaderLibrary& shaders, const animation::Model& model,
+                           const std::string& lit_defines)
     : model_(&model) {
     for (const auto& mesh : model.meshes) max_joints_ = std::max(max_joints_, int(mesh.joints.size()));
     const int capacity = palette_capacity();
@@ -74,7 +75,9 @@ SkinnedModel::SkinnedModel(Context& context, const ShaderLibrary& shaders, const
                     " joints in one draw, this context holds " + std::to_string(capacity) +
                     " (import with a palette limit to split it)");
     defines_ = max_joints_define(max_joints_);
-    lit_ = build_program(shaders, context.api(), {"skinned.vert", "lit.frag", defines_});
+    lit_ = build_program(shaders, context.api(), {"skinned.vert", "lit.frag", defines_ + lit_defines});
+    depth_ = build_program(shaders, context.api(),
+                           {"shadow_depth.vert", "shadow_depth.frag", defines_ + "#define SINEW_SKINNED 1\n"});
     palette_location_ = lit_.uniform("uPalette");
     const char* const captured[] = {"vSkinnedPosition"};
     capture_ = build_program(shaders, context.api(),

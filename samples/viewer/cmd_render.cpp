@@ -61,7 +61,8 @@ int render_command(cli::Args& args) {
         for (int k = 0; k < frames; ++k) {
             target.bind();
             scene.draw(float(start + double(k) / fps), size.width, size.height);
-            auto image = target.read();
+            auto image = scene_options.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(size.height / 2)
+                                                                              : target.read();
             if (context->check_errors("render frame " + std::to_string(k)) > 0)
                 throw Error(std::to_string(context->error_count()) + " GL errors while rendering");
             written.push_back(out / frame_name(k));

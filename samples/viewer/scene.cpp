@@ -17,6 +17,21 @@ SceneOptions parse_scene_options(cli::Args& args) {
     o.clip = args.value_or("--clip", "");
     o.camera = samples::parse_camera(args);
     o.skeleton = args.flag("--skeleton");
+    if (auto v = args.value("--cascades")) o.cascades = cli::parse_int("--cascades", *v, 0, shadows::max_cascades);
+    if (auto v = args.value("--lambda")) {
+        o.lambda = float(cli::parse_double("--lambda", *v));
+        if (o.lambda < 0.0f || o.lambda > 1.0f) throw Error("--lambda: '" + *v + "' is outside 0..1");
+    }
+    if (auto v = args.value("--shadow-size")) o.shadow_size = cli::parse_int("--shadow-size", *v, 16, 8192);
+    o.stable = !args.flag("--unstable");
+    o.casters = args.flag("--casters");
+    if (auto v = args.value("--show")) {
+        if (*v == "lit") o.show = SceneOptions::Show::lit;
+        else if (*v == "cascades") o.show = SceneOptions::Show::cascades;
+        else if (*v == "shadowmaps") o.show = SceneOptions::Show::shadowmaps;
+        else throw Error("--show: '" + *v + "' is not lit, cascades or shadowmaps");
+        if (o.show != SceneOptions::Show::lit && o.cascades == 0) o.cascades = 4;
+    }
     if (!demo) {
         auto model = args.positional();
         if (!model) throw Error("needs a MODEL file or --demo");
@@ -26,6 +41,8 @@ SceneOptions parse_scene_options(cli::Args& args) {
 }
 
 namespace {
+
+const std::string shadow_defines = "#define SINEW_SHADOWS 1\n";
 
 animation::Model load_model(const SceneOptions& options) {
     if (options.model.empty()) return animation::make_demo_character();
@@ -56,17 +73,64 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       bounds_(samples::animated_bounds(model_, clip_)),
       camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
       animator_(model_),
-      skinned_(context, shaders, model_),
+      skinned_(context, shaders, model_, options.cascades > 0 ? shadow_defines : ""),
       palettes_(engine::make_palettes(model_)),
-      ground_program_(engine::build_program(shaders, context.api(), {"lit.vert", "lit.frag"})),
-      ground_(engine::upload(engine::make_plane(1.0f, 3.0f))),
+      ground_program_(engine::build_program(shaders, context.api(),
+                                            {"lit.vert", "lit.frag", options.cascades > 0 ? shadow_defines : ""})),
+      box_(engine::upload(engine::make_cube())),
       ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}) {
     const float radius = std::max(bounds_.radius(), 1e-3f);
     const glm::vec3 center = bounds_.center();
     light_.position = center + radius * 6.0f * glm::normalize(glm::vec3(0.6f, 1.0f, 0.8f));
-    // The ground under the lowest animated point, 12 radii on a side, a checker cell per radius/2.
+    const bool demo_casters = options.model.empty() && (options.cascades > 0 || options.casters);
+    // The ground under the lowest animated point, 12 radii on a side with a checker cell per
+    // radius/2; with the demo's casters it runs 40 radii back so every cascade has ground.
     const float half = radius * 6.0f;
-    ground_model_ = glm::scale(glm::translate(glm::mat4(1.0f), {center.x, bounds_.min.y, center.z}), glm::vec3(half));
+    const float back = demo_casters ? radius * 40.0f : half;
+    ground_ = engine::upload(engine::make_plane(1.0f, 3.0f));
+    ground_model_ = glm::scale(glm::translate(glm::mat4(1.0f), {center.x, bounds_.min.y, center.z - (back - half) * 0.5f}),
+                               glm::vec3(half, 1.0f, (back + half) * 0.5f));
+    if (demo_casters) {
+        // Boxes beside the character at increasing distance, so each cascade has something.
+        const float floor = bounds_.min.y;
+        const glm::vec3 boxes[][2] = {{{1.1f, 0.5f, -0.6f}, {0.5f, 1.0f, 0.5f}},   {{-1.6f, 0.8f, -3.0f}, {0.6f, 1.6f, 0.6f}},
+                                      {{2.2f, 1.0f, -7.0f}, {1.0f, 2.0f, 1.0f}},   {{-3.0f, 1.5f, -13.0f}, {1.4f, 3.0f, 1.4f}},
+                                      {{3.5f, 2.0f, -22.0f}, {2.0f, 4.0f, 2.0f}}, {{-4.5f, 2.5f, -32.0f}, {2.5f, 5.0f, 2.5f}}};
+        for (const auto& b : boxes) {
+            const glm::vec3 position = center * glm::vec3(1, 0, 1) + glm::vec3(b[0].x, floor + b[0].y, b[0].z) * radius;
+            const glm::vec3 size = b[1] * radius;
+            Caster c;
+            c.model = glm::scale(glm::translate(glm::mat4(1.0f), position), size);
+            c.box.min = position - size * 0.5f;
+            c.box.max = position + size * 0.5f;
+            c.color = {0.75f, 0.72f, 0.68f, 1.0f};
+            casters_.push_back(c);
+        }
+    }
+    // Everything that casts: the model's animated bounds and the boxes.
+    caster_bounds_.min = bounds_.min;
+    caster_bounds_.max = bounds_.max;
+    for (const auto& c : casters_) {
+        caster_bounds_.min = glm::min(caster_bounds_.min, c.box.min);
+        caster_bounds_.max = glm::max(caster_bounds_.max, c.box.max);
+    }
+    if (options.cascades > 0) {
+        shadow_settings_.count = options.cascades;
+        shadow_settings_.lambda = options.lambda;
+        shadow_settings_.resolution = options.shadow_size;
+        shadow_settings_.stable = options.stable;
+        if (const auto problem = shadow_settings_.validate(); !problem.empty()) throw Error(problem);
+        // Depth is fitted to each cascade's range, so the bias follows the texel size.
+        bias_.constant_texels = 1.0f;
+        maps_ = std::make_unique<shadows::ShadowMapArray>(options.shadow_size, options.cascades);
+        map_view_ = std::make_unique<shadows::ShadowMapView>(shaders, context.api());
+        depth_programs_ = shadows::build_depth_programs(shaders, context.api());
+        ground_shadows_ = shadows::ShadowUniforms(ground_program_);
+        model_shadows_ = shadows::ShadowUniforms(skinned_.lit_program());
+        show_cascades_ = options.show == SceneOptions::Show::cascades;
+        // The shadowed range: the camera's, but not past where the scene ends.
+        camera_.far_plane = std::min(camera_.far_plane, glm::length(camera_.position - center) + radius * 45.0f);
+    }
     skeleton_lines_ = std::make_unique<engine::SkeletonLines>(context, shaders, model_.skeleton);
     skeleton_visible_ = options.skeleton;
     gles_ = context.is_gles();
@@ -84,38 +148,90 @@ void Scene::draw(float seconds, int width, int height) {
     draw(input, width, height);
 }
 
+void Scene::draw_static(const engine::Mesh& mesh, const glm::mat4& model, const glm::mat4& view,
+                        const glm::mat4& projection, glm::vec4 color, bool textured) {
+    const engine::Program& p = ground_program_;
+    const glm::mat4 model_view = view * model;
+    const glm::mat4 normal = glm::transpose(glm::inverse(model_view));
+    glUniformMatrix4fv(p.uniform("uModel"), 1, GL_FALSE, glm::value_ptr(model));
+    glUniformMatrix4fv(p.uniform("uModelView"), 1, GL_FALSE, glm::value_ptr(model_view));
+    glUniformMatrix4fv(p.uniform("uProjection"), 1, GL_FALSE, glm::value_ptr(projection));
+    glUniformMatrix4fv(p.uniform("uNormalMat"), 1, GL_FALSE, glm::value_ptr(normal));
+    glUniform4fv(p.uniform("uColor"), 1, glm::value_ptr(color));
+    glUniform1i(p.uniform("uUseTexture"), textured ? 1 : 0);
+    mesh.draw();
+}
+
+void Scene::depth_pass() {
+    const shadows::CascadeCamera cascade_camera = shadows::cascade_camera(camera_, aspect_);
+    const glm::vec3 light_direction = glm::normalize(bounds_.center() - light_.position);
+    cascade_set_ = shadows::compute_cascades(shadow_settings_, cascade_camera, light_direction, caster_bounds_);
+    const shadows::Aabb model_box{bounds_.min, bounds_.max};
+    const auto triangles = [](const engine::Mesh& m) { return std::size_t(m.index_count() / 3); };
+    std::size_t model_triangles = 0;
+    for (const auto& mesh : model_.meshes) model_triangles += mesh.triangle_count();
+    maps_->render(cascade_set_, bias_, [&](int i, const shadows::Cascade& cascade) {
+        auto& stats = stats_[std::size_t(i)];
+        stats = {};
+        // Casters outside this cascade's light box are not drawn into its layer.
+        for (const auto& c : casters_) {
+            if (!shadows::cascade_touches(cascade, c.box)) continue;
+            shadows::set_depth_uniforms(depth_programs_.static_mesh, cascade.light_view_proj, c.model);
+            box_.draw();
+            ++stats.draws;
+            stats.triangles += triangles(box_);
+        }
+        if (model_visible_ && shadows::cascade_touches(cascade, model_box)) {
+            const auto& depth = skinned_.depth_program();
+            depth.use();
+            glUniformMatrix4fv(depth.uniform("uLightViewProj"), 1, GL_FALSE, glm::value_ptr(cascade.light_view_proj));
+            skinned_.draw_with(depth, palettes_, glm::mat4(1.0f));
+            stats.draws += int(model_.meshes.size());
+            stats.triangles += model_triangles;
+        }
+    });
+}
+
+engine::Image Scene::shadow_maps_image(int cell_size) const {
+    if (!maps_) throw Error("--show shadowmaps: the scene has no shadows");
+    return map_view_->render(*maps_, cell_size, cascade_set_.count);
+}
+
 void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
     animator_.update(input);
     engine::compute_palettes(model_, animator_.models(), palettes_);
+    aspect_ = float(width) / float(std::max(1, height));
+    if (maps_) depth_pass();
 
     glClearColor(0.55f, 0.65f, 0.78f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
     // Imported meshes are not always closed or consistently wound: draw both sides.
     glDisable(GL_CULL_FACE);
-    const float aspect = float(width) / float(std::max(1, height));
-    const glm::mat4 view = camera_.view(), projection = camera_.projection(aspect);
+    const glm::mat4 view = camera_.view(), projection = camera_.projection(aspect_);
 
     ground_program_.use();
-    const glm::mat4 model_view = view * ground_model_;
-    const glm::mat4 normal = glm::transpose(glm::inverse(model_view));
-    glUniformMatrix4fv(ground_program_.uniform("uModelView"), 1, GL_FALSE, glm::value_ptr(model_view));
-    glUniformMatrix4fv(ground_program_.uniform("uProjection"), 1, GL_FALSE, glm::value_ptr(projection));
-    glUniformMatrix4fv(ground_program_.uniform("uNormalMat"), 1, GL_FALSE, glm::value_ptr(normal));
     const glm::vec3 light_view = glm::vec3(view * glm::vec4(light_.position, 1.0f));
     glUniform3fv(ground_program_.uniform("uLightPosViewSpace"), 1, glm::value_ptr(light_view));
-    glUniform4f(ground_program_.uniform("uColor"), 1.0f, 1.0f, 1.0f, 1.0f);
     glUniform3f(ground_program_.uniform("uEmissive"), 0.0f, 0.0f, 0.0f);
     glUniform1f(ground_program_.uniform("uAmbient"), light_.ambient);
     glUniform1f(ground_program_.uniform("uDiffuse"), light_.diffuse);
     glUniform1f(ground_program_.uniform("uSpecular"), 0.0f);
     glUniform1f(ground_program_.uniform("uShininess"), light_.shininess);
-    glUniform1i(ground_program_.uniform("uUseTexture"), 1);
     glUniform1i(ground_program_.uniform("uTexture"), 0);
+    if (maps_) {
+        ground_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
+        glUniform1i(ground_program_.uniform("uShowCascades"), show_cascades_ ? 1 : 0);
+    }
     ground_texture_.bind(0);
-    ground_.draw();
+    draw_static(ground_, ground_model_, view, projection, glm::vec4(1.0f), true);
+    for (const auto& c : casters_) draw_static(box_, c.model, view, projection, c.color, false);
 
     if (!model_visible_) return;
+    if (maps_) {
+        model_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
+        glUniform1i(skinned_.lit_program().uniform("uShowCascades"), show_cascades_ ? 1 : 0);
+    }
     if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     skinned_.draw(palettes_, glm::mat4(1.0f), view, projection, light_);
     if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);

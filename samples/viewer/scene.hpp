@@ -12,12 +12,19 @@
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/mesh.hpp>
 #include <sinew/engine/skinned_model.hpp>
+#include <sinew/engine/texture.hpp>
+#include <sinew/shadows/cascades.hpp>
+#include <sinew/shadows/shadow_map.hpp>
+#include <sinew/shadows/shadow_map_view.hpp>
+#include <sinew/shadows/shadow_uniforms.hpp>
 
 #include <glm/glm.hpp>
 
 #include <memory>
 #include <optional>
+#include <array>
 #include <string>
+#include <vector>
 
 namespace sinew::viewer {
 
@@ -26,11 +33,21 @@ struct SceneOptions {
     std::string clip;   // name or index; empty: the first clip (or the rest pose without clips)
     std::optional<glm::vec3> camera;  // position; empty: framed automatically
     bool skeleton = false;             // draw the joints as lines over the model
+
+    // Cascaded shadows: 0 cascades is none. The demo gets static casters (boxes at increasing
+    // distance) and a long ground whenever it has shadows, or with `casters`.
+    int cascades = 0;
+    float lambda = 0.75f;
+    int shadow_size = 2048;
+    bool stable = true;
+    bool casters = false;
+    enum class Show { lit, cascades, shadowmaps } show = Show::lit;
 };
 
 using Bounds = samples::Bounds;
 
-// Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`.
+// Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`,
+// `--cascades M --lambda L --shadow-size R --show lit|cascades|shadowmaps --unstable --casters`.
 SceneOptions parse_scene_options(cli::Args& args);
 
 class Scene {
@@ -55,6 +72,19 @@ public:
     // The pose of the last draw: model-space joint matrices.
     std::span<const glm::mat4> joint_models() const { return animator_.models(); }
 
+    // Shadows of the last draw: the cascades, the depth layers as one image (--show
+    // shadowmaps), and the casters each cascade drew.
+    bool has_shadows() const { return maps_ != nullptr; }
+    const shadows::CascadeSet& cascades() const { return cascade_set_; }
+    engine::Image shadow_maps_image(int cell_size) const;
+    struct CascadeStats {
+        int draws = 0;
+        std::size_t triangles = 0;
+    };
+    std::span<const CascadeStats> cascade_stats() const { return {stats_.data(), std::size_t(cascade_set_.count)}; }
+    void set_shadow_settings(const shadows::CascadeSettings& settings) { shadow_settings_ = settings; }
+    const shadows::CascadeSettings& shadow_settings() const { return shadow_settings_; }
+
 private:
     animation::Model model_;
     int clip_ = -1;
@@ -64,10 +94,34 @@ private:
     animation::Animator animator_;
     engine::SkinnedModel skinned_;
     engine::ModelPalettes palettes_;
+    struct Caster {
+        glm::mat4 model;
+        shadows::Aabb box;
+        glm::vec4 color;
+    };
+    void draw_static(const engine::Mesh& mesh, const glm::mat4& model, const glm::mat4& view,
+                     const glm::mat4& projection, glm::vec4 color, bool textured);
+    void depth_pass();
+
     engine::Program ground_program_;
     engine::Mesh ground_;
+    engine::Mesh box_;
     engine::Texture ground_texture_;
     glm::mat4 ground_model_{1.0f};
+    std::vector<Caster> casters_;
+    shadows::Aabb caster_bounds_;
+    // Shadows (when options.cascades > 0).
+    shadows::CascadeSettings shadow_settings_;
+    shadows::DepthBias bias_;
+    shadows::ShadowSampling sampling_;
+    std::unique_ptr<shadows::ShadowMapArray> maps_;
+    std::unique_ptr<shadows::ShadowMapView> map_view_;
+    shadows::DepthPrograms depth_programs_;
+    shadows::ShadowUniforms ground_shadows_, model_shadows_;
+    shadows::CascadeSet cascade_set_;
+    std::array<CascadeStats, shadows::max_cascades> stats_{};
+    bool show_cascades_ = false;
+    float aspect_ = 4.0f / 3.0f;
     std::unique_ptr<engine::SkeletonLines> skeleton_lines_;
     bool model_visible_ = true;
     bool skeleton_visible_ = false;

@@ -61,7 +61,9 @@ public:
     // Builds the meshes, loads the textures (a missing one logs a warning naming the file and
     // falls back to the material's base color) and compiles the programs for this model's
     // largest palette. Throws sinew::Error when the palette does not fit the context.
-    SkinnedModel(Context& context, const ShaderLibrary& shaders, const animation::Model& model);
+    // lit_defines go before the lit pass's sources, e.g. "#define SINEW_SHADOWS 1\n".
+    SkinnedModel(Context& context, const ShaderLibrary& shaders, const animation::Model& model,
+                 const std::string& lit_defines = {});
 
     // The lit pass (Phong from the handbook) for one character placed by `world`.
     void draw(const ModelPalettes& palettes, const glm::mat4& world, const glm::mat4& view,
@@ -76,6 +78,9 @@ public:
     std::vector<glm::vec3> capture_positions(const ModelPalettes& palettes, std::size_t mesh) const;
 
     const Program& lit_program() const { return lit_; }
+    // shadows' depth pass (shadow_depth.vert with SINEW_SKINNED) sized for this model's palette:
+    // set uLightViewProj, then draw_with(depth_program(), ...).
+    const Program& depth_program() const { return depth_; }
     std::size_t mesh_count() const { return meshes_.size(); }
     int max_joints() const { return max_joints_; }
     // `#define SINEW_MAX_JOINTS n` for other programs that skin this model.
@@ -94,6 +99,7 @@ private:
     std::string defines_;
     Program lit_;
     Program capture_;
+    Program depth_;
     GLint palette_location_ = -1;
 };
 

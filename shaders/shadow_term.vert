@@ -1,0 +1,21 @@
+// Receivers for the shadow term view and the shadow tests: world position, normal, view depth.
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+
+uniform mat4 uModel;
+uniform mat4 uView;
+uniform mat4 uProjection;
+// The view the cascades were fitted to (usually uView; the tests move it alone).
+uniform mat4 uCascadeView;
+
+out vec3 vWorldPosition;
+out vec3 vWorldNormal;
+out float vViewDepth;
+
+void main() {
+    vec4 world = uModel * vec4(aPosition, 1.0);
+    vWorldPosition = world.xyz;
+    vWorldNormal = mat3(uModel) * aNormal;
+    vViewDepth = -(uCascadeView * world).z;
+    gl_Position = uProjection * (uView * world);
+}

@@ -1,0 +1,117 @@
+#pragma once
+// Cascaded (parallel-split) shadow map fitting: GL-free, allocation-free, no throwing per frame.
+//
+// camera + light direction + scene bounds --compute_cascades--> CascadeSet (splits, and per
+// cascade its light view, orthographic projection, texel size, culling box).
+//
+// Conventions: right-handed world, the camera looks down -Z of its view space, view depth is the
+// positive distance along the camera's forward axis (-view.z). Light space is the light view's
+// space: the light looks down its -Z, so larger z is nearer the light. Projections are GL clip
+// space (depth -1..1).
+#include <sinew/engine/camera.hpp>
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <span>
+#include <string>
+
+namespace sinew::shadows {
+
+inline constexpr int max_cascades = 8;
+
+struct Aabb {
+    glm::vec3 min{1.0f};
+    glm::vec3 max{-1.0f};  // min > max: empty (the default)
+
+    bool empty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
+    std::array<glm::vec3, 8> corners() const;
+};
+
+// The camera whose view the cascades cover: its view matrix and perspective parameters.
+struct CascadeCamera {
+    glm::mat4 view{1.0f};  // world -> view
+    float fov_y_degrees = 60.0f;
+    float aspect = 16.0f / 9.0f;
+    float near_plane = 0.1f;
+    float far_plane = 100.0f;
+
+    // Empty when usable: near > 0, far > near, fov in (0, 180), aspect > 0.
+    std::string validate() const;
+};
+
+// From an engine camera (perspective) and the frame's aspect ratio.
+CascadeCamera cascade_camera(const engine::Camera& camera, float aspect);
+
+struct CascadeSettings {
+    int count = 4;          // 1..max_cascades
+    float lambda = 0.75f;   // practical scheme: 1 logarithmic, 0 uniform
+    int resolution = 2048;  // shadow-map texels per side
+    // On: a bounding sphere of each slice (size constant under camera rotation) and the
+    // projection snapped to whole texels (no swimming under translation). Off: a tight fit to
+    // the slice's corners in light space, no snapping; sharper, but it shimmers.
+    bool stable = true;
+    // Fraction (0..0.5) of each cascade's depth range, at its far end, over which the lit pass
+    // blends into the next cascade. The next cascade is fitted to cover that band too.
+    float blend_band = 0.1f;
+    // When use_split_override, splits[0..count] are the view depths used instead of the
+    // practical scheme (strictly increasing, splits[0] > 0); the camera's near/far are ignored.
+    bool use_split_override = false;
+    std::array<float, max_cascades + 1> split_override{};
+
+    // Empty when usable, else one line saying what is wrong ("cascades: count 9 is outside 1..8").
+    std::string validate() const;
+};
+
+struct Cascade {
+    float near = 0, far = 0;  // the cascade's own view-depth range (splits[i], splits[i + 1])
+    float fit_near = 0;       // the slice the projection covers starts here (blend band included)
+    std::array<glm::vec3, 8> corners{};  // fitted slice corners, world: near 4 then far 4
+    glm::vec3 sphere_center{0.0f};       // bounding sphere of the fitted slice (world)
+    float sphere_radius = 0;
+    glm::mat4 light_view{1.0f};
+    glm::mat4 light_projection{1.0f};
+    glm::mat4 light_view_proj{1.0f};
+    // The light box in light-view space: x, y = the projection's extents, z = -far .. -near.
+    glm::vec3 box_min{0.0f}, box_max{0.0f};
+    float texel_world_size = 0;  // world units per shadow-map texel (the larger side if not square)
+};
+
+struct CascadeSet {
+    int count = 0;
+    int resolution = 0;
+    float blend_band = 0;
+    glm::vec3 light_direction{0, -1, 0};  // normalised, pointing from the light into the scene
+    std::array<float, max_cascades + 1> splits{};
+    std::array<Cascade, max_cascades> cascades{};
+
+    std::span<const Cascade> active() const { return {cascades.data(), std::size_t(count)}; }
+    std::span<const float> split_distances() const { return {splits.data(), std::size_t(count) + 1}; }
+};
+
+// C_i = lambda n (f/n)^(i/m) + (1 - lambda)(n + (f - n) i/m), i = 0..m; out.size() == m + 1.
+void practical_splits(float near_plane, float far_plane, float lambda, std::span<float> out);
+
+// The rotation-only light view looking along direction (any length; up chosen from it alone,
+// so the light space does not depend on the camera).
+glm::mat4 light_rotation(glm::vec3 light_direction);
+
+// World-space corners of the camera frustum between view depths near_depth and far_depth:
+// near plane (-x-y, +x-y, +x+y, -x+y), then the far plane in the same order.
+std::array<glm::vec3, 8> frustum_slice_corners(const CascadeCamera& camera, float near_depth, float far_depth);
+
+// Fits every cascade. scene_bounds (world) is every caster: each light box reaches toward the
+// light far enough to include it, so a caster outside a slice still shadows it. Call validate()
+// on the settings first; invalid settings give count 0.
+CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera& camera, glm::vec3 light_direction,
+                            const Aabb& scene_bounds = {});
+
+// Does a world AABB touch the cascade's light box (for culling casters per cascade)?
+bool cascade_touches(const Cascade& cascade, const Aabb& world_box);
+// Bit i set when the world box touches cascade i: draw that caster into those layers only.
+unsigned cascade_mask(const CascadeSet& set, const Aabb& world_box);
+
+// Where a world point falls in a cascade's map: x, y in texels (0..resolution), z depth 0..1.
+glm::vec3 shadow_texel_position(const Cascade& cascade, int resolution, glm::vec3 world);
+
+}  // namespace sinew::shadows

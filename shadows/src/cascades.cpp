@@ -1,0 +1,240 @@
+#include <sinew/shadows/cascades.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <limits>
+
+namespace sinew::shadows {
+
+namespace {
+
+std::string number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+}
+
+glm::vec3 transform_point(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
+
+struct CameraFrame {
+    glm::vec3 position, forward;
+    glm::mat4 inverse_view;
+    float tan_x, tan_y;
+};
+
+CameraFrame camera_frame(const CascadeCamera& camera) {
+    CameraFrame f;
+    f.inverse_view = glm::inverse(camera.view);
+    f.position = glm::vec3(f.inverse_view[3]);
+    f.forward = -glm::normalize(glm::vec3(f.inverse_view[2]));
+    f.tan_y = std::tan(glm::radians(camera.fov_y_degrees) * 0.5f);
+    f.tan_x = f.tan_y * camera.aspect;
+    return f;
+}
+
+std::array<glm::vec3, 8> slice_corners(const CameraFrame& f, float near_depth, float far_depth) {
+    std::array<glm::vec3, 8> corners;
+    const float depths[2] = {near_depth, far_depth};
+    const glm::vec2 signs[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (int plane = 0; plane < 2; ++plane)
+        for (int c = 0; c < 4; ++c) {
+            const float d = depths[plane];
+            const glm::vec3 view(signs[c].x * f.tan_x * d, signs[c].y * f.tan_y * d, -d);
+            corners[std::size_t(plane * 4 + c)] = transform_point(f.inverse_view, view);
+        }
+    return corners;
+}
+
+// The smallest sphere around a frustum slice, centred on the view axis. It depends only on the
+// depths and the field of view, so it is the same whichever way the camera turns.
+void slice_sphere(const CameraFrame& f, float n, float far_depth, glm::vec3& center, float& radius) {
+    const double k2 = double(f.tan_x) * f.tan_x + double(f.tan_y) * f.tan_y;
+    double z = (double(far_depth) + n) * (1.0 + k2) * 0.5;
+    if (z > far_depth) z = far_depth;
+    const double near_distance = std::sqrt((z - n) * (z - n) + k2 * n * n);
+    const double far_distance = std::sqrt((far_depth - z) * (far_depth - z) + k2 * double(far_depth) * far_depth);
+    radius = float(std::max(near_distance, far_distance));
+    center = f.position + f.forward * float(z);
+}
+
+float scene_top(const glm::mat4& rotation, const Aabb& scene_bounds) {
+    float top = -std::numeric_limits<float>::infinity();
+    if (scene_bounds.empty()) return top;
+    for (const glm::vec3& c : scene_bounds.corners()) top = std::max(top, transform_point(rotation, c).z);
+    return top;
+}
+
+}  // namespace
+
+std::array<glm::vec3, 8> Aabb::corners() const {
+    return {glm::vec3(min.x, min.y, min.z), glm::vec3(max.x, min.y, min.z), glm::vec3(min.x, max.y, min.z),
+            glm::vec3(max.x, max.y, min.z), glm::vec3(min.x, min.y, max.z), glm::vec3(max.x, min.y, max.z),
+            glm::vec3(min.x, max.y, max.z), glm::vec3(max.x, max.y, max.z)};
+}
+
+CascadeCamera cascade_camera(const engine::Camera& camera, float aspect) {
+    CascadeCamera c;
+    c.view = camera.view();
+    c.fov_y_degrees = camera.fov_y_degrees;
+    c.aspect = aspect;
+    c.near_plane = camera.near_plane;
+    c.far_plane = camera.far_plane;
+    return c;
+}
+
+std::string CascadeCamera::validate() const {
+    if (!(near_plane > 0.0f)) return "cascades: near " + number(near_plane) + " must be greater than 0";
+    if (!(far_plane > near_plane))
+        return "cascades: far " + number(far_plane) + " must be greater than near " + number(near_plane);
+    if (!(fov_y_degrees > 0.0f && fov_y_degrees < 180.0f))
+        return "cascades: fov " + number(fov_y_degrees) + " is outside (0, 180) degrees";
+    if (!(aspect > 0.0f) || !std::isfinite(aspect)) return "cascades: aspect " + number(aspect) + " must be positive";
+    return {};
+}
+
+std::string CascadeSettings::validate() const {
+    if (count < 1 || count > max_cascades)
+        return "cascades: count " + std::to_string(count) + " is outside 1.." + std::to_string(max_cascades);
+    if (!(lambda >= 0.0f && lambda <= 1.0f)) return "cascades: lambda " + number(lambda) + " is outside 0..1";
+    if (resolution < 16 || resolution > 8192)
+        return "cascades: resolution " + std::to_string(resolution) + " is outside 16..8192";
+    if (!(blend_band >= 0.0f && blend_band <= 0.5f))
+        return "cascades: blend band " + number(blend_band) + " is outside 0..0.5";
+    if (use_split_override) {
+        if (!(split_override[0] > 0.0f)) return "cascades: split 0 (" + number(split_override[0]) + ") must be > 0";
+        for (int i = 1; i <= count; ++i)
+            if (!(split_override[std::size_t(i)] > split_override[std::size_t(i - 1)]))
+                return "cascades: split " + std::to_string(i) + " (" + number(split_override[std::size_t(i)]) +
+                       ") must be greater than split " + std::to_string(i - 1);
+    }
+    return {};
+}
+
+void practical_splits(float near_plane, float far_plane, float lambda, std::span<float> out) {
+    if (out.empty()) return;
+    const int m = int(out.size()) - 1;
+    out[0] = near_plane;
+    const double n = near_plane, f = far_plane;
+    for (int i = 1; i < m; ++i) {
+        const double t = double(i) / m;
+        const double log_split = n * std::pow(f / n, t);
+        const double uniform_split = n + (f - n) * t;
+        out[std::size_t(i)] = float(lambda * log_split + (1.0 - lambda) * uniform_split);
+    }
+    if (m > 0) out[std::size_t(m)] = far_plane;
+}
+
+glm::mat4 light_rotation(glm::vec3 light_direction) {
+    const float length = glm::length(light_direction);
+    const glm::vec3 d = length > 1e-12f ? light_direction / length : glm::vec3(0, -1, 0);
+    const glm::vec3 up = std::abs(d.y) > 0.99f ? glm::vec3(0, 0, -1) : glm::vec3(0, 1, 0);
+    return glm::lookAt(glm::vec3(0.0f), d, up);
+}
+
+std::array<glm::vec3, 8> frustum_slice_corners(const CascadeCamera& camera, float near_depth, float far_depth) {
+    return slice_corners(camera_frame(camera), near_depth, far_depth);
+}
+
+CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera& camera, glm::vec3 light_direction,
+                            const Aabb& scene_bounds) {
+    CascadeSet set;
+    if (!settings.validate().empty() || !camera.validate().empty()) return set;
+    set.count = settings.count;
+    set.resolution = settings.resolution;
+    set.blend_band = settings.blend_band;
+    const float length = glm::length(light_direction);
+    set.light_direction = length > 1e-12f ? light_direction / length : glm::vec3(0, -1, 0);
+
+    const std::span<float> splits(set.splits.data(), std::size_t(set.count) + 1);
+    if (settings.use_split_override)
+        std::copy_n(settings.split_override.begin(), splits.size(), splits.begin());
+    else
+        practical_splits(camera.near_plane, camera.far_plane, settings.lambda, splits);
+
+    const CameraFrame frame = camera_frame(camera);
+    const glm::mat4 rotation = light_rotation(set.light_direction);
+    const float top = scene_top(rotation, scene_bounds);
+    const float resolution = float(settings.resolution);
+
+    for (int i = 0; i < set.count; ++i) {
+        Cascade& c = set.cascades[std::size_t(i)];
+        c.near = splits[std::size_t(i)];
+        c.far = splits[std::size_t(i) + 1];
+        c.fit_near = i == 0 ? c.near : c.near - settings.blend_band * (c.near - splits[std::size_t(i) - 1]);
+        c.corners = slice_corners(frame, c.fit_near, c.far);
+        slice_sphere(frame, c.fit_near, c.far, c.sphere_center, c.sphere_radius);
+
+        glm::vec2 center, half;
+        float z_low, z_high;
+        if (settings.stable) {
+            // One texel of margin, so snapping the centre by up to half a texel keeps the sphere in.
+            const float r = c.sphere_radius;
+            const float h = r * resolution / (resolution - 2.0f);
+            const float texel = 2.0f * h / resolution;
+            const glm::vec3 s = transform_point(rotation, c.sphere_center);
+            center = glm::vec2(std::round(s.x / texel) * texel, std::round(s.y / texel) * texel);
+            half = glm::vec2(h);
+            // Depth range on a coarse grid too, so sub-texel moves leave depth values unchanged.
+            const float step = r / 8.0f;
+            z_low = std::floor((s.z - r) / step) * step;
+            z_high = std::ceil((s.z + r) / step) * step;
+            c.texel_world_size = texel;
+        } else {
+            glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+            for (const glm::vec3& p : c.corners) {
+                const glm::vec3 l = transform_point(rotation, p);
+                lo = glm::min(lo, l);
+                hi = glm::max(hi, l);
+            }
+            center = (glm::vec2(lo) + glm::vec2(hi)) * 0.5f;
+            half = (glm::vec2(hi) - glm::vec2(lo)) * 0.5f;
+            z_low = lo.z;
+            z_high = hi.z;
+            c.texel_world_size = 2.0f * std::max(half.x, half.y) / resolution;
+        }
+        // Toward the light: every caster of the scene, so nothing loses its shadow at an edge.
+        z_high = std::max(z_high, top);
+        // A little slack both ways so geometry exactly on a bound is not clipped by rounding.
+        const float pad = std::max(c.texel_world_size, (z_high - z_low) * 1e-4f);
+        z_low -= pad;
+        z_high += pad;
+
+        c.light_view = glm::translate(glm::mat4(1.0f), -glm::vec3(center, z_high)) * rotation;
+        const float depth = z_high - z_low;
+        c.light_projection = glm::ortho(-half.x, half.x, -half.y, half.y, 0.0f, depth);
+        c.light_view_proj = c.light_projection * c.light_view;
+        c.box_min = glm::vec3(-half, -depth);
+        c.box_max = glm::vec3(half, 0.0f);
+    }
+    return set;
+}
+
+bool cascade_touches(const Cascade& cascade, const Aabb& world_box) {
+    if (world_box.empty()) return false;
+    glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (const glm::vec3& p : world_box.corners()) {
+        const glm::vec3 l = transform_point(cascade.light_view, p);
+        lo = glm::min(lo, l);
+        hi = glm::max(hi, l);
+    }
+    return lo.x <= cascade.box_max.x && hi.x >= cascade.box_min.x && lo.y <= cascade.box_max.y &&
+           hi.y >= cascade.box_min.y && lo.z <= cascade.box_max.z && hi.z >= cascade.box_min.z;
+}
+
+unsigned cascade_mask(const CascadeSet& set, const Aabb& world_box) {
+    unsigned mask = 0;
+    for (int i = 0; i < set.count; ++i)
+        if (cascade_touches(set.cascades[std::size_t(i)], world_box)) mask |= 1u << i;
+    return mask;
+}
+
+glm::vec3 shadow_texel_position(const Cascade& cascade, int resolution, glm::vec3 world) {
+    const glm::vec4 clip = cascade.light_view_proj * glm::vec4(world, 1.0f);
+    const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+    return {(ndc.x * 0.5f + 0.5f) * float(resolution), (ndc.y * 0.5f + 0.5f) * float(resolution), ndc.z * 0.5f + 0.5f};
+}
+
+}  // namespace sinew::shadows

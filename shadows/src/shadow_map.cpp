@@ -1,0 +1,217 @@
+#include <sinew/animation/error.hpp>
+#include <sinew/shadows/shadow_map.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace sinew::shadows {
+
+namespace {
+
+void set_depth_texture_parameters(GLenum target) {
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(target, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(target, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+}
+
+void check_complete(const char* what, int resolution, int layers) {
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        throw Error(std::string("shadows: ") + what + " " + std::to_string(resolution) + "x" + std::to_string(resolution) +
+                    "x" + std::to_string(layers) + " framebuffer is incomplete (status " + std::to_string(status) + ")");
+}
+
+SavedDepthPassState save_state() {
+    SavedDepthPassState s;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &s.framebuffer);
+    glGetIntegerv(GL_VIEWPORT, s.viewport);
+    s.polygon_offset = glIsEnabled(GL_POLYGON_OFFSET_FILL);
+    glGetFloatv(GL_POLYGON_OFFSET_FACTOR, &s.offset_factor);
+    glGetFloatv(GL_POLYGON_OFFSET_UNITS, &s.offset_units);
+    s.depth_test = glIsEnabled(GL_DEPTH_TEST);
+    glGetBooleanv(GL_DEPTH_WRITEMASK, &s.depth_mask);
+    glGetIntegerv(GL_DEPTH_FUNC, &s.depth_func);
+    return s;
+}
+
+void restore_state(const SavedDepthPassState& s) {
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(s.framebuffer));
+    glViewport(s.viewport[0], s.viewport[1], s.viewport[2], s.viewport[3]);
+    glPolygonOffset(s.offset_factor, s.offset_units);
+    if (s.polygon_offset)
+        glEnable(GL_POLYGON_OFFSET_FILL);
+    else
+        glDisable(GL_POLYGON_OFFSET_FILL);
+    if (s.depth_test)
+        glEnable(GL_DEPTH_TEST);
+    else
+        glDisable(GL_DEPTH_TEST);
+    glDepthMask(s.depth_mask);
+    glDepthFunc(GLenum(s.depth_func));
+}
+
+void prepare_depth_target(int resolution, float factor, float units) {
+    glViewport(0, 0, resolution, resolution);
+    glDepthMask(GL_TRUE);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(factor, units);
+}
+
+void check_resolution(int resolution, int layers) {
+    if (resolution < 16 || resolution > 8192)
+        throw Error("shadows: resolution " + std::to_string(resolution) + " is outside 16..8192");
+    if (layers < 1 || layers > max_cascades)
+        throw Error("shadows: " + std::to_string(layers) + " layers is outside 1.." + std::to_string(max_cascades));
+}
+
+}  // namespace
+
+float depth_units_for(float world, float depth_range) {
+    // One unit of a 24-bit fixed-point depth buffer is 2^-24 of the [0, 1] window depth range.
+    if (!(depth_range > 0.0f)) return 0.0f;
+    return world / depth_range * 16777216.0f;
+}
+
+ShadowMapArray::ShadowMapArray(int resolution, int layers) {
+    check_resolution(resolution, layers);
+    texture_ = engine::make_texture();
+    framebuffer_ = engine::make_framebuffer();
+    resolution_ = resolution;
+    layers_ = layers;
+    glBindTexture(GL_TEXTURE_2D_ARRAY, texture_.get());
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT24, resolution, resolution, layers, 0, GL_DEPTH_COMPONENT,
+                 GL_UNSIGNED_INT, nullptr);
+    set_depth_texture_parameters(GL_TEXTURE_2D_ARRAY);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+
+    GLint previous = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, texture_.get(), 0, 0);
+    const GLenum none = GL_NONE;
+    glDrawBuffers(1, &none);
+    glReadBuffer(GL_NONE);
+    check_complete("cascade array", resolution, layers);
+    // Every layer starts cleared (far), so an unused layer reads as lit.
+    for (int i = 0; i < layers; ++i) {
+        glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, texture_.get(), 0, i);
+        glClear(GL_DEPTH_BUFFER_BIT);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+}
+
+SavedDepthPassState ShadowMapArray::begin() const {
+    SavedDepthPassState saved = save_state();
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+    return saved;
+}
+
+void ShadowMapArray::begin_cascade(int i, const CascadeSet& set, const DepthBias& bias) const {
+    const Cascade& c = set.cascades[std::size_t(i)];
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, texture_.get(), 0, i);
+    const float range = c.box_max.z - c.box_min.z;
+    prepare_depth_target(resolution_, bias.slope, depth_units_for(bias.constant_texels * c.texel_world_size, range));
+}
+
+void ShadowMapArray::end(const SavedDepthPassState& saved) const { restore_state(saved); }
+
+LightMatrices directional_light(glm::vec3 direction, const Aabb& scene_bounds, int resolution) {
+    LightMatrices m;
+    const glm::mat4 rotation = light_rotation(direction);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& p : scene_bounds.corners()) {
+        const glm::vec3 l = glm::vec3(rotation * glm::vec4(p, 1.0f));
+        lo = glm::min(lo, l);
+        hi = glm::max(hi, l);
+    }
+    if (scene_bounds.empty()) lo = hi = glm::vec3(0.0f);
+    const float half = std::max({(hi.x - lo.x) * 0.5f, (hi.y - lo.y) * 0.5f, 1e-3f}) * float(resolution) /
+                       float(resolution - 2);
+    const float texel = 2.0f * half / float(resolution);
+    const glm::vec2 centre = glm::round((glm::vec2(lo) + glm::vec2(hi)) * 0.5f / texel) * texel;
+    const float pad = std::max(texel, (hi.z - lo.z) * 1e-4f);
+    const float top = hi.z + pad, depth = hi.z - lo.z + 2.0f * pad;
+    m.view = glm::translate(glm::mat4(1.0f), -glm::vec3(centre, top)) * rotation;
+    m.projection = glm::ortho(-half, half, -half, half, 0.0f, depth);
+    m.view_proj = m.projection * m.view;
+    m.depth_range = depth;
+    m.texel_world_size = texel;
+    const float length = glm::length(direction);
+    m.direction = length > 1e-12f ? direction / length : glm::vec3(0, -1, 0);
+    return m;
+}
+
+LightMatrices spot_light(glm::vec3 position, glm::vec3 direction, float cone_degrees, float near_plane,
+                         float far_plane, int resolution) {
+    LightMatrices m;
+    const glm::vec3 d = glm::normalize(direction);
+    const glm::vec3 up = std::abs(d.y) > 0.99f ? glm::vec3(0, 0, -1) : glm::vec3(0, 1, 0);
+    m.view = glm::lookAt(position, position + d, up);
+    m.projection = glm::perspective(glm::radians(cone_degrees), 1.0f, near_plane, far_plane);
+    m.view_proj = m.projection * m.view;
+    m.depth_range = far_plane - near_plane;
+    m.texel_per_distance = 2.0f * std::tan(glm::radians(cone_degrees) * 0.5f) / float(resolution);
+    m.texel_world_size = m.texel_per_distance * far_plane;
+    m.position = position;
+    m.direction = d;
+    m.perspective = true;
+    return m;
+}
+
+ShadowMap::ShadowMap(int resolution) {
+    check_resolution(resolution, 1);
+    texture_ = engine::make_texture();
+    framebuffer_ = engine::make_framebuffer();
+    resolution_ = resolution;
+    glBindTexture(GL_TEXTURE_2D, texture_.get());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, resolution, resolution, 0, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT,
+                 nullptr);
+    set_depth_texture_parameters(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    GLint previous = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, texture_.get(), 0);
+    const GLenum none = GL_NONE;
+    glDrawBuffers(1, &none);
+    glReadBuffer(GL_NONE);
+    check_complete("single map", resolution, 1);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+}
+
+SavedDepthPassState ShadowMap::begin(const LightMatrices& light, const DepthBias& bias) const {
+    SavedDepthPassState saved = save_state();
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+    // A perspective depth buffer is not linear: the constant part is a plain unit count there.
+    const float units = light.perspective ? bias.constant_texels * 4.0f
+                                          : depth_units_for(bias.constant_texels * light.texel_world_size, light.depth_range);
+    prepare_depth_target(resolution_, bias.slope, units);
+    return saved;
+}
+
+void ShadowMap::end(const SavedDepthPassState& saved) const { restore_state(saved); }
+
+DepthPrograms build_depth_programs(const engine::ShaderLibrary& library, engine::Api api) {
+    DepthPrograms p;
+    p.static_mesh = engine::build_program(library, api, {"shadow_depth.vert", "shadow_depth.frag"});
+    p.skinned_mesh = engine::build_program(library, api, {"shadow_depth.vert", "shadow_depth.frag", "#define SINEW_SKINNED 1\n"});
+    return p;
+}
+
+void set_depth_uniforms(const engine::Program& program, const glm::mat4& light_view_proj, const glm::mat4& model) {
+    program.use();
+    glUniformMatrix4fv(program.uniform("uLightViewProj"), 1, GL_FALSE, &light_view_proj[0][0]);
+    glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
+}
+
+}  // namespace sinew::shadows

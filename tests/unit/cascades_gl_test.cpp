@@ -1,0 +1,526 @@
+// Shadow maps on the GPU (headless EGL, both APIs): the shadow lands where the light projection
+// says, no acne on a plane facing the light, outside the map reads lit, and stable cascades
+// do not change the shadow term while the camera moves by a fraction of a texel.
+#include <sinew/animation/error.hpp>
+#include <sinew/engine/camera.hpp>
+#include <sinew/engine/context.hpp>
+#include <sinew/engine/framebuffer.hpp>
+#include <sinew/engine/geometry.hpp>
+#include <sinew/engine/mesh.hpp>
+#include <sinew/engine/shader.hpp>
+#include <sinew/shadows/cascades.hpp>
+#include <sinew/shadows/shadow_map.hpp>
+#include <sinew/shadows/shadow_map_view.hpp>
+#include <sinew/shadows/shadow_uniforms.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace {
+
+using namespace sinew;
+using namespace sinew::shadows;
+namespace fs = std::filesystem;
+
+constexpr int width = 320, height = 200;
+constexpr float aspect = float(width) / float(height);
+
+struct Object {
+    const engine::Mesh* mesh;
+    glm::mat4 model;
+    bool caster = true;
+    bool receiver = true;
+};
+
+class ShadowGl : public ::testing::TestWithParam<engine::Api> {
+protected:
+    void SetUp() override {
+        engine::ContextDesc desc;
+        desc.api = GetParam();
+        context_ = engine::create_headless_context(desc);
+        depth_ = build_depth_programs(library_, GetParam());
+        term_ = engine::build_program(library_, GetParam(), {"shadow_term.vert", "shadow_term.frag"});
+        plane_ = engine::upload(engine::make_plane(20.0f));
+        cube_ = engine::upload(engine::make_cube(0.5f));
+        target_ = engine::RenderTarget(width, height);
+    }
+    void TearDown() override {
+        EXPECT_EQ(context_->check_errors("test end"), 0);
+        EXPECT_EQ(context_->error_count(), 0) << "GL errors";
+    }
+
+    // The shadow term seen by `view_camera` with cascades `set` (fitted to cascade_view).
+    // mode 0: r = visibility, g = (cascade + 1) / 8; mode 2: shaded and tinted by cascade.
+    engine::Image render(const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& objects,
+                         const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
+                         const DepthBias& bias = {}, int pcf_radius = 1) {
+        maps.render(set, bias, [&](int, const Cascade& c) {
+            for (const Object& o : objects) {
+                if (!o.caster) continue;
+                set_depth_uniforms(depth_.static_mesh, c.light_view_proj, o.model);
+                o.mesh->draw();
+            }
+        });
+        return receive(set, maps, objects, view_camera, cascade_view, mode, bias, pcf_radius);
+    }
+
+    // The receiver pass alone, over maps already drawn.
+    engine::Image receive(const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& objects,
+                          const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
+                          const DepthBias& bias = {}, int pcf_radius = 1) {
+        target_.bind();
+        glClearColor(0, 0, 0, 1);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        ShadowSampling sampling;
+        sampling.normal_offset_texels = bias.normal_offset_texels;
+        sampling.pcf_radius = pcf_radius;
+        set_shadow_uniforms(term_, set, maps, 1, sampling);
+        const glm::mat4 view = view_camera.view(), projection = view_camera.projection(aspect);
+        glUniformMatrix4fv(term_.uniform("uView"), 1, GL_FALSE, &view[0][0]);
+        glUniformMatrix4fv(term_.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
+        glUniformMatrix4fv(term_.uniform("uCascadeView"), 1, GL_FALSE, &cascade_view[0][0]);
+        glUniform1i(term_.uniform("uShadowTermMode"), mode);
+        const glm::vec3 base(0.85f, 0.82f, 0.78f);
+        glUniform3fv(term_.uniform("uBaseColor"), 1, &base[0]);
+        for (const Object& o : objects) {
+            if (!o.receiver) continue;
+            glUniformMatrix4fv(term_.uniform("uModel"), 1, GL_FALSE, &o.model[0][0]);
+            o.mesh->draw();
+        }
+        engine::Image image = target_.read();
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        return image;
+    }
+
+    // The world point on the plane y = 0 under pixel (x, y) of the camera.
+    static glm::vec3 plane_point(const engine::Camera& camera, int x, int y) {
+        const glm::mat4 inverse = glm::inverse(camera.view_projection(aspect));
+        const glm::vec2 ndc((float(x) + 0.5f) / float(width) * 2.0f - 1.0f, 1.0f - (float(y) + 0.5f) / float(height) * 2.0f);
+        glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f), b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+        const glm::vec3 p = glm::vec3(a) / a.w, q = glm::vec3(b) / b.w;
+        const float t = p.y / (p.y - q.y);
+        return p + (q - p) * t;
+    }
+
+    void save(const engine::Image& image, const std::string& name) {
+        const fs::path out = fs::path(SINEW_TEST_OUT) / "shadows";
+        fs::create_directories(out);
+        engine::save_image(image, out / (name + "_" + std::string(engine::api_name(GetParam())) + ".png"));
+    }
+
+    static float visibility(const engine::Image& image, int x, int y) { return float(image.pixel(x, y)[0]) / 255.0f; }
+    // Mode 0 writes a cascade index or a visibility or a Lambert term on every surface pixel;
+    // the background is cleared to black.
+    static bool is_surface(const engine::Image& image, int x, int y) {
+        const auto* p = image.pixel(x, y);
+        return p[0] > 0 || p[1] > 0 || p[2] > 0;
+    }
+
+    std::unique_ptr<engine::Context> context_;
+    engine::ShaderLibrary library_;
+    DepthPrograms depth_;
+    engine::Program term_;
+    engine::Mesh plane_, cube_;
+    engine::RenderTarget target_;
+};
+
+engine::Camera look(glm::vec3 position, glm::vec3 target, float fov = 50.0f, float near_plane = 0.5f,
+                    float far_plane = 60.0f) {
+    engine::Camera c;
+    c.position = position;
+    c.target = target;
+    c.fov_y_degrees = fov;
+    c.near_plane = near_plane;
+    c.far_plane = far_plane;
+    return c;
+}
+
+TEST_P(ShadowGl, BoxShadowLandsWhereTheLightProjectionSays) {
+    const engine::Camera camera = look({0, 7, 6}, {0, 0, 0});
+    const glm::mat4 box = glm::scale(glm::translate(glm::mat4(1), {0.0f, 2.0f, 0.0f}), glm::vec3(2.0f));
+    CascadeSettings settings;
+    settings.count = 2;
+    settings.resolution = 1024;
+    const Aabb scene{{-20, -0.1f, -20}, {20, 3.1f, 20}};
+    const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0}, scene);
+    const ShadowMapArray maps(settings.resolution, settings.count);
+    // The plane alone receives, so every pixel shows the plane; the box only casts.
+    const engine::Image term =
+        render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box, true, false}}, camera, camera.view());
+
+    const glm::mat4 view = camera.view();
+    int shadowed = 0, lit = 0, wrong = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const glm::vec3 p = plane_point(camera, x, y);
+            const float depth = -(view * glm::vec4(p, 1)).z;
+            int cascade = -1;
+            for (int i = 0; i < set.count && cascade < 0; ++i)
+                if (depth < set.splits[std::size_t(i) + 1]) cascade = i;
+            if (cascade < 0) continue;
+            const Cascade& c = set.cascades[std::size_t(cascade)];
+            // Where the projection puts this point and the box's footprint, in texels.
+            const glm::vec3 t = shadow_texel_position(c, settings.resolution, p);
+            glm::vec2 lo(1e9f), hi(-1e9f);
+            for (const glm::vec3& corner : Aabb{{-1.0f, 1.0f, -1.0f}, {1.0f, 3.0f, 1.0f}}.corners()) {
+                const glm::vec3 b = shadow_texel_position(c, settings.resolution, corner);
+                lo = glm::min(lo, glm::vec2(b));
+                hi = glm::max(hi, glm::vec2(b));
+            }
+            // 3 texels of slack for the 3x3 kernel and the bilinear taps, in the coarser of this
+            // cascade and the next one (which the blend band mixes in).
+            const float coarsest = cascade + 1 < set.count ? set.cascades[std::size_t(cascade) + 1].texel_world_size
+                                                           : c.texel_world_size;
+            const float margin = 3.0f * coarsest / c.texel_world_size;
+            const bool inside = t.x > lo.x + margin && t.x < hi.x - margin && t.y > lo.y + margin && t.y < hi.y - margin;
+            const bool outside = t.x < lo.x - margin || t.x > hi.x + margin || t.y < lo.y - margin || t.y > hi.y + margin;
+            const float v = visibility(term, x, y);
+            if (inside) {
+                ++shadowed;
+                if (v > 0.05f) ++wrong;
+            } else if (outside) {
+                ++lit;
+                if (v < 0.95f) ++wrong;
+            }
+        }
+    EXPECT_GT(shadowed, 500) << "the box's shadow should cover a good patch of the frame";
+    EXPECT_GT(lit, 20000);
+    EXPECT_EQ(wrong, 0) << "pixels whose shadow term disagrees with the light projection";
+
+    // A frame to look at: the box drawn too, tinted by cascade; and the shadow-map layers.
+    save(render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box}}, camera, camera.view(), 2), "box_tinted");
+    save(render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box}}, camera, camera.view(), 1), "box_lit");
+    const ShadowMapView view_layers(library_, GetParam());
+    const engine::Image layers = view_layers.render(maps, 256);
+    EXPECT_EQ(layers.width, 2 * 256 + 4);
+    // The box is the only thing above the plane: its depth is nearer the light (darker).
+    const auto* centre = layers.pixel(128, 128);
+    const auto* edge = layers.pixel(8, 8);
+    EXPECT_LT(centre[0], edge[0]) << "cascade 0 should show the box darker than the plane";
+    save(layers, "box_shadowmaps");
+}
+
+TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
+    const engine::Camera camera = look({0, 6, 12}, {0, 0, -10}, 60.0f, 0.5f, 80.0f);
+    for (const glm::vec3 light : {glm::vec3(0, -1, 0), glm::vec3(-0.4f, -1.0f, -0.3f), glm::vec3(0.7f, -0.5f, 0.2f)}) {
+        CascadeSettings settings;
+        settings.count = 4;
+        settings.resolution = 1024;
+        const Aabb scene{{-20, -0.1f, -20}, {20, 0.1f, 20}};
+        const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), light, scene);
+        const ShadowMapArray maps(settings.resolution, settings.count);
+        auto acne_fraction = [&](const DepthBias& bias) {
+            const engine::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
+            int surface = 0, acne = 0;
+            for (int y = 0; y < height; ++y)
+                for (int x = 0; x < width; ++x) {
+                    if (!is_surface(term, x, y)) continue;
+                    ++surface;
+                    if (visibility(term, x, y) < 0.99f) ++acne;
+                }
+            EXPECT_GT(surface, width * height / 3);
+            return double(acne) / double(std::max(surface, 1));
+        };
+        const double biased = acne_fraction(DepthBias{});
+        const double unbiased = acne_fraction(DepthBias{0.0f, 0.0f, 0.0f});
+        std::printf("light (%g, %g, %g): self-shadowed plane pixels %.4f%% with the default bias, %.2f%% without\n",
+                    double(light.x), double(light.y), double(light.z), 100 * biased, 100 * unbiased);
+        EXPECT_LE(biased, 0.001) << "light (" << light.x << ", " << light.y << ", " << light.z << ")";
+        // The contrast: a slanted light without bias does show acne, so the check can see it.
+        if (light.x != 0.0f) {
+            EXPECT_GT(unbiased, 0.01);
+        }
+    }
+}
+
+TEST_P(ShadowGl, OutsideTheMapReadsLit) {
+    // Cascades fitted to a narrow camera; an overview camera sees the plane far beyond its map.
+    const engine::Camera narrow = look({0, 4, 6}, {0, 0, 0}, 20.0f, 0.5f, 10.0f);
+    const engine::Camera overview = look({0, 40, 0.01f}, {0, 0, 0}, 60.0f, 1.0f, 100.0f);
+    CascadeSettings settings;
+    settings.count = 1;
+    settings.resolution = 512;
+    // A slab covering everything: every texel of the map is in shadow, the edges included,
+    // so clamp-to-edge would smear shadow over the whole plane.
+    const glm::mat4 slab = glm::scale(glm::translate(glm::mat4(1), {0, 3, 0}), {80, 0.2f, 80});
+    const Aabb scene{{-40, -0.1f, -40}, {40, 3.2f, 40}};
+    const CascadeSet set = compute_cascades(settings, cascade_camera(narrow, aspect), {0, -1, 0}, scene);
+    const ShadowMapArray maps(settings.resolution, 1);
+    const engine::Image term =
+        render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, slab, true, false}}, overview, narrow.view());
+    const Cascade& c = set.cascades[0];
+    const glm::mat4 narrow_view = narrow.view();
+    int inside = 0, outside = 0, wrong = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            if (!is_surface(term, x, y)) continue;
+            const glm::vec3 p = plane_point(overview, x, y);
+            const float depth = -(narrow_view * glm::vec4(p, 1)).z;
+            if (depth < set.splits[0] + 0.2f || depth > set.splits[1] - 0.2f) continue;
+            const glm::vec3 t = shadow_texel_position(c, settings.resolution, p);
+            const float m = 3.0f, r = float(settings.resolution);
+            const bool in = t.x > m && t.x < r - m && t.y > m && t.y < r - m;
+            const bool out = t.x < -m || t.x > r + m || t.y < -m || t.y > r + m;
+            const float v = visibility(term, x, y);
+            if (in) {
+                ++inside;
+                if (v > 0.05f) ++wrong;
+            } else if (out) {
+                ++outside;
+                if (v < 0.99f) ++wrong;
+            }
+        }
+    EXPECT_GT(inside, 100);
+    EXPECT_GT(outside, 1000);
+    EXPECT_EQ(wrong, 0);
+    save(term, "outside_map_term");
+}
+
+// A static scene; only the camera the cascades follow moves, by a fraction of the finest
+// texel per frame, so any change in the picture is the shadow swimming (the view stays put).
+double changed_fraction(ShadowGl& test, bool stable, std::vector<Object> objects, const engine::Camera& view,
+                        engine::Image* last_frame,
+                        const std::function<engine::Image(const CascadeSet&, const ShadowMapArray&,
+                                                          const std::vector<Object>&, const engine::Camera&,
+                                                          const glm::mat4&)>& render) {
+    CascadeSettings settings;
+    settings.count = 4;
+    settings.resolution = 1024;
+    settings.stable = stable;
+    const Aabb scene{{-20, -0.1f, -20}, {20, 4.0f, 20}};
+    const glm::vec3 light(-0.4f, -1.0f, -0.3f);
+    const ShadowMapArray maps(settings.resolution, settings.count);
+    const float texel = compute_cascades(settings, cascade_camera(view, aspect), light, scene).cascades[0].texel_world_size;
+    engine::Image previous;
+    double worst = 0;
+    for (int frame = 0; frame < 8; ++frame) {
+        engine::Camera moving = view;
+        const glm::vec3 step = glm::vec3(0.37f, 0.11f, 0.23f) * texel * float(frame);
+        moving.position += step;
+        moving.target += step;
+        const CascadeSet set = compute_cascades(settings, cascade_camera(moving, aspect), light, scene);
+        const engine::Image image = render(set, maps, objects, view, moving.view());
+        if (frame > 0) {
+            std::size_t changed = 0;
+            for (int y = 0; y < height; ++y)
+                for (int x = 0; x < width; ++x)
+                    if (std::abs(int(image.pixel(x, y)[0]) - int(previous.pixel(x, y)[0])) > 2) ++changed;
+            worst = std::max(worst, double(changed) / double(width * height));
+        }
+        previous = image;
+    }
+    (void)test;
+    if (last_frame) *last_frame = previous;
+    return worst;
+}
+
+TEST_P(ShadowGl, StableCascadesDoNotSwimUnderSubTexelCameraMoves) {
+    std::vector<Object> objects = {{&plane_, glm::mat4(1)}};
+    // Casters at increasing distance, some rotated, so their shadow edges cross texels at angles.
+    for (int i = 0; i < 6; ++i) {
+        const float z = -2.0f - 5.0f * float(i) * float(i) * 0.3f - 2.0f * float(i);
+        const glm::mat4 m = glm::rotate(glm::translate(glm::mat4(1), {float(i % 2) * 3.0f - 1.5f, 1.0f + 0.3f * i, z}),
+                                        0.4f * float(i) + 0.3f, glm::vec3(0, 1, 0));
+        objects.push_back({&cube_, glm::scale(m, glm::vec3(1.0f + 0.5f * float(i)))});
+    }
+    const engine::Camera view = look({0.3f, 3.0f, 6.0f}, {0.0f, 0.0f, -12.0f}, 60.0f, 0.3f, 60.0f);
+    auto draw = [&](const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& o,
+                    const engine::Camera& camera, const glm::mat4& cascade_view) {
+        return render(set, maps, o, camera, cascade_view);
+    };
+    engine::Image frame;
+    const double stable = changed_fraction(*this, true, objects, view, &frame, draw);
+    const double unstable = changed_fraction(*this, false, objects, view, nullptr, draw);
+    std::printf("[%s] pixels whose shadow term changed per frame (worst of 7): stable %.4f%%, unstable %.4f%%\n",
+                std::string(engine::api_name(GetParam())).c_str(), 100.0 * stable, 100.0 * unstable);
+    EXPECT_LT(stable, 0.001);
+    EXPECT_GT(unstable, stable) << "the tight fit should swim more than the stable one";
+    save(frame, "stability_term");
+    // The same scene lit and tinted by cascade, and its four shadow-map layers, to look at.
+    CascadeSettings settings;
+    settings.count = 4;
+    settings.resolution = 1024;
+    const CascadeSet set = compute_cascades(settings, cascade_camera(view, aspect), {-0.4f, -1.0f, -0.3f},
+                                            Aabb{{-20, -0.1f, -20}, {20, 4.0f, 20}});
+    const ShadowMapArray maps(settings.resolution, settings.count);
+    save(render(set, maps, objects, view, view.view(), 2), "scene_tinted");
+    save(render(set, maps, objects, view, view.view(), 1), "scene_lit");
+    save(ShadowMapView(library_, GetParam()).render(maps, 200), "scene_shadowmaps");
+}
+
+// Single maps: a spot light (perspective) and a directional light (orthographic) over a box.
+TEST_P(ShadowGl, SingleMapShadowLandsWhereTheLightProjectionSays) {
+    const engine::Program program = engine::build_program(
+        library_, GetParam(), {"shadow_term.vert", "shadow_term.frag", "#define SINEW_SHADOW_SINGLE 1\n"});
+    const engine::Camera camera = look({0, 7, 6}, {0, 0, 0});
+    const glm::mat4 box = glm::scale(glm::translate(glm::mat4(1), {0.0f, 2.0f, 0.0f}), glm::vec3(2.0f));
+    const Aabb box_bounds{{-1.0f, 1.0f, -1.0f}, {1.0f, 3.0f, 1.0f}};
+    const ShadowMap map(1024);
+    const int resolution = map.resolution();
+    const LightMatrices lights[] = {
+        spot_light({0, 8, 0}, {0, -1, 0}, 70.0f, 0.5f, 20.0f, resolution),
+        directional_light({0, -1, 0}, Aabb{{-20, -0.1f, -20}, {20, 3.1f, 20}}, resolution),
+    };
+    for (const LightMatrices& light : lights) {
+        map.render(light, DepthBias{}, [&](const LightMatrices& l) {
+            set_depth_uniforms(depth_.static_mesh, l.view_proj, box);
+            cube_.draw();
+            set_depth_uniforms(depth_.static_mesh, l.view_proj, glm::mat4(1));
+            plane_.draw();
+        });
+        target_.bind();
+        glClearColor(0, 0, 0, 1);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        set_single_shadow_uniforms(program, light, map, 2);
+        const glm::mat4 view = camera.view(), projection = camera.projection(aspect), model(1.0f);
+        glUniformMatrix4fv(program.uniform("uView"), 1, GL_FALSE, &view[0][0]);
+        glUniformMatrix4fv(program.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
+        glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
+        glUniform1i(program.uniform("uShadowTermMode"), 0);
+        plane_.draw();
+        const engine::Image term = target_.read();
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+        auto texel = [&](glm::vec3 p) {
+            const glm::vec4 clip = light.view_proj * glm::vec4(p, 1.0f);
+            return (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * float(resolution);
+        };
+        glm::vec2 lo(1e9f), hi(-1e9f);
+        for (const glm::vec3& corner : box_bounds.corners()) {
+            lo = glm::min(lo, texel(corner));
+            hi = glm::max(hi, texel(corner));
+        }
+        int shadowed = 0, lit = 0, wrong = 0;
+        const float margin = 3.0f;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const glm::vec2 t = texel(plane_point(camera, x, y));
+                const float v = visibility(term, x, y);
+                if (t.x > lo.x + margin && t.x < hi.x - margin && t.y > lo.y + margin && t.y < hi.y - margin) {
+                    ++shadowed;
+                    if (v > 0.05f) ++wrong;
+                } else if (t.x < lo.x - margin || t.x > hi.x + margin || t.y < lo.y - margin || t.y > hi.y + margin) {
+                    ++lit;  // inside the map or outside it (the spot's cone ends inside the frame)
+                    if (v < 0.99f) ++wrong;
+                }
+            }
+        EXPECT_GT(shadowed, 500) << (light.perspective ? "spot" : "directional");
+        EXPECT_GT(lit, 20000);
+        EXPECT_EQ(wrong, 0) << (light.perspective ? "spot" : "directional");
+        save(term, light.perspective ? "spot_term" : "directional_term");
+    }
+}
+
+// A skinned caster (every vertex on joint 0) goes through skinning.glsl in the depth pass:
+// moving the joint moves the shadow.
+TEST_P(ShadowGl, SkinnedCasterShadowFollowsItsPalette) {
+    struct SkinnedVertex {
+        glm::vec3 position;
+        glm::vec3 normal;
+        std::uint8_t joints[4];
+        float weights[4];
+    };
+    const engine::MeshData cube = engine::make_cube(1.0f);
+    std::vector<SkinnedVertex> vertices;
+    for (const auto& v : cube.vertices) vertices.push_back({v.position, v.normal, {0, 1, 0, 0}, {1, 0, 0, 0}});
+    const engine::VertexAttribute attributes[] = {
+        {engine::attribute::position, 3, GL_FLOAT, offsetof(SkinnedVertex, position)},
+        {engine::attribute::normal, 3, GL_FLOAT, offsetof(SkinnedVertex, normal)},
+        {engine::attribute::joints, 4, GL_UNSIGNED_BYTE, offsetof(SkinnedVertex, joints), true},
+        {engine::attribute::weights, 4, GL_FLOAT, offsetof(SkinnedVertex, weights)},
+    };
+    const engine::Mesh skinned(std::as_bytes(std::span(vertices)), GLsizei(sizeof(SkinnedVertex)), attributes,
+                               cube.indices);
+    const engine::Camera camera = look({0, 14, 0.01f}, {0, 0, 0});
+    CascadeSettings settings;
+    settings.count = 1;
+    settings.resolution = 1024;
+    const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0},
+                                            Aabb{{-20, -0.1f, -20}, {20, 4.0f, 20}});
+    const ShadowMapArray maps(settings.resolution, 1);
+    auto pixel_of = [&](glm::vec3 p) {
+        const glm::vec4 clip = camera.view_projection(aspect) * glm::vec4(p, 1);
+        const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+        return glm::ivec2(int((ndc.x * 0.5f + 0.5f) * width), int((0.5f - ndc.y * 0.5f) * height));
+    };
+    for (const float shift : {0.0f, 4.0f}) {
+        // Joint 0: a translation by (shift, 2.5, 0), as three rows of an affine 3x4 matrix.
+        const glm::vec4 palette[3] = {{1, 0, 0, shift}, {0, 1, 0, 2.5f}, {0, 0, 1, 0}, };
+        maps.render(set, DepthBias{}, [&](int, const Cascade& c) {
+            set_depth_uniforms(depth_.skinned_mesh, c.light_view_proj, glm::mat4(1));
+            glUniform4fv(depth_.skinned_mesh.uniform("uPalette"), 3, &palette[0][0]);
+            skinned.draw();
+        });
+        const engine::Image term = receive(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view());
+        const glm::ivec2 under = pixel_of({shift, 0, 0}), beside = pixel_of({shift == 0 ? 4.0f : 0.0f, 0, 0});
+        EXPECT_LT(visibility(term, under.x, under.y), 0.05f) << "shift " << shift;
+        EXPECT_GT(visibility(term, beside.x, beside.y), 0.95f) << "shift " << shift;
+    }
+}
+
+TEST_P(ShadowGl, DepthPassRestoresTheCallersState) {
+    const ShadowMapArray maps(256, 2);
+    CascadeSettings settings;
+    settings.count = 2;
+    settings.resolution = 256;
+    const CascadeSet set = compute_cascades(settings, cascade_camera(look({0, 2, 5}, {0, 0, 0}), aspect), {0, -1, 0});
+    target_.bind();
+    glViewport(3, 4, 50, 60);
+    glDisable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    int calls = 0;
+    maps.render(set, DepthBias{}, [&](int i, const Cascade&) {
+        EXPECT_EQ(i, calls++);
+        GLint viewport[4];
+        glGetIntegerv(GL_VIEWPORT, viewport);
+        EXPECT_EQ(viewport[2], 256);
+        EXPECT_TRUE(glIsEnabled(GL_POLYGON_OFFSET_FILL));
+    });
+    EXPECT_EQ(calls, 2);
+    GLint framebuffer = 0, viewport[4] = {}, func = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &framebuffer);
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    glGetIntegerv(GL_DEPTH_FUNC, &func);
+    EXPECT_EQ(GLuint(framebuffer), target_.framebuffer());
+    EXPECT_EQ(viewport[0], 3);
+    EXPECT_EQ(viewport[3], 60);
+    EXPECT_FALSE(glIsEnabled(GL_DEPTH_TEST));
+    EXPECT_FALSE(glIsEnabled(GL_POLYGON_OFFSET_FILL));
+    EXPECT_EQ(func, GL_LEQUAL);
+    glDepthFunc(GL_LESS);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+TEST_P(ShadowGl, SkinnedDepthProgramBuildsAndShadowMapsAreMoveOnly) {
+    EXPECT_TRUE(depth_.static_mesh);
+    EXPECT_TRUE(depth_.skinned_mesh);
+    EXPECT_NE(depth_.skinned_mesh.uniform("uPalette"), -1);
+    ShadowMapArray a(256, 3);
+    const GLuint texture = a.texture();
+    ShadowMapArray b = std::move(a);
+    EXPECT_EQ(b.texture(), texture);
+    EXPECT_FALSE(a);
+    ShadowMap single(128);
+    EXPECT_TRUE(single);
+    EXPECT_THROW(ShadowMapArray(8, 1), sinew::Error);
+    EXPECT_THROW(ShadowMapArray(256, 9), sinew::Error);
+}
+
+INSTANTIATE_TEST_SUITE_P(Apis, ShadowGl, ::testing::Values(engine::Api::gl33, engine::Api::gles30),
+                         [](const auto& info) { return std::string(engine::api_name(info.param)); });
+
+}  // namespace

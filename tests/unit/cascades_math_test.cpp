@@ -1,0 +1,245 @@
+// Cascade fitting on the CPU: the split scheme, containment of every slice in its light box,
+// texel snapping and size stability (and their absence with stable off), culling, validation.
+#include <sinew/shadows/cascades.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+using namespace sinew::shadows;
+
+CascadeCamera make_camera(glm::vec3 position, glm::vec3 forward, float fov, float aspect, float near_plane,
+                          float far_plane) {
+    CascadeCamera c;
+    const glm::vec3 up = std::abs(glm::normalize(forward).y) > 0.95f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    c.view = glm::lookAt(position, position + forward, up);
+    c.fov_y_degrees = fov;
+    c.aspect = aspect;
+    c.near_plane = near_plane;
+    c.far_plane = far_plane;
+    return c;
+}
+
+glm::vec3 random_direction(std::mt19937& rng) {
+    std::normal_distribution<float> n(0.0f, 1.0f);
+    glm::vec3 d;
+    do d = glm::vec3(n(rng), n(rng), n(rng));
+    while (glm::length(d) < 1e-3f);
+    return glm::normalize(d);
+}
+
+TEST(CascadeSplits, PracticalSchemeLogarithmicUniformAndAverage) {
+    float log_splits[4], uniform_splits[4], half[4];
+    practical_splits(1, 1000, 1.0f, log_splits);
+    practical_splits(1, 1000, 0.0f, uniform_splits);
+    practical_splits(1, 1000, 0.5f, half);
+    const float expected_log[4] = {1, 10, 100, 1000};
+    const float expected_uniform[4] = {1, 334, 667, 1000};
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(log_splits[i], expected_log[i], 1e-3f * expected_log[i]) << i;
+        EXPECT_NEAR(uniform_splits[i], expected_uniform[i], 1e-3f) << i;
+        EXPECT_NEAR(half[i], 0.5f * (expected_log[i] + expected_uniform[i]), 1e-3f) << i;
+    }
+}
+
+TEST(CascadeSplits, ComputeUsesTheSchemeOrTheOverride) {
+    const CascadeCamera camera = make_camera({0, 0, 0}, {0, 0, -1}, 60, 1.5f, 1, 1000);
+    CascadeSettings s;
+    s.count = 3;
+    s.lambda = 1;
+    CascadeSet set = compute_cascades(s, camera, {0, -1, 0});
+    ASSERT_EQ(set.count, 3);
+    EXPECT_NEAR(set.splits[1], 10, 1e-3);
+    EXPECT_NEAR(set.cascades[2].near, 100, 1e-2);
+    EXPECT_FLOAT_EQ(set.cascades[2].far, 1000);
+    s.use_split_override = true;
+    s.split_override = {2, 5, 20, 50};
+    set = compute_cascades(s, camera, {0, -1, 0});
+    ASSERT_EQ(set.count, 3);
+    EXPECT_FLOAT_EQ(set.splits[0], 2);
+    EXPECT_FLOAT_EQ(set.cascades[1].near, 5);
+    EXPECT_FLOAT_EQ(set.cascades[1].far, 20);
+    // The blend band widens a cascade's fitted slice into its predecessor.
+    EXPECT_NEAR(set.cascades[1].fit_near, 5 - s.blend_band * 3, 1e-5);
+}
+
+TEST(CascadeSettings, ValidateSaysWhatIsWrong) {
+    CascadeSettings s;
+    EXPECT_EQ(s.validate(), "");
+    s.count = 9;
+    EXPECT_EQ(s.validate(), "cascades: count 9 is outside 1..8");
+    s.count = 2;
+    s.lambda = 1.5f;
+    EXPECT_EQ(s.validate(), "cascades: lambda 1.5 is outside 0..1");
+    s.lambda = 0.5f;
+    s.resolution = 8;
+    EXPECT_EQ(s.validate(), "cascades: resolution 8 is outside 16..8192");
+    s.resolution = 1024;
+    s.use_split_override = true;
+    s.split_override = {1, 5, 3};
+    EXPECT_EQ(s.validate(), "cascades: split 2 (3) must be greater than split 1");
+    CascadeCamera c;
+    c.near_plane = 0;
+    EXPECT_EQ(c.validate(), "cascades: near 0 must be greater than 0");
+    c.near_plane = 2;
+    c.far_plane = 1;
+    EXPECT_EQ(c.validate(), "cascades: far 1 must be greater than near 2");
+    // Invalid input gives an empty set, not a throw (this runs per frame).
+    EXPECT_EQ(compute_cascades(s, c, {0, -1, 0}).count, 0);
+}
+
+// Every corner of every fitted slice, and every corner of the scene bounds on the light side,
+// lies in the cascade's light box, for many random cameras and lights.
+void check_containment(bool stable) {
+    std::mt19937 rng(stable ? 1234u : 4321u);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int trial = 0; trial < 2000; ++trial) {
+        const float near_plane = 0.05f + 5.0f * u(rng);
+        const float far_plane = near_plane * (2.0f + 2000.0f * u(rng));
+        const glm::vec3 position = (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * 400.0f;
+        const CascadeCamera camera =
+            make_camera(position, random_direction(rng), 20 + 90 * u(rng), 0.5f + 2.5f * u(rng), near_plane, far_plane);
+        CascadeSettings s;
+        s.count = 1 + int(u(rng) * 7.99f);
+        s.lambda = u(rng);
+        s.resolution = 64 << int(u(rng) * 6.99f);
+        s.stable = stable;
+        Aabb scene{position - glm::vec3(50.0f), position + glm::vec3(50.0f, 80.0f, 50.0f)};
+        const CascadeSet set = compute_cascades(s, camera, random_direction(rng), scene);
+        ASSERT_EQ(set.count, s.count);
+        for (int i = 0; i < set.count; ++i) {
+            const Cascade& c = set.cascades[std::size_t(i)];
+            const float tolerance = 1e-4f * (c.box_max.z - c.box_min.z + c.box_max.x - c.box_min.x);
+            for (const glm::vec3& corner : c.corners) {
+                const glm::vec3 l = glm::vec3(c.light_view * glm::vec4(corner, 1.0f));
+                for (int k = 0; k < 3; ++k) {
+                    ASSERT_GE(l[k], c.box_min[k] - tolerance) << "trial " << trial << " cascade " << i << " axis " << k;
+                    ASSERT_LE(l[k], c.box_max[k] + tolerance) << "trial " << trial << " cascade " << i << " axis " << k;
+                }
+                // And in clip space, which is what the GPU clips against.
+                const glm::vec4 clip = c.light_view_proj * glm::vec4(corner, 1.0f);
+                for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(clip[k] / clip.w), 1.0f + 1e-4f) << trial;
+            }
+            // Casters anywhere in the scene bounds are never in front of the near plane.
+            for (const glm::vec3& corner : scene.corners())
+                ASSERT_LE((c.light_view * glm::vec4(corner, 1.0f)).z, c.box_max.z + tolerance) << trial;
+            EXPECT_NEAR(c.texel_world_size * float(s.resolution), 2.0f * std::max(c.box_max.x, c.box_max.y),
+                        1e-3f * c.texel_world_size * float(s.resolution));
+            // The sphere holds the slice.
+            for (const glm::vec3& corner : c.corners)
+                ASSERT_LE(glm::distance(corner, c.sphere_center), c.sphere_radius * (1 + 1e-4f) + 1e-4f);
+        }
+    }
+}
+
+TEST(CascadeFit, EverySliceCornerInsideItsLightBoxStable) { check_containment(true); }
+TEST(CascadeFit, EverySliceCornerInsideItsLightBoxTight) { check_containment(false); }
+
+// The texel phase: where the world origin falls within a shadow-map texel, per cascade.
+float phase_x(const Cascade& c, int resolution) {
+    const float x = shadow_texel_position(c, resolution, glm::vec3(0.0f)).x;
+    return x - std::floor(x);
+}
+float phase_distance(float a, float b) {
+    const float d = std::abs(a - b);
+    return std::min(d, 1.0f - d);
+}
+
+struct PhaseChange {
+    float max_phase_change = 0;  // texels
+    float max_size_change = 0;   // relative change of the ortho width
+};
+
+PhaseChange measure_translation(bool stable) {
+    CascadeSettings s;
+    s.count = 4;
+    s.resolution = 1024;
+    s.stable = stable;
+    const glm::vec3 light = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f));
+    const glm::vec3 forward = glm::normalize(glm::vec3(0.3f, -0.2f, -1.0f));
+    CascadeCamera camera = make_camera({3, 2, 5}, forward, 60, 16.0f / 9, 0.5f, 150);
+    const CascadeSet first = compute_cascades(s, camera, light);
+    PhaseChange result;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-0.45f, 0.45f);
+    for (int frame = 1; frame <= 40; ++frame) {
+        // Sub-texel steps of the finest cascade, in every direction.
+        const float texel = first.cascades[0].texel_world_size;
+        const glm::vec3 position = glm::vec3(3, 2, 5) + glm::vec3(u(rng), u(rng), u(rng)) * texel;
+        camera = make_camera(position, forward, 60, 16.0f / 9, 0.5f, 150);
+        const CascadeSet set = compute_cascades(s, camera, light);
+        for (int i = 0; i < s.count; ++i)
+            result.max_phase_change = std::max(result.max_phase_change,
+                                               phase_distance(phase_x(set.cascades[std::size_t(i)], s.resolution),
+                                                              phase_x(first.cascades[std::size_t(i)], s.resolution)));
+    }
+    return result;
+}
+
+PhaseChange measure_rotation(bool stable) {
+    CascadeSettings s;
+    s.count = 4;
+    s.resolution = 2048;
+    s.stable = stable;
+    const glm::vec3 light = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f));
+    std::mt19937 rng(11);
+    const CascadeSet first = compute_cascades(s, make_camera({0, 1, 0}, {0, 0, -1}, 55, 1.5f, 0.3f, 300), light);
+    PhaseChange result;
+    for (int frame = 0; frame < 50; ++frame) {
+        const CascadeSet set =
+            compute_cascades(s, make_camera({0, 1, 0}, random_direction(rng), 55, 1.5f, 0.3f, 300), light);
+        for (int i = 0; i < s.count; ++i) {
+            const float a = first.cascades[std::size_t(i)].box_max.x, b = set.cascades[std::size_t(i)].box_max.x;
+            result.max_size_change = std::max(result.max_size_change, std::abs(a - b) / a);
+        }
+    }
+    return result;
+}
+
+TEST(CascadeStability, StableKeepsTexelPhaseUnderSubTexelMoves) {
+    const PhaseChange stable = measure_translation(true);
+    const PhaseChange tight = measure_translation(false);
+    EXPECT_LT(stable.max_phase_change, 2e-3f);
+    // The contrast: without snapping the grid slides with the camera.
+    EXPECT_GT(tight.max_phase_change, 0.05f);
+    std::printf("texel phase change under sub-texel moves: stable %.5f texel, tight %.5f texel\n",
+                double(stable.max_phase_change), double(tight.max_phase_change));
+}
+
+TEST(CascadeStability, StableKeepsSizeWhenTheCameraTurns) {
+    const PhaseChange stable = measure_rotation(true);
+    const PhaseChange tight = measure_rotation(false);
+    EXPECT_LT(stable.max_size_change, 1e-5f);
+    EXPECT_GT(tight.max_size_change, 0.01f);
+    std::printf("ortho size change under rotation: stable %.2e, tight %.3f\n", double(stable.max_size_change),
+                double(tight.max_size_change));
+}
+
+TEST(CascadeCulling, BoxesTouchOnlyTheCascadesTheyOverlap) {
+    CascadeSettings s;
+    s.count = 3;
+    s.lambda = 1;
+    const CascadeCamera camera = make_camera({0, 2, 0}, {0, 0, -1}, 60, 1, 1, 1000);
+    const Aabb scene{{-2000, -1, -2000}, {2000, 50, 2000}};
+    const CascadeSet set = compute_cascades(s, camera, {0, -1, 0}, scene);
+    const Aabb near_box{{-0.5f, 0, -5.5f}, {0.5f, 1, -4.5f}};     // in the first slice
+    const Aabb far_box{{-5, 0, -505}, {5, 10, -495}};             // in the last slice only
+    const Aabb behind{{-1, 0, 400}, {1, 1, 402}};                  // behind the camera
+    const Aabb high_above{{-0.5f, 40, -5.5f}, {0.5f, 41, -4.5f}};  // above slice 0, toward the light
+    EXPECT_TRUE(cascade_touches(set.cascades[0], near_box));
+    EXPECT_FALSE(cascade_touches(set.cascades[2], near_box));
+    EXPECT_FALSE(cascade_touches(set.cascades[0], far_box));
+    EXPECT_TRUE(cascade_touches(set.cascades[2], far_box));
+    for (int i = 0; i < 3; ++i) EXPECT_FALSE(cascade_touches(set.cascades[std::size_t(i)], behind)) << i;
+    EXPECT_TRUE(cascade_touches(set.cascades[0], high_above));
+    EXPECT_FALSE(cascade_touches(set.cascades[0], Aabb{}));
+    EXPECT_EQ(cascade_mask(set, far_box), 4u);
+    EXPECT_EQ(cascade_mask(set, behind), 0u);
+    EXPECT_EQ(cascade_mask(set, near_box) & 1u, 1u);
+}
+
+}  // namespace
