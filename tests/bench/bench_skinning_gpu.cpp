@@ -1,0 +1,116 @@
+// Headless frame time on llvmpipe for 1, 10 and 50 demo characters at 1280x720, with the CPU
+// animation work and the palette upload timed separately.
+//
+// Each frame: every character samples its clip (its own phase), runs local-to-model and its
+// palette; then the ground and every character are drawn, each with one glUniform4fv for its
+// palette; glFinish closes the frame so the rasterizer's threads are counted.
+// Counters (medians with --benchmark_repetitions): frame_ms, animation_ms, upload_us,
+// palette_bytes per frame, and the two shares of the frame the issue sets targets for.
+#include <sinew/animation/animator.hpp>
+#include <sinew/animation/demo_character.hpp>
+#include <sinew/engine/camera.hpp>
+#include <sinew/engine/context.hpp>
+#include <sinew/engine/framebuffer.hpp>
+#include <sinew/engine/geometry.hpp>
+#include <sinew/engine/mesh.hpp>
+#include <sinew/engine/skinned_model.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+namespace {
+
+using namespace sinew;
+using Clock = std::chrono::steady_clock;
+
+struct Crowd {
+    std::unique_ptr<engine::Context> context;
+    animation::Model model = animation::make_demo_character();
+    engine::ShaderLibrary shaders;
+    std::unique_ptr<engine::SkinnedModel> gpu;
+    std::unique_ptr<engine::RenderTarget> target;
+    std::vector<animation::Animator> animators;
+    std::vector<engine::ModelPalettes> palettes;
+    std::vector<glm::mat4> worlds;
+    std::vector<float> phases;
+
+    explicit Crowd(int count) {
+        context = engine::create_headless_context({});
+        gpu = std::make_unique<engine::SkinnedModel>(*context, shaders, model);
+        target = std::make_unique<engine::RenderTarget>(1280, 720);
+        for (int i = 0; i < count; ++i) {
+            animators.emplace_back(model);
+            palettes.push_back(engine::make_palettes(model));
+            // A grid of 10 a row, 1.2 apart, facing the camera.
+            const float x = float(i % 10) * 1.2f - 5.4f, z = -float(i / 10) * 1.5f;
+            worlds.push_back(glm::translate(glm::mat4(1.0f), {x, 0.0f, z}));
+            phases.push_back(0.137f * float(i));
+        }
+    }
+};
+
+void BM_CrowdFrame(benchmark::State& state) {
+    const int count = int(state.range(0));
+    Crowd crowd(count);
+    engine::Camera camera;
+    camera.position = {0.0f, 3.0f, 9.0f};
+    camera.target = {0.0f, 0.9f, -3.0f};
+    const glm::mat4 view = camera.view(), projection = camera.projection(1280.0f / 720.0f);
+    const engine::Light light;
+    float time = 0.0f;
+    double animation_seconds = 0.0, upload_seconds = 0.0, frame_seconds = 0.0;
+    std::size_t bytes = 0;
+
+    for (auto _ : state) {
+        const auto frame_start = Clock::now();
+        time += 1.0f / 60.0f;
+        const auto animation_start = Clock::now();
+        for (int i = 0; i < count; ++i) {
+            animation::AnimatorInput input;
+            input.base = {0, time + crowd.phases[std::size_t(i)], animation::Wrap::loop};
+            crowd.animators[std::size_t(i)].update(input);
+            engine::compute_palettes(crowd.model, crowd.animators[std::size_t(i)].models(), crowd.palettes[std::size_t(i)]);
+        }
+        animation_seconds += std::chrono::duration<double>(Clock::now() - animation_start).count();
+
+        crowd.target->bind();
+        glClearColor(0.5f, 0.6f, 0.7f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        for (int i = 0; i < count; ++i)
+            crowd.gpu->draw(crowd.palettes[std::size_t(i)], crowd.worlds[std::size_t(i)], view, projection, light);
+        glFinish();
+        frame_seconds += std::chrono::duration<double>(Clock::now() - frame_start).count();
+
+        // The uploads alone, as many as the frame made, timed apart so their share is honest
+        // (inside the frame they interleave with draws).
+        const auto upload_start = Clock::now();
+        crowd.gpu->lit_program().use();
+        const GLint location = crowd.gpu->lit_program().uniform("uPalette");
+        for (int i = 0; i < count; ++i)
+            for (const auto& mesh : crowd.palettes[std::size_t(i)].meshes) engine::upload_palette(location, mesh);
+        glFinish();
+        upload_seconds += std::chrono::duration<double>(Clock::now() - upload_start).count();
+        bytes = 0;
+        for (const auto& p : crowd.palettes) bytes += p.bytes();
+    }
+    const double n = double(state.iterations());
+    state.counters["frame_ms"] = frame_seconds / n * 1e3;
+    state.counters["animation_ms"] = animation_seconds / n * 1e3;
+    state.counters["upload_us"] = upload_seconds / n * 1e6;
+    state.counters["palette_bytes"] = double(bytes);
+    state.counters["upload_share_%"] = 100.0 * upload_seconds / frame_seconds;
+    state.counters["animation_share_%"] = 100.0 * animation_seconds / frame_seconds;
+    if (crowd.context->check_errors("bench") > 0) state.SkipWithError("GL errors");
+}
+
+BENCHMARK(BM_CrowdFrame)->Arg(1)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
