@@ -18,7 +18,13 @@ endforeach()
 # The software rasterizer's sample reads model files too.
 target_link_libraries(08_software_raster PRIVATE sinew::import)
 
-file(GLOB sinew_command_sources CONFIGURE_DEPENDS viewer/*.cpp)
+# The scene the sinew command renders (demo or file, ground, casters, shadows), also used by
+# the benchmarks.
+add_library(sinew_scene STATIC viewer/scene.cpp)
+target_link_libraries(sinew_scene PUBLIC sinew_sample_support sinew::import sinew::shadows)
+target_include_directories(sinew_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
+
+file(GLOB sinew_command_sources CONFIGURE_DEPENDS viewer/cmd_*.cpp viewer/main.cpp)
 add_executable(sinew ${sinew_command_sources})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
@@ -26,5 +32,5 @@ find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # Dear ImGui's GLFW and OpenGL 3 backends are inside Debian's libimgui.a; their headers are here.
 target_include_directories(sinew PRIVATE /usr/include/imgui/backends)
-target_link_libraries(sinew PRIVATE sinew_sample_support sinew::import sinew::shadows
+target_link_libraries(sinew PRIVATE sinew_scene
   PkgConfig::imgui glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

@@ -6,12 +6,15 @@
 //               "model": "path/to/file.gltf",  // or "demo": true; relative to the spec's folder
 //               "clip": "walk", "time": 0.25, "size": [320, 240], "api": "gl33",
 //               "camera": "auto" | [x, y, z], "skeleton": false,
+//               "cascades": 4, "lambda": 0.75, "shadow_size": 1024, "stable": true,
+//               "show": "lit" | "cascades" | "shadowmaps",
 //               "thresholds": {"fail": 0.016, "fail_percent": 0.5, "hard_fail": 0.25},
-//               "checks": ["covers_pose", "ground_lit"],
+//               "checks": ["covers_pose", "ground_lit", "model_shadow"],
 //               "golden": "other.png"}]}        // optional, instead of NAME.png
 // Every case is rendered, checked (checks are semantic: "covers_pose" wants every CPU-skinned
-// vertex to land on a pixel the model changed; "ground_lit" wants the ground in front of the
-// model lit), and compared with its golden through the same comparison as `sinew compare`.
+// vertex to land on a pixel the model changed; "ground_lit" wants the ground beside the model
+// lit; "model_shadow" wants the ground where the light ray through the model's centre lands
+// darker than without the model), and compared with its golden through the same comparison as `sinew compare`.
 // --update writes the goldens of cases whose checks pass. --report writes index.html with
 // actual, golden and diff side by side. Exit 0 when every case passes, 1 when one fails.
 #include "commands.hpp"
@@ -105,6 +108,19 @@ std::vector<Case> parse_spec(const fs::path& path) {
                 k.scene.camera = glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
             }
             k.scene.skeleton = c.value("skeleton", false);
+            k.scene.cascades = c.value("cascades", 0);
+            if (k.scene.cascades < 0 || k.scene.cascades > shadows::max_cascades)
+                throw Error(where + ": 'cascades' must be 0.." + std::to_string(shadows::max_cascades));
+            k.scene.lambda = c.value("lambda", k.scene.lambda);
+            k.scene.shadow_size = c.value("shadow_size", k.scene.shadow_size);
+            k.scene.stable = c.value("stable", true);
+            k.scene.casters = c.value("casters", false);
+            const std::string show = c.value("show", std::string("lit"));
+            if (show == "cascades") k.scene.show = SceneOptions::Show::cascades;
+            else if (show == "shadowmaps") k.scene.show = SceneOptions::Show::shadowmaps;
+            else if (show != "lit") throw Error(where + ": 'show' must be lit, cascades or shadowmaps");
+            if (k.scene.show != SceneOptions::Show::lit && k.scene.cascades == 0)
+                throw Error(where + ": 'show': \"" + show + "\" needs \"cascades\" > 0");
             if (c.contains("thresholds")) {
                 const auto& t = c["thresholds"];
                 k.thresholds.fail = t.value("fail", k.thresholds.fail);
@@ -113,8 +129,10 @@ std::vector<Case> parse_spec(const fs::path& path) {
             }
             for (const auto& check : c.value("checks", json::array())) {
                 const auto name = check.get<std::string>();
-                if (name != "covers_pose" && name != "ground_lit")
-                    throw Error(where + ": unknown check '" + name + "' (covers_pose, ground_lit)");
+                if (name != "covers_pose" && name != "ground_lit" && name != "model_shadow")
+                    throw Error(where + ": unknown check '" + name + "' (covers_pose, ground_lit, model_shadow)");
+                if (k.scene.show == SceneOptions::Show::shadowmaps)
+                    throw Error(where + ": checks look at the lit frame; a shadowmaps case has none");
                 k.checks.push_back(name);
             }
             k.golden = c.value("golden", k.name + ".png");
@@ -182,6 +200,34 @@ void check_ground_lit(const Case& k, const Scene& scene, const engine::Image& fr
     if (luminance < 0.25)
         outcome.problems.push_back("ground_lit: the ground at (" + std::to_string(x) + ", " + std::to_string(y) +
                                    ") is dark (luminance " + std::to_string(luminance) + ")");
+}
+
+void check_model_shadow(const Case& k, const Scene& scene, const engine::Image& frame, const engine::Image& background,
+                        Outcome& outcome) {
+    if (!scene.has_shadows()) {
+        outcome.problems.push_back("model_shadow: the case has no shadows (\"cascades\": 0)");
+        return;
+    }
+    const auto& b = scene.bounds();
+    const glm::vec3 direction = scene.cascades().light_direction;
+    if (direction.y > -1e-3f) {
+        outcome.problems.push_back("model_shadow: the light does not shine down");
+        return;
+    }
+    const glm::vec3 center = b.center();
+    const glm::vec3 ground = center + direction * ((center.y - b.min.y) / -direction.y);
+    const glm::vec2 pixel = scene.project(ground, k.width, k.height);
+    const int x = int(pixel.x), y = int(pixel.y);
+    if (x < 0 || y < 0 || x >= k.width || y >= k.height) {
+        outcome.problems.push_back("model_shadow: where the model's shadow falls is outside the frame");
+        return;
+    }
+    const auto luminance = [](const std::uint8_t* p) { return (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0; };
+    const double with = luminance(frame.pixel(x, y)), without = luminance(background.pixel(x, y));
+    if (with > without - 0.08)
+        outcome.problems.push_back("model_shadow: the ground at (" + std::to_string(x) + ", " + std::to_string(y) +
+                                   ") is not darker with the model (" + std::to_string(with) + " against " +
+                                   std::to_string(without) + ")");
 }
 
 std::string html_escape(const std::string& s) {
@@ -268,7 +314,8 @@ int validate_command(cli::Args& args) {
         engine::RenderTarget target(k.width, k.height);
         target.bind();
         scene.draw(k.time, k.width, k.height);
-        const engine::Image frame = target.read();
+        const engine::Image frame = k.scene.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(k.height / 2)
+                                                                                   : target.read();
         const int errors_before = context->error_count();
         if (!k.checks.empty()) {
             scene.set_model_visible(false);
@@ -278,6 +325,7 @@ int validate_command(cli::Args& args) {
             for (const auto& check : k.checks) {
                 if (check == "covers_pose") check_covers_pose(k, scene, frame, background, o);
                 if (check == "ground_lit") check_ground_lit(k, scene, frame, o);
+                if (check == "model_shadow") check_model_shadow(k, scene, frame, background, o);
             }
         }
         if (context->check_errors("validate " + k.name) > errors_before || context->error_count() > 0)
