@@ -17,6 +17,8 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -86,8 +88,12 @@ int view_command(cli::Args& args) {
     const int frames = frames_text ? cli::parse_int("--frames", *frames_text, 1, 1000000) : 0;
     const auto shader_folder = args.value("--shaders");
     const auto screenshot = args.value("--screenshot");
-    const SceneOptions options = parse_scene_options(args);
+    // The viewer has 4 shadow cascades unless told otherwise (--cascades 0: none), so the panel
+    // can change them live.
+    const auto cascades_text = args.value("--cascades");
+    SceneOptions options = parse_scene_options(args);
     args.finish();
+    options.cascades = cascades_text ? cli::parse_int("--cascades", *cascades_text, 0, 4) : 4;
     if (screenshot && frames == 0) throw Error("--screenshot needs --frames N (the shot is of the last frame)");
 
     engine::ContextDesc desc;
@@ -130,6 +136,8 @@ int view_command(cli::Args& args) {
     std::vector<float> full_mask(model.skeleton.size(), 1.0f);
     const std::vector<float> upper_mask =
         options.model.empty() ? animation::demo_upper_body_mask(model.skeleton) : full_mask;
+    int show_mode = options.show == SceneOptions::Show::cascades ? 1 : options.show == SceneOptions::Show::shadowmaps ? 2 : 0;
+    engine::Texture shadow_map_texture;
     double smoothed_ms = 0.0;
     Keys keys;
     auto last = std::chrono::steady_clock::now();
@@ -173,7 +181,32 @@ int view_command(cli::Args& args) {
                 ImGui::SameLine();
                 ImGui::Checkbox("wireframe", &wireframe);
             }
-            if (ImGui::Button("reset camera")) {
+            if (scene.has_shadows() && ImGui::CollapsingHeader("shadows", ImGuiTreeNodeFlags_DefaultOpen)) {
+            auto settings = scene.shadow_settings();
+            auto bias = scene.shadow_bias();
+            auto sampling = scene.shadow_sampling();
+            bool changed = ImGui::SliderInt("cascades", &settings.count, 1, 4);
+            changed |= ImGui::SliderFloat("lambda", &settings.lambda, 0.0f, 1.0f);
+            int resolution_step = int(std::log2(float(settings.resolution)));
+            if (ImGui::SliderInt("resolution", &resolution_step, 8, 12, "")) {
+                settings.resolution = 1 << resolution_step;
+                changed = true;
+            }
+            ImGui::SameLine();
+            ImGui::Text("%d", settings.resolution);
+            changed |= ImGui::Checkbox("stable", &settings.stable);
+            changed |= ImGui::SliderFloat("slope bias", &bias.slope, 0.0f, 6.0f);
+            changed |= ImGui::SliderFloat("constant bias (texels)", &bias.constant_texels, 0.0f, 8.0f);
+            changed |= ImGui::SliderFloat("normal offset (texels)", &sampling.normal_offset_texels, 0.0f, 6.0f);
+            changed |= ImGui::SliderInt("PCF radius", &sampling.pcf_radius, 0, 3);
+            if (changed) scene.configure_shadows(settings, bias, sampling);
+            ImGui::RadioButton("lit", &show_mode, 0);
+            ImGui::SameLine();
+            ImGui::RadioButton("cascades", &show_mode, 1);
+            ImGui::SameLine();
+            ImGui::RadioButton("shadow maps", &show_mode, 2);
+        }
+        if (ImGui::Button("reset camera")) {
                 const glm::vec3 offset = base_camera.position - base_camera.target;
                 orbit.distance = glm::length(offset);
                 orbit.yaw_degrees = glm::degrees(std::atan2(offset.x, offset.z));
@@ -245,7 +278,19 @@ int view_command(cli::Args& args) {
         scene.set_camera(camera);
         scene.set_skeleton_visible(skeleton);
         scene.set_wireframe(wireframe);
+        scene.set_show_cascades(show_mode == 1);
         scene.draw(input, w, h);
+        if (panel && show_mode == 2 && scene.has_shadows()) {
+            // The depth layers as an image in their own window (made after the scene's draw).
+            shadow_map_texture = engine::Texture(scene.shadow_maps_image(192), {GL_CLAMP_TO_EDGE, GL_LINEAR, GL_LINEAR, false});
+            glBindFramebuffer(GL_FRAMEBUFFER, 0);
+            glViewport(0, 0, w, h);
+            ImGui::SetNextWindowPos(ImVec2(10.0f, float(h) - 240.0f), ImGuiCond_FirstUseEver);
+            ImGui::Begin("shadow maps");
+            ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(shadow_map_texture.id())),
+                         ImVec2(float(shadow_map_texture.width()), float(shadow_map_texture.height())));
+            ImGui::End();
+        }
         if (panel) {
             ImGui::Render();
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

@@ -192,6 +192,17 @@ void Scene::depth_pass() {
     });
 }
 
+void Scene::configure_shadows(const shadows::CascadeSettings& settings, const shadows::DepthBias& bias,
+                              const shadows::ShadowSampling& sampling) {
+    if (!maps_) return;
+    if (const auto problem = settings.validate(); !problem.empty()) throw Error(problem);
+    if (settings.count != maps_->layers() || settings.resolution != maps_->resolution())
+        maps_ = std::make_unique<shadows::ShadowMapArray>(settings.resolution, settings.count);
+    shadow_settings_ = settings;
+    bias_ = bias;
+    sampling_ = sampling;
+}
+
 engine::Image Scene::shadow_maps_image(int cell_size) const {
     if (!maps_) throw Error("--show shadowmaps: the scene has no shadows");
     return map_view_->render(*maps_, cell_size, cascade_set_.count);

@@ -82,8 +82,14 @@ public:
         std::size_t triangles = 0;
     };
     std::span<const CascadeStats> cascade_stats() const { return {stats_.data(), std::size_t(cascade_set_.count)}; }
-    void set_shadow_settings(const shadows::CascadeSettings& settings) { shadow_settings_ = settings; }
+    // Changes the cascades (count and resolution reallocate the maps), the bias and the
+    // sampling of a scene built with shadows; does nothing without them.
+    void configure_shadows(const shadows::CascadeSettings& settings, const shadows::DepthBias& bias,
+                           const shadows::ShadowSampling& sampling);
+    void set_show_cascades(bool show) { show_cascades_ = show; }
     const shadows::CascadeSettings& shadow_settings() const { return shadow_settings_; }
+    const shadows::DepthBias& shadow_bias() const { return bias_; }
+    const shadows::ShadowSampling& shadow_sampling() const { return sampling_; }
 
 private:
     animation::Model model_;
