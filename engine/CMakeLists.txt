@@ -9,5 +9,5 @@ target_include_directories(sinew_engine PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sinew_engine
   PUBLIC sinew::animation PkgConfig::epoxy
-  PRIVATE OpenImageIO::OpenImageIO glfw)
+  PRIVATE OpenImageIO::OpenImageIO glfw ${CMAKE_DL_LIBS})
 sinew_embed_shaders(sinew_engine ${PROJECT_SOURCE_DIR}/shaders)

@@ -1,8 +1,7 @@
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/gl.hpp>
 
-#include <epoxy/egl.h>
-#include <epoxy/glx.h>
+#include <dlfcn.h>
 #include <sinew/animation/error.hpp>
 
 #include <cstdio>
@@ -84,13 +83,27 @@ void Context::install_debug_output() {
 
 namespace {
 
+bool has_current_context() {
+    const auto current = [](const char* library, const char* function) {
+        void* handle = dlopen(library, RTLD_LAZY | RTLD_NOLOAD);
+        if (!handle) return false;
+        using GetCurrent = void* (*)();
+        const auto get = reinterpret_cast<GetCurrent>(dlsym(handle, function));
+        const bool found = get && get() != nullptr;
+        dlclose(handle);
+        return found;
+    };
+    return current("libEGL.so.1", "eglGetCurrentContext") || current("libGLX.so.0", "glXGetCurrentContext") ||
+           current("libGL.so.1", "glXGetCurrentContext");
+}
+
 class AdoptedContext final : public Context {
 public:
     explicit AdoptedContext(const ContextDesc& desc) : Context(desc.api, desc.log) {
-        // Asking GL anything without a current context is undefined: check EGL and GLX first.
-        const bool current = (epoxy_has_egl() && eglGetCurrentContext() != EGL_NO_CONTEXT) ||
-                             (epoxy_has_glx(nullptr) && glXGetCurrentContext() != nullptr);
-        if (!current || epoxy_gl_version() == 0) throw Error("context: no GL context is current on this thread");
+        // Asking GL anything without a current context is undefined: ask EGL and GLX first,
+        // through whichever of them the process has loaded (a current context loaded it).
+        if (!has_current_context() || epoxy_gl_version() == 0)
+            throw Error("context: no GL context is current on this thread");
         if (epoxy_is_desktop_gl() != (desc.api == Api::gl33))
             throw Error(std::string("context: the current context is ") + (epoxy_is_desktop_gl() ? "desktop GL" : "GLES") +
                         ", not " + std::string(api_name(desc.api)));
