@@ -4,6 +4,9 @@
 // of a 4-term blend, far below a pixel).
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/demo_character.hpp>
+#include <sinew/animation/model_pose.hpp>
+#include <sinew/engine/camera.hpp>
+#include <sinew/engine/image.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/skinning.hpp>
 #include <sinew/engine/context.hpp>
@@ -13,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <limits>
 
 namespace {
@@ -111,5 +115,68 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, GpuSkinning, ::testing::ValuesIn(cases()), case_name);
+
+}  // namespace
+
+namespace {
+
+// A mesh with more joints than one draw may hold is split at import (a palette per part,
+// per-draw joint remap) and renders as the whole mesh does: Testwuson.X with a 16-joint limit
+// against the same file in one piece.
+TEST(PaletteSplit, SplitMeshRendersLikeTheUnsplitOne) {
+    for (auto api : {engine::Api::gl33, engine::Api::gles30}) {
+        engine::ContextDesc desc;
+        desc.api = api;
+        auto context = engine::create_headless_context(desc);
+        const engine::ShaderLibrary shaders;
+        const animation::Model whole = load("X/Testwuson.X", 1024);
+        const animation::Model split = load("X/Testwuson.X", 16);
+        ASSERT_GT(split.meshes.size(), whole.meshes.size());
+        ASSERT_GT(whole.max_palette_size(), 16u);
+        ASSERT_LE(split.max_palette_size(), 16u);
+
+        glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+        for (const auto& mesh : animation::pose_model(whole, 0, 0.3f))
+            for (const auto& p : mesh.positions) {
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+            }
+        engine::Camera camera;
+        camera.target = 0.5f * (lo + hi);
+        const float radius = 0.5f * glm::length(hi - lo);
+        camera.position = camera.target + glm::vec3(0.3f, 0.2f, 1.0f) * radius * 2.5f;
+        camera.near_plane = radius * 0.1f;
+        camera.far_plane = radius * 10.0f;
+        const glm::mat4 view = camera.view(), projection = camera.projection(1.0f);
+
+        const auto render = [&](const animation::Model& model) {
+            engine::SkinnedModel gpu(*context, shaders, model);
+            auto palettes = engine::make_palettes(model);
+            animation::Animator animator(model);
+            animation::AnimatorInput input;
+            input.base = {0, 0.3f, animation::Wrap::loop};
+            animator.update(input);
+            engine::compute_palettes(model, animator.models(), palettes);
+            engine::RenderTarget target(192, 192);
+            target.bind();
+            glClearColor(0, 0, 0, 1);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+            glEnable(GL_DEPTH_TEST);
+            gpu.draw(palettes, glm::mat4(1.0f), view, projection, {});
+            return target.read();
+        };
+        const engine::Image a = render(whole), b = render(split);
+        std::filesystem::create_directories(SINEW_TEST_OUT);
+        engine::save_image(b, std::string(SINEW_TEST_OUT) + "/palette_split_" + std::string(engine::api_name(api)) + ".png");
+        std::size_t drawn = 0;
+        for (std::size_t i = 0; i < a.rgba.size(); i += 4) drawn += a.rgba[i] + a.rgba[i + 1] + a.rgba[i + 2] > 0;
+        EXPECT_GT(drawn, a.rgba.size() / 4 / 20) << "the model covers a good part of the frame";
+        // Same triangles, same palette matrices: the frames match but for rounding in the blend.
+        const auto c = engine::compare_images(b, a, engine::CompareThresholds{2.0 / 255.0, 0.1, 0.25});
+        EXPECT_TRUE(engine::passes(c, {2.0 / 255.0, 0.1, 0.25}))
+            << engine::api_name(api) << ": " << c.failing_pixels << " pixels differ, max " << c.max_error;
+        EXPECT_EQ(context->error_count(), 0);
+    }
+}
 
 }  // namespace
