@@ -34,6 +34,12 @@ void BM_ShadowCost(benchmark::State& state) {
     viewer::Scene none(*context, shaders, demo_scene(0));
     viewer::Scene single(*context, shaders, demo_scene(1));
     viewer::Scene cascades(*context, shaders, demo_scene(4));
+    // The argument is the PCF radius of the lit pass: 0 is one hardware 2x2 tap a pixel.
+    for (viewer::Scene* s : {&single, &cascades}) {
+        auto sampling = s->shadow_sampling();
+        sampling.pcf_radius = int(state.range(0));
+        s->configure_shadows(s->shadow_settings(), s->shadow_bias(), sampling);
+    }
     engine::RenderTarget target(1280, 720);
     double seconds[3] = {0, 0, 0};
     float time = 0.0f;
@@ -62,7 +68,7 @@ void BM_ShadowCost(benchmark::State& state) {
     if (context->check_errors("bench_shadows") > 0) state.SkipWithError("GL errors");
 }
 
-BENCHMARK(BM_ShadowCost)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadowCost)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
