@@ -442,6 +442,108 @@ TEST(Skinning, DualQuaternionsKeepVolumeWhereLinearCollapses) {
     EXPECT_NEAR(glm::length(dq[0]), 1.0f, 1e-4f);
 }
 
+// The linear job runs in blocks of 4 or 8 vertices (the tail padded); every size, with and
+// without normals, in place or not, must match a vertex-at-a-time reference.
+struct SkinningCase {
+    std::vector<glm::mat4> palette;
+    std::vector<glm::u16vec4> slots;
+    std::vector<glm::vec4> weights;
+    std::vector<glm::vec3> positions, normals;
+};
+
+SkinningCase random_skinning_case(int n, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), s(0.5f, 2.0f), w01(0.0f, 1.0f);
+    SkinningCase c;
+    // Slots 0..7: rotation, non-uniform scale, translation. 8..11 the same, mirrored.
+    for (int i = 0; i < 12; ++i) {
+        glm::mat4 m = glm::translate(glm::mat4(1.0f), {5 * u(rng), 5 * u(rng), 5 * u(rng)}) *
+                      glm::mat4_cast(glm::normalize(glm::quat(u(rng), u(rng), u(rng), u(rng)))) *
+                      glm::scale(glm::mat4(1.0f), {s(rng), s(rng), s(rng)});
+        if (i >= 8) m = m * glm::scale(glm::mat4(1.0f), {-1, 1, 1});
+        c.palette.push_back(m);
+    }
+    for (int v = 0; v < n; ++v) {
+        // Mirrored and plain joints are not mixed: a half-mirrored blend is near singular and
+        // its normal ill-defined.
+        const int base = v % 3 == 0 ? 8 : 0, count = v % 3 == 0 ? 4 : 8;
+        glm::u16vec4 slot;
+        glm::vec4 w;
+        for (int i = 0; i < 4; ++i) {
+            slot[i] = std::uint16_t(base + int(rng() % unsigned(count)));
+            w[i] = v % 5 == 1 && i > 0 ? 0.0f : w01(rng) + 0.05f;  // some vertices on one joint
+        }
+        if (v % 7 == 3) slot[2] = 999;  // out of range: clamped to slot 11 (a mirrored one)
+        if (v % 7 == 3 && base == 0) w[2] = 0.0f;
+        c.slots.push_back(slot);
+        c.weights.push_back(w / (w.x + w.y + w.z + w.w));
+        c.positions.push_back({3 * u(rng), 3 * u(rng), 3 * u(rng)});
+        c.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0.01f)));
+    }
+    return c;
+}
+
+// One vertex at a time, straight from the definition.
+void reference_linear_skinning(const SkinningCase& c, std::vector<glm::vec3>& p, std::vector<glm::vec3>& n) {
+    p.resize(c.positions.size());
+    n.resize(c.positions.size());
+    const std::size_t last = c.palette.size() - 1;
+    for (std::size_t v = 0; v < c.positions.size(); ++v) {
+        glm::mat4 m(0.0f);
+        for (int i = 0; i < 4; ++i) m += c.palette[std::min<std::size_t>(c.slots[v][i], last)] * c.weights[v][i];
+        p[v] = glm::vec3(m * glm::vec4(c.positions[v], 1.0f));
+        glm::mat3 a(m);
+        glm::mat3 cofactor(glm::cross(a[1], a[2]), glm::cross(a[2], a[0]), glm::cross(a[0], a[1]));
+        glm::vec3 r = cofactor * c.normals[v];
+        n[v] = glm::normalize(r) * (glm::determinant(a) < 0.0f ? -1.0f : 1.0f);
+    }
+}
+
+TEST(Skinning, BlockedLinearMatchesTheReferenceAtEverySize) {
+    for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 31, 333}) {
+        SCOPED_TRACE(n);
+        const SkinningCase c = random_skinning_case(n, unsigned(100 + n));
+        std::vector<glm::vec3> ref_p, ref_n;
+        reference_linear_skinning(c, ref_p, ref_n);
+        std::vector<glm::vec3> out_p(n), out_n(n), only_p(n);
+        SkinningJob job{SkinningMethod::linear, c.palette, {}, c.slots, c.weights, c.positions, c.normals, out_p, out_n};
+        EXPECT_EQ(job.validate(), n <= 3);  // vertex 3 has an out-of-range slot
+        ASSERT_TRUE(job.run());
+        ASSERT_TRUE((SkinningJob{SkinningMethod::linear, c.palette, {}, c.slots, c.weights, c.positions, {}, only_p, {}}.run()));
+        for (int v = 0; v < n; ++v) {
+            SCOPED_TRACE(v);
+            expect_near(out_p[v], ref_p[v], 1e-5f * (1.0f + glm::length(ref_p[v])));
+            expect_near(out_n[v], ref_n[v], 1e-5f);
+            EXPECT_NEAR(glm::length(out_n[v]), 1.0f, 1e-6f);
+            EXPECT_EQ(only_p[v], out_p[v]);
+        }
+        // In place: each block reads all of its input before it writes.
+        std::vector<glm::vec3> in_place_p = c.positions, in_place_n = c.normals;
+        ASSERT_TRUE((SkinningJob{SkinningMethod::linear, c.palette, {}, c.slots, c.weights, in_place_p, in_place_n,
+                                 in_place_p, in_place_n}.run()));
+        for (int v = 0; v < n; ++v) {
+            EXPECT_EQ(in_place_p[v], out_p[v]);
+            EXPECT_EQ(in_place_n[v], out_n[v]);
+        }
+    }
+}
+
+TEST(Skinning, LinearEdgeCases) {
+    // No vertices: nothing to do, and nothing read.
+    std::vector<glm::mat4> palette{glm::mat4(1.0f)};
+    EXPECT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}}.run()));
+    // No palette: refused.
+    std::vector<glm::u16vec4> slots{{0, 0, 0, 0}};
+    std::vector<glm::vec4> weights{{1, 0, 0, 0}};
+    std::vector<glm::vec3> p{{1, 2, 3}}, n{{0, 0, 1}}, out_p(1), out_n(1);
+    EXPECT_FALSE((SkinningJob{SkinningMethod::linear, {}, {}, slots, weights, p, n, out_p, out_n}.run()));
+    // A degenerate blend (all-zero matrix) gives a zero normal, not NaN.
+    palette[0] = glm::mat4(0.0f);
+    ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, p, n, out_p, out_n}.run()));
+    EXPECT_EQ(out_n[0], glm::vec3(0.0f));
+    EXPECT_EQ(out_p[0], glm::vec3(0.0f));
+}
+
 TEST(ModelPose, BindPoseOfAHandBuiltModel) {
     // Two joints; a mesh with one vertex on each and one vertex split half-half.
     Transform root{};

@@ -30,7 +30,9 @@ bool to_dual_quaternions(std::span<const glm::mat4> palette, std::span<DualQuat>
 // the palette. Linear: normals go through the inverse transpose of the blended matrix (its
 // cofactor, sign-corrected; exact for any scale). Dual quaternion: through the blended
 // rotation. Normals come out unit length. Slots out of range are clamped to the last entry
-// by run() (validate() reports them). No allocation, no throw.
+// by run() (validate() reports them). Outputs may be the inputs' memory (in place). Linear
+// runs 4 vertices at a time, 8 where the CPU has AVX2 and FMA (picked at run time; the
+// results agree to float rounding). No allocation, no throw.
 struct SkinningJob {
     SkinningMethod method = SkinningMethod::linear;
     std::span<const glm::mat4> palette;            // linear: per palette slot (PaletteJob)
