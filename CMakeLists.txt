@@ -37,6 +37,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/sinew_shaders.cmake)
+include(cmake/sinew_library.cmake)
 
 include(cmake/sinew_dependencies.cmake)
 

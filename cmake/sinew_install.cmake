@@ -6,11 +6,7 @@ include(CMakePackageConfigHelpers)
 set(SINEW_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/sinew)
 set(SINEW_INSTALL_SHADERDIR ${CMAKE_INSTALL_DATADIR}/sinew/shaders)
 
-set(sinew_installed_targets sinew_animation sinew_import sinew_engine)
-if(TARGET sinew_shadows)
-  list(APPEND sinew_installed_targets sinew_shadows)
-endif()
-install(TARGETS ${sinew_installed_targets} EXPORT sinewTargets
+install(TARGETS sinew_animation sinew_import sinew_engine sinew_shadows EXPORT sinewTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
