@@ -117,30 +117,21 @@ public:
 
 std::unique_ptr<Context> adopt_current_context(const ContextDesc& desc) { return std::make_unique<AdoptedContext>(desc); }
 
-BufferHandle make_buffer() {
-    GLuint n = 0;
-    glGenBuffers(1, &n);
-    return BufferHandle(n);
+namespace {
+
+template <class Handle, class Generate>
+Handle generate(Generate gen) {
+    GLuint name = 0;
+    gen(1, &name);
+    return Handle(name);
 }
-VertexArrayHandle make_vertex_array() {
-    GLuint n = 0;
-    glGenVertexArrays(1, &n);
-    return VertexArrayHandle(n);
-}
-TextureHandle make_texture() {
-    GLuint n = 0;
-    glGenTextures(1, &n);
-    return TextureHandle(n);
-}
-FramebufferHandle make_framebuffer() {
-    GLuint n = 0;
-    glGenFramebuffers(1, &n);
-    return FramebufferHandle(n);
-}
-RenderbufferHandle make_renderbuffer() {
-    GLuint n = 0;
-    glGenRenderbuffers(1, &n);
-    return RenderbufferHandle(n);
-}
+
+}  // namespace
+
+BufferHandle make_buffer() { return generate<BufferHandle>(glGenBuffers); }
+VertexArrayHandle make_vertex_array() { return generate<VertexArrayHandle>(glGenVertexArrays); }
+TextureHandle make_texture() { return generate<TextureHandle>(glGenTextures); }
+FramebufferHandle make_framebuffer() { return generate<FramebufferHandle>(glGenFramebuffers); }
+RenderbufferHandle make_renderbuffer() { return generate<RenderbufferHandle>(glGenRenderbuffers); }
 
 }  // namespace sinew::engine

@@ -153,6 +153,25 @@ struct Character {
     float time;
 };
 
+// ns per joint over all characters, and the allocations the timed loop made per iteration.
+void report_per_joint(benchmark::State& state, int characters, std::size_t allocations_made) {
+    state.counters["ns_per_joint"] = benchmark::Counter(double(characters * joint_count),
+                                                         benchmark::Counter::kIsIterationInvariantRate |
+                                                             benchmark::Counter::kInvert);
+    state.counters["allocs_per_iter"] = double(allocations_made) / double(state.iterations());
+}
+
+// The palette both skinning benchmarks skin with: the clip at 0.5 s, through sinew's jobs.
+std::vector<glm::mat4> palette_at_half_second(const Setup& s) {
+    std::vector<glm::mat4> models(joint_count), palette(joint_count);
+    Pose locals(s.skeleton);
+    SamplingContext context(s.clip);
+    SamplingJob{&s.clip, 0.5f, Wrap::loop, &context, s.skeleton.rest(), locals}.run();
+    LocalToModelJob{&s.skeleton, locals, models}.run();
+    PaletteJob{models, s.palette_joints, s.inverse_bind, palette, {}, {}}.run();
+    return palette;
+}
+
 void BM_Sinew_SampleHierarchyPalette(benchmark::State& state) {
     const Setup& s = setup();
     const int characters = int(state.range(0));
@@ -176,21 +195,12 @@ void BM_Sinew_SampleHierarchyPalette(benchmark::State& state) {
         }
         benchmark::ClobberMemory();
     }
-    std::size_t after = allocations.load();
-    state.counters["ns_per_joint"] = benchmark::Counter(double(characters * joint_count),
-                                                         benchmark::Counter::kIsIterationInvariantRate |
-                                                             benchmark::Counter::kInvert);
-    state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
+    report_per_joint(state, characters, allocations.load() - before);
 }
 
 void BM_Sinew_Skinning(benchmark::State& state) {
     const Setup& s = setup();
-    std::vector<glm::mat4> models(joint_count), palette(joint_count);
-    Pose locals(s.skeleton);
-    SamplingContext context(s.clip);
-    SamplingJob{&s.clip, 0.5f, Wrap::loop, &context, s.skeleton.rest(), locals}.run();
-    LocalToModelJob{&s.skeleton, locals, models}.run();
-    PaletteJob{models, s.palette_joints, s.inverse_bind, palette, {}, {}}.run();
+    const std::vector<glm::mat4> palette = palette_at_half_second(s);
     std::vector<glm::vec3> out_p(vertex_count), out_n(vertex_count);
     std::size_t before = allocations.load();
     for (auto _ : state) {
@@ -254,21 +264,12 @@ void BM_Baseline_SampleHierarchyPalette(benchmark::State& state) {
         }
         benchmark::ClobberMemory();
     }
-    std::size_t after = allocations.load();
-    state.counters["ns_per_joint"] = benchmark::Counter(double(characters * joint_count),
-                                                         benchmark::Counter::kIsIterationInvariantRate |
-                                                             benchmark::Counter::kInvert);
-    state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
+    report_per_joint(state, characters, allocations.load() - before);
 }
 
 void BM_Baseline_Skinning(benchmark::State& state) {
     const Setup& s = setup();
-    std::vector<glm::mat4> models(joint_count), palette(joint_count);
-    Pose locals(s.skeleton);
-    SamplingContext context(s.clip);
-    SamplingJob{&s.clip, 0.5f, Wrap::loop, &context, s.skeleton.rest(), locals}.run();
-    LocalToModelJob{&s.skeleton, locals, models}.run();
-    PaletteJob{models, s.palette_joints, s.inverse_bind, palette, {}, {}}.run();
+    const std::vector<glm::mat4> palette = palette_at_half_second(s);
     std::vector<glm::vec3> out_p(vertex_count), out_n(vertex_count);
     std::size_t before = allocations.load();
     for (auto _ : state) {
