@@ -3,8 +3,6 @@
 #include "phong.glsl"
 #ifdef SINEW_SHADOWS
 #include "shadow.glsl"
-in vec3 vWorldPosition;
-in vec3 vWorldNormal;
 uniform bool uShowCascades;
 #endif
 
@@ -34,9 +32,9 @@ void main() {
     vec3 tint = vec3(1.0);
 #ifdef SINEW_SHADOWS
     float view_depth = -vPosViewSpace.z;
-    direct *= shadow_visibility(vWorldPosition, vWorldNormal, view_depth);
+    direct *= shadow_visibility(view_depth);
     if (uShowCascades) {
-        tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade(view_depth)), 0.55);
+        tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade_read(view_depth)), 0.55);
     }
 #endif
     fragColor = vec4(base.rgb * (uAmbient + direct) * tint + uEmissive, base.a);

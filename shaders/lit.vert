@@ -12,10 +12,9 @@ out vec3 vPosViewSpace;
 out vec3 vNormalViewSpace;
 out vec2 vUV;
 #ifdef SINEW_SHADOWS
+#include "shadow_vertex.glsl"
 // World space, for the shadow lookup: uModel places the mesh.
 uniform mat4 uModel;
-out vec3 vWorldPosition;
-out vec3 vWorldNormal;
 #endif
 
 void main() {
@@ -24,8 +23,7 @@ void main() {
     vNormalViewSpace = normalize(vec3(uNormalMat * vec4(aNormal, 0.0)));
     vUV = aUV;
 #ifdef SINEW_SHADOWS
-    vWorldPosition = vec3(uModel * vec4(aPosition, 1.0));
-    vWorldNormal = normalize(transpose(inverse(mat3(uModel))) * aNormal);
+    shadow_vertex(vec3(uModel * vec4(aPosition, 1.0)), transpose(inverse(mat3(uModel))) * aNormal);
 #endif
     gl_Position = uProjection * position;
 }

@@ -1,81 +1,86 @@
-// Cascaded shadow sampling for the lit pass. The C++ side (sinew/shadows/shadow_uniforms.hpp,
-// set_shadow_uniforms) sets every uniform below from a CascadeSet and binds the array.
+// Cascaded shadow sampling, the fragment half: the vertex stage calls shadow_vertex()
+// (shadow_vertex.glsl), which writes the two varyings below. The C++ side
+// (sinew/shadows/shadow_uniforms.hpp, set_shadow_uniforms) sets every uniform of both halves
+// from a CascadeSet and binds the array.
 //
 //   uShadowMap              sampler2DArrayShadow, a layer per cascade, compare LEQUAL
-//   uShadowMatrices[i]      world -> shadow texture space ([0,1]^3) of cascade i
-//   uShadowSplits[i]        view depths: cascade i covers [splits[i], splits[i+1])
-//   uShadowCascadeCount     1..SINEW_MAX_CASCADES
-//   uShadowBlendBand        fraction of a cascade's range, at its far end, blended into the next
+//   uShadowScales[i]        light space -> cascade i's shadow texture space ([0,1]^3):
+//   uShadowOffsets[i]         t = light_space_position * scale + offset
+//   uShadowDepthRange       view depths the cascades cover: splits[0], splits[count]
+//   uShadowBlendStarts[i]   i >= 1: the view depth where the band into cascade i starts
+//   uShadowBlendWidths[i]     (cascade i covers [splits[i], splits[i+1])), and its width
 //   uShadowNormalOffsets[i] world units a receiver moves along its normal in cascade i
 //   uShadowTexelSize        1 / resolution (texture space)
-//   uShadowPcfRadius        0: one hardware 2x2 tap; r: (2r+1)^2 taps
-//   uShadowLightDirection   world, from the light into the scene (normalised)
 //   uShadowCascadeColors[i] the cascade tints (red, green, blue, yellow, ...)
 //
-// Positions outside a cascade's map, or beyond the last split, read as lit: GLES 3.0 has no
+// Positions outside a cascade's map, or outside the split range, read as lit: GLES 3.0 has no
 // border colour, and clamp-to-edge would smear the edge texels' shadow outward.
+//
+// Cost: one lookup a pixel. The blend band is dithered rather than mixed: a pixel in the band
+// reads this cascade or the next, the next for a share of the pixels that grows from 0 to 1
+// across the band, by a fixed per-pixel threshold. A mix would pay two lookups wherever both
+// sides of the branch run, which is every pixel on llvmpipe and every mixed warp on a GPU.
+// For the same reason the code avoids data-dependent branches, and the PCF kernel is compiled
+// in: SINEW_SHADOW_PCF_RADIUS 0 (the default) is the one hardware 2x2 tap, r is (2r+1)^2 of
+// them; shadows::shadow_defines() writes it. A loop over a uniform radius costs llvmpipe more
+// than the lookup itself, even at radius 0.
 #ifndef SINEW_MAX_CASCADES
 #define SINEW_MAX_CASCADES 8
 #endif
+#ifndef SINEW_SHADOW_PCF_RADIUS
+#define SINEW_SHADOW_PCF_RADIUS 0
+#endif
 
 uniform highp sampler2DArrayShadow uShadowMap;
-uniform mat4 uShadowMatrices[SINEW_MAX_CASCADES];
-uniform float uShadowSplits[SINEW_MAX_CASCADES + 1];
-uniform int uShadowCascadeCount;
-uniform float uShadowBlendBand;
+uniform vec3 uShadowScales[SINEW_MAX_CASCADES];
+uniform vec3 uShadowOffsets[SINEW_MAX_CASCADES];
+uniform vec2 uShadowDepthRange;
+uniform float uShadowBlendStarts[SINEW_MAX_CASCADES];
+uniform float uShadowBlendWidths[SINEW_MAX_CASCADES];
 uniform float uShadowNormalOffsets[SINEW_MAX_CASCADES];
 uniform float uShadowTexelSize;
-uniform int uShadowPcfRadius;
-uniform vec3 uShadowLightDirection;
 uniform vec3 uShadowCascadeColors[SINEW_MAX_CASCADES];
 
-// The cascade for a view depth (positive distance along the camera's forward), -1 beyond.
-int shadow_cascade(float view_depth) {
-    for (int i = 0; i < SINEW_MAX_CASCADES; ++i) {
-        if (i >= uShadowCascadeCount) break;
-        if (view_depth < uShadowSplits[i + 1]) return i;
-    }
-    return -1;
+in vec3 vShadowPosition;
+in vec3 vShadowNormalOffset;
+
+// The cascade a pixel reads. Cascade i covers view depths (the positive distance along the
+// camera's forward) [splits[i], splits[i+1]); in the blend band at its far end a pixel reads
+// the next cascade instead once the band's share passes the pixel's dither threshold. -1
+// outside [splits[0], splits[count]) (read as lit). The loop has a constant count and unrolls;
+// the CPU sets the bands past the last cascade out of reach.
+int shadow_cascade_read(float view_depth) {
+    // Interleaved gradient noise (Jimenez 2014): a threshold in [0, 1) per pixel, even in 2D.
+    float threshold = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+    int cascade = 0;
+    for (int i = 1; i < SINEW_MAX_CASCADES; ++i)
+        cascade += view_depth >= uShadowBlendStarts[i] + uShadowBlendWidths[i] * threshold ? 1 : 0;
+    bool covered = view_depth >= uShadowDepthRange.x && view_depth < uShadowDepthRange.y;
+    return covered ? cascade : -1;
 }
 
 vec3 shadow_cascade_color(int cascade) {
     return cascade < 0 ? vec3(1.0) : uShadowCascadeColors[cascade];
 }
 
-float shadow_sample_cascade(int cascade, vec3 world_position, vec3 world_normal) {
-    vec3 n = normalize(world_normal);
-    float cos_light = clamp(dot(n, -uShadowLightDirection), -1.0, 1.0);
-    float sin_light = sqrt(1.0 - cos_light * cos_light);
-    vec3 p = world_position + n * (uShadowNormalOffsets[cascade] * sin_light);
-    vec4 s = uShadowMatrices[cascade] * vec4(p, 1.0);
-    vec3 t = s.xyz / s.w;
-    if (t.x < 0.0 || t.x > 1.0 || t.y < 0.0 || t.y > 1.0 || t.z > 1.0) return 1.0;
-    float layer = float(cascade);
-    if (uShadowPcfRadius <= 0) return texture(uShadowMap, vec4(t.xy, layer, t.z));
+// 1 lit, 0 in shadow; view_depth as for shadow_cascade_read.
+float shadow_visibility(float view_depth) {
+    int cascade = shadow_cascade_read(view_depth);
+    int c = max(cascade, 0);
+    vec3 t = (vShadowPosition + vShadowNormalOffset * uShadowNormalOffsets[c]) * uShadowScales[c] + uShadowOffsets[c];
+    float layer = float(c);
+#if SINEW_SHADOW_PCF_RADIUS == 0
+    float visibility = texture(uShadowMap, vec4(t.xy, layer, t.z));
+#else
     float sum = 0.0;
-    float taps = 0.0;
-    for (int y = -uShadowPcfRadius; y <= uShadowPcfRadius; ++y) {
-        for (int x = -uShadowPcfRadius; x <= uShadowPcfRadius; ++x) {
+    for (int y = -SINEW_SHADOW_PCF_RADIUS; y <= SINEW_SHADOW_PCF_RADIUS; ++y) {
+        for (int x = -SINEW_SHADOW_PCF_RADIUS; x <= SINEW_SHADOW_PCF_RADIUS; ++x) {
             vec2 uv = t.xy + vec2(float(x), float(y)) * uShadowTexelSize;
             sum += texture(uShadowMap, vec4(uv, layer, t.z));
-            taps += 1.0;
         }
     }
-    return sum / taps;
-}
-
-// 1 lit, 0 in shadow. view_depth as for shadow_cascade; world_normal need not be normalised.
-float shadow_visibility(vec3 world_position, vec3 world_normal, float view_depth) {
-    int cascade = shadow_cascade(view_depth);
-    if (cascade < 0) return 1.0;
-    float visibility = shadow_sample_cascade(cascade, world_position, world_normal);
-    int next = cascade + 1;
-    if (next < uShadowCascadeCount && uShadowBlendBand > 0.0) {
-        float start = uShadowSplits[next] - uShadowBlendBand * (uShadowSplits[next] - uShadowSplits[cascade]);
-        if (view_depth > start) {
-            float t = (view_depth - start) / (uShadowSplits[next] - start);
-            visibility = mix(visibility, shadow_sample_cascade(next, world_position, world_normal), t);
-        }
-    }
-    return visibility;
+    float visibility = sum / float((2 * SINEW_SHADOW_PCF_RADIUS + 1) * (2 * SINEW_SHADOW_PCF_RADIUS + 1));
+#endif
+    bool inside = cascade >= 0 && all(greaterThanEqual(t.xy, vec2(0.0))) && all(lessThanEqual(t, vec3(1.0)));
+    return inside ? visibility : 1.0;
 }

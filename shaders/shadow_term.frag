@@ -4,8 +4,12 @@
 // 1/8 everywhere.
 #ifdef SINEW_SHADOW_SINGLE
 #include "shadow_single.glsl"
+uniform int uShadowSinglePerspective;
+uniform vec3 uShadowSingleLightPosition;
+uniform vec3 uShadowSingleLightDirection;
 #else
 #include "shadow.glsl"
+uniform vec3 uShadowLightDirection;
 #endif
 
 in vec3 vWorldPosition;
@@ -19,13 +23,13 @@ out vec4 fragColor;
 
 void main() {
 #ifdef SINEW_SHADOW_SINGLE
-    float visibility = shadow_visibility_single(vWorldPosition, vWorldNormal);
+    float visibility = shadow_visibility_single();
     int cascade = 0;
     vec3 to_light = uShadowSinglePerspective != 0 ? normalize(uShadowSingleLightPosition - vWorldPosition)
                                                   : -uShadowSingleLightDirection;
 #else
-    float visibility = shadow_visibility(vWorldPosition, vWorldNormal, vViewDepth);
-    int cascade = shadow_cascade(vViewDepth);
+    float visibility = shadow_visibility(vViewDepth);
+    int cascade = shadow_cascade_read(vViewDepth);
     vec3 to_light = -uShadowLightDirection;
 #endif
     float lambert = max(dot(normalize(vWorldNormal), to_light), 0.0);

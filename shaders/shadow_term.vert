@@ -1,4 +1,9 @@
 // Receivers for the shadow term view and the shadow tests: world position, normal, view depth.
+#ifdef SINEW_SHADOW_SINGLE
+#include "shadow_single_vertex.glsl"
+#else
+#include "shadow_vertex.glsl"
+#endif
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
 
@@ -16,6 +21,11 @@ void main() {
     vec4 world = uModel * vec4(aPosition, 1.0);
     vWorldPosition = world.xyz;
     vWorldNormal = mat3(uModel) * aNormal;
+#ifdef SINEW_SHADOW_SINGLE
+    shadow_single_vertex(vWorldPosition, vWorldNormal);
+#else
+    shadow_vertex(vWorldPosition, vWorldNormal);
+#endif
     vViewDepth = -(uCascadeView * world).z;
     gl_Position = uProjection * (uView * world);
 }

@@ -3,6 +3,9 @@
 // With SINEW_CAPTURE the model-space skinned position is also written out for transform
 // feedback, so tests can compare the GPU's skinning with the CPU reference.
 #include "skinning.glsl"
+#ifdef SINEW_SHADOWS
+#include "shadow_vertex.glsl"
+#endif
 
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
@@ -15,8 +18,6 @@ uniform mat4 uProjection;
 out vec3 vPosViewSpace;
 out vec3 vNormalViewSpace;
 out vec2 vUV;
-out vec3 vWorldPosition;
-out vec3 vWorldNormal;
 #ifdef SINEW_CAPTURE
 out vec3 vSkinnedPosition;
 #endif
@@ -31,11 +32,13 @@ void main() {
     vec4 world = uModel * vec4(position, 1.0);
     // uModel places a character: rotation, translation and uniform scale, so its 3x3 turns
     // normals correctly up to length.
-    vWorldPosition = world.xyz;
-    vWorldNormal = normalize(mat3(uModel) * normal);
+    vec3 world_normal = mat3(uModel) * normal;
+#ifdef SINEW_SHADOWS
+    shadow_vertex(world.xyz, world_normal);
+#endif
     vec4 view = uView * world;
     vPosViewSpace = view.xyz;
-    vNormalViewSpace = normalize(mat3(uView) * vWorldNormal);
+    vNormalViewSpace = normalize(mat3(uView) * world_normal);
     vUV = aUV;
     gl_Position = uProjection * view;
 }

@@ -75,10 +75,9 @@ SkinnedModel::SkinnedModel(Context& context, const ShaderLibrary& shaders, const
                     " joints in one draw, this context holds " + std::to_string(capacity) +
                     " (import with a palette limit to split it)");
     defines_ = max_joints_define(max_joints_);
-    lit_ = build_program(shaders, context.api(), {"skinned.vert", "lit.frag", defines_ + lit_defines});
+    set_lit_defines(shaders, context.api(), lit_defines);
     depth_ = build_program(shaders, context.api(),
                            {"shadow_depth.vert", "shadow_depth.frag", defines_ + "#define SINEW_SKINNED 1\n"});
-    palette_location_ = lit_.uniform("uPalette");
     const char* const captured[] = {"vSkinnedPosition"};
     capture_ = build_program(shaders, context.api(),
                              {"skinned.vert", "color.frag", defines_ + "#define SINEW_CAPTURE 1\n", captured});
@@ -129,6 +128,11 @@ void SkinnedModel::draw_with(const Program& program, const ModelPalettes& palett
         upload_palette(palette, palettes.meshes[i]);
         meshes_[i].mesh.draw();
     }
+}
+
+void SkinnedModel::set_lit_defines(const ShaderLibrary& shaders, Api api, const std::string& lit_defines) {
+    lit_ = build_program(shaders, api, {"skinned.vert", "lit.frag", defines_ + lit_defines});
+    palette_location_ = lit_.uniform("uPalette");
 }
 
 void SkinnedModel::draw(const ModelPalettes& palettes, const glm::mat4& world, const glm::mat4& view,

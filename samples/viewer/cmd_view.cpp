@@ -198,8 +198,9 @@ int view_command(cli::Args& args) {
             changed |= ImGui::SliderFloat("slope bias", &bias.slope, 0.0f, 6.0f);
             changed |= ImGui::SliderFloat("constant bias (texels)", &bias.constant_texels, 0.0f, 8.0f);
             changed |= ImGui::SliderFloat("normal offset (texels)", &sampling.normal_offset_texels, 0.0f, 6.0f);
-            changed |= ImGui::SliderInt("PCF radius", &sampling.pcf_radius, 0, 3);
-            if (changed) scene.configure_shadows(settings, bias, sampling);
+            int pcf_radius = scene.pcf_radius();
+            changed |= ImGui::SliderInt("PCF radius", &pcf_radius, 0, 3);
+            if (changed) scene.configure_shadows(settings, bias, sampling, pcf_radius);
             ImGui::RadioButton("lit", &show_mode, 0);
             ImGui::SameLine();
             ImGui::RadioButton("cascades", &show_mode, 1);

@@ -23,6 +23,7 @@ SceneOptions parse_scene_options(cli::Args& args) {
         if (o.lambda < 0.0f || o.lambda > 1.0f) throw Error("--lambda: '" + *v + "' is outside 0..1");
     }
     if (auto v = args.value("--shadow-size")) o.shadow_size = cli::parse_int("--shadow-size", *v, 16, 8192);
+    if (auto v = args.value("--pcf")) o.pcf_radius = cli::parse_int("--pcf", *v, 0, shadows::max_pcf_radius);
     o.stable = !args.flag("--unstable");
     o.casters = args.flag("--casters");
     if (auto v = args.value("--show")) {
@@ -41,8 +42,6 @@ SceneOptions parse_scene_options(cli::Args& args) {
 }
 
 namespace {
-
-const std::string shadow_defines = "#define SINEW_SHADOWS 1\n";
 
 animation::Model load_model(const SceneOptions& options) {
     if (options.model.empty()) return animation::make_demo_character();
@@ -73,12 +72,15 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       bounds_(samples::animated_bounds(model_, clip_)),
       camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
       animator_(model_),
-      skinned_(context, shaders, model_, options.cascades > 0 ? shadow_defines : ""),
+      skinned_(context, shaders, model_, options.cascades > 0 ? shadows::shadow_defines(options.pcf_radius) : ""),
       palettes_(engine::make_palettes(model_)),
       ground_program_(engine::build_program(shaders, context.api(),
-                                            {"lit.vert", "lit.frag", options.cascades > 0 ? shadow_defines : ""})),
+                                            {"lit.vert", "lit.frag", options.cascades > 0 ? shadows::shadow_defines(options.pcf_radius) : ""})),
       box_(engine::upload(engine::make_cube())),
-      ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}) {
+      ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}),
+      pcf_radius_(options.pcf_radius),
+      shaders_(&shaders),
+      api_(context.api()) {
     const float radius = std::max(bounds_.radius(), 1e-3f);
     const glm::vec3 center = bounds_.center();
     light_.position = center + radius * 6.0f * glm::normalize(glm::vec3(0.6f, 1.0f, 0.8f));
@@ -107,12 +109,17 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
             casters_.push_back(c);
         }
     }
-    // Everything that casts: the model's animated bounds and the boxes.
-    caster_bounds_.min = bounds_.min;
-    caster_bounds_.max = bounds_.max;
+    // Everything that casts or receives: the model's animated bounds, the boxes and the ground.
+    scene_bounds_.min = bounds_.min;
+    scene_bounds_.max = bounds_.max;
     for (const auto& c : casters_) {
-        caster_bounds_.min = glm::min(caster_bounds_.min, c.box.min);
-        caster_bounds_.max = glm::max(caster_bounds_.max, c.box.max);
+        scene_bounds_.min = glm::min(scene_bounds_.min, c.box.min);
+        scene_bounds_.max = glm::max(scene_bounds_.max, c.box.max);
+    }
+    for (const glm::vec2 corner : {glm::vec2(-1, -1), glm::vec2(1, 1)}) {
+        const glm::vec3 p = glm::vec3(ground_model_ * glm::vec4(corner.x, 0.0f, corner.y, 1.0f));
+        scene_bounds_.min = glm::min(scene_bounds_.min, p);
+        scene_bounds_.max = glm::max(scene_bounds_.max, p);
     }
     if (options.cascades > 0) {
         shadow_settings_.count = options.cascades;
@@ -165,7 +172,7 @@ void Scene::draw_static(const engine::Mesh& mesh, const glm::mat4& model, const 
 void Scene::depth_pass() {
     const shadows::CascadeCamera cascade_camera = shadows::cascade_camera(camera_, aspect_);
     const glm::vec3 light_direction = glm::normalize(bounds_.center() - light_.position);
-    cascade_set_ = shadows::compute_cascades(shadow_settings_, cascade_camera, light_direction, caster_bounds_);
+    cascade_set_ = shadows::compute_cascades(shadow_settings_, cascade_camera, light_direction, scene_bounds_);
     const shadows::Aabb model_box{bounds_.min, bounds_.max};
     const auto triangles = [](const engine::Mesh& m) { return std::size_t(m.index_count() / 3); };
     std::size_t model_triangles = 0;
@@ -173,7 +180,7 @@ void Scene::depth_pass() {
     maps_->render(cascade_set_, bias_, [&](int i, const shadows::Cascade& cascade) {
         auto& stats = stats_[std::size_t(i)];
         stats = {};
-        // Casters outside this cascade's light box are not drawn into its layer.
+        // Casters that cannot shadow what this cascade covers are not drawn into its layer.
         for (const auto& c : casters_) {
             if (!shadows::cascade_touches(cascade, c.box)) continue;
             shadows::set_depth_uniforms(depth_programs_.static_mesh, cascade.light_view_proj, c.model);
@@ -193,8 +200,16 @@ void Scene::depth_pass() {
 }
 
 void Scene::configure_shadows(const shadows::CascadeSettings& settings, const shadows::DepthBias& bias,
-                              const shadows::ShadowSampling& sampling) {
+                              const shadows::ShadowSampling& sampling, int pcf_radius) {
     if (!maps_) return;
+    if (pcf_radius != pcf_radius_) {
+        const std::string defines = shadows::shadow_defines(pcf_radius);
+        skinned_.set_lit_defines(*shaders_, api_, defines);
+        ground_program_ = engine::build_program(*shaders_, api_, {"lit.vert", "lit.frag", defines});
+        ground_shadows_ = shadows::ShadowUniforms(ground_program_);
+        model_shadows_ = shadows::ShadowUniforms(skinned_.lit_program());
+        pcf_radius_ = pcf_radius;
+    }
     if (const auto problem = settings.validate(); !problem.empty()) throw Error(problem);
     if (settings.count != maps_->layers() || settings.resolution != maps_->resolution())
         maps_ = std::make_unique<shadows::ShadowMapArray>(settings.resolution, settings.count);
@@ -221,6 +236,17 @@ void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
     glDisable(GL_CULL_FACE);
     const glm::mat4 view = camera_.view(), projection = camera_.projection(aspect_);
 
+    // Nearest first, so early depth rejection spares the ground the pixels the character
+    // and the boxes cover (its shading, shadow lookup included, is most of the frame).
+    if (model_visible_) {
+        if (maps_) {
+            model_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
+            glUniform1i(skinned_.lit_program().uniform("uShowCascades"), show_cascades_ ? 1 : 0);
+        }
+        if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+        skinned_.draw(palettes_, glm::mat4(1.0f), view, projection, light_);
+        if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    }
     ground_program_.use();
     const glm::vec3 light_view = glm::vec3(view * glm::vec4(light_.position, 1.0f));
     glUniform3fv(ground_program_.uniform("uLightPosViewSpace"), 1, glm::value_ptr(light_view));
@@ -234,18 +260,10 @@ void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
         ground_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
         glUniform1i(ground_program_.uniform("uShowCascades"), show_cascades_ ? 1 : 0);
     }
+    for (const auto& c : casters_) draw_static(box_, c.model, view, projection, c.color, false);
     ground_texture_.bind(0);
     draw_static(ground_, ground_model_, view, projection, glm::vec4(1.0f), true);
-    for (const auto& c : casters_) draw_static(box_, c.model, view, projection, c.color, false);
 
-    if (!model_visible_) return;
-    if (maps_) {
-        model_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
-        glUniform1i(skinned_.lit_program().uniform("uShowCascades"), show_cascades_ ? 1 : 0);
-    }
-    if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-    skinned_.draw(palettes_, glm::mat4(1.0f), view, projection, light_);
-    if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     if (skeleton_visible_) skeleton_lines_->draw(animator_.models(), glm::mat4(1.0f), projection * view);
 }
 

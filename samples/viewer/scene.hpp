@@ -41,13 +41,15 @@ struct SceneOptions {
     int shadow_size = 2048;
     bool stable = true;
     bool casters = false;
+    int pcf_radius = 0;  // compiled into the lit programs (shadows::shadow_defines)
     enum class Show { lit, cascades, shadowmaps } show = Show::lit;
 };
 
 using Bounds = samples::Bounds;
 
 // Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`,
-// `--cascades M --lambda L --shadow-size R --show lit|cascades|shadowmaps --unstable --casters`.
+// `--cascades M --lambda L --shadow-size R --pcf R --show lit|cascades|shadowmaps --unstable
+// --casters`.
 SceneOptions parse_scene_options(cli::Args& args);
 
 class Scene {
@@ -83,13 +85,15 @@ public:
     };
     std::span<const CascadeStats> cascade_stats() const { return {stats_.data(), std::size_t(cascade_set_.count)}; }
     // Changes the cascades (count and resolution reallocate the maps), the bias and the
-    // sampling of a scene built with shadows; does nothing without them.
+    // sampling of a scene built with shadows (a new PCF radius rebuilds the lit programs); does
+    // nothing without them.
     void configure_shadows(const shadows::CascadeSettings& settings, const shadows::DepthBias& bias,
-                           const shadows::ShadowSampling& sampling);
+                           const shadows::ShadowSampling& sampling, int pcf_radius);
     void set_show_cascades(bool show) { show_cascades_ = show; }
     const shadows::CascadeSettings& shadow_settings() const { return shadow_settings_; }
     const shadows::DepthBias& shadow_bias() const { return bias_; }
     const shadows::ShadowSampling& shadow_sampling() const { return sampling_; }
+    int pcf_radius() const { return pcf_radius_; }
 
 private:
     animation::Model model_;
@@ -115,11 +119,14 @@ private:
     engine::Texture ground_texture_;
     glm::mat4 ground_model_{1.0f};
     std::vector<Caster> casters_;
-    shadows::Aabb caster_bounds_;
+    shadows::Aabb scene_bounds_;  // casters and receivers
     // Shadows (when options.cascades > 0).
     shadows::CascadeSettings shadow_settings_;
     shadows::DepthBias bias_;
     shadows::ShadowSampling sampling_;
+    int pcf_radius_ = 0;
+    const engine::ShaderLibrary* shaders_;
+    engine::Api api_;
     std::unique_ptr<shadows::ShadowMapArray> maps_;
     std::unique_ptr<shadows::ShadowMapView> map_view_;
     shadows::DepthPrograms depth_programs_;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cmath>
 #include <limits>
+#include <span>
 
 namespace sinew::shadows {
 
@@ -65,6 +66,88 @@ float scene_top(const glm::mat4& rotation, const Aabb& scene_bounds) {
     if (scene_bounds.empty()) return top;
     for (const glm::vec3& c : scene_bounds.corners()) top = std::max(top, transform_point(rotation, c).z);
     return top;
+}
+
+// A plane n . x + d >= 0 on its inside.
+struct Plane {
+    glm::vec3 n;
+    float d;
+};
+
+// The part of segment a..b inside every plane (Cyrus-Beck); false when none is.
+bool clip_segment(glm::vec3 a, glm::vec3 b, std::span<const Plane> planes, glm::vec3& out_a, glm::vec3& out_b) {
+    float t0 = 0.0f, t1 = 1.0f;
+    const glm::vec3 dir = b - a;
+    for (const Plane& p : planes) {
+        const float start = glm::dot(p.n, a) + p.d, rate = glm::dot(p.n, dir);
+        if (rate == 0.0f) {
+            if (start < 0.0f) return false;
+            continue;
+        }
+        const float t = -start / rate;
+        if (rate > 0.0f)
+            t0 = std::max(t0, t);
+        else
+            t1 = std::min(t1, t);
+        if (t0 > t1) return false;
+    }
+    out_a = a + dir * t0;
+    out_b = a + dir * t1;
+    return true;
+}
+
+// The light-view x, y bounds of a frustum slice cut to a box. The cut is convex and each of its
+// vertices lies on an edge of one of the two, so the edges of each clipped to the other give
+// them all. False when the two do not meet.
+bool slice_box_bounds(const std::array<glm::vec3, 8>& corners, const Aabb& box, const glm::mat4& light_view,
+                      glm::vec2& lo, glm::vec2& hi) {
+    // Slice corners go round the near face then the far one; Aabb::corners() count in binary.
+    static constexpr int slice_edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                               {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+    static constexpr int box_edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                             {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+    // The box a hair larger, so a flat one (a ground plane) still meets the slice's edges.
+    const glm::vec3 slack = glm::vec3(1e-4f * glm::length(box.max - box.min) + 1e-5f);
+    const glm::vec3 bmin = box.min - slack, bmax = box.max + slack;
+    const Plane box_planes[6] = {{{1, 0, 0}, -bmin.x}, {{-1, 0, 0}, bmax.x}, {{0, 1, 0}, -bmin.y},
+                                 {{0, -1, 0}, bmax.y}, {{0, 0, 1}, -bmin.z}, {{0, 0, -1}, bmax.z}};
+    // The slice's faces, inward: near 0123, far 4567, then the four sides.
+    glm::vec3 centroid(0.0f);
+    for (const glm::vec3& c : corners) centroid += c * 0.125f;
+    static constexpr int faces[6][3] = {{0, 1, 2}, {4, 6, 5}, {0, 4, 5}, {1, 5, 6}, {2, 6, 7}, {3, 7, 4}};
+    Plane slice_planes[6];
+    for (int f = 0; f < 6; ++f) {
+        const glm::vec3 a = corners[std::size_t(faces[f][0])], b = corners[std::size_t(faces[f][1])],
+                        c = corners[std::size_t(faces[f][2])];
+        glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+        if (glm::dot(n, centroid - a) < 0.0f) n = -n;
+        // A hair outward too, so an edge lying in a face is not lost to rounding.
+        slice_planes[f] = {n, -glm::dot(n, a) + slack.x};
+    }
+    lo = glm::vec2(std::numeric_limits<float>::infinity());
+    hi = -lo;
+    bool any = false;
+    const auto add = [&](glm::vec3 p) {
+        const glm::vec2 l(transform_point(light_view, p));
+        lo = glm::min(lo, l);
+        hi = glm::max(hi, l);
+        any = true;
+    };
+    const auto box_corners = Aabb{bmin, bmax}.corners();
+    glm::vec3 a, b;
+    for (int e = 0; e < 12; ++e) {
+        if (clip_segment(corners[std::size_t(slice_edges[e][0])], corners[std::size_t(slice_edges[e][1])], box_planes,
+                         a, b)) {
+            add(a);
+            add(b);
+        }
+        if (clip_segment(box_corners[std::size_t(box_edges[e][0])], box_corners[std::size_t(box_edges[e][1])],
+                         slice_planes, a, b)) {
+            add(a);
+            add(b);
+        }
+    }
+    return any;
 }
 
 }  // namespace
@@ -156,6 +239,7 @@ CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera
 
     const CameraFrame frame = camera_frame(camera);
     const glm::mat4 rotation = light_rotation(set.light_direction);
+    set.light_space = rotation;
     const float top = scene_top(rotation, scene_bounds);
     const float resolution = float(settings.resolution);
 
@@ -208,6 +292,22 @@ CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera
         c.light_view_proj = c.light_projection * c.light_view;
         c.box_min = glm::vec3(-half, -depth);
         c.box_max = glm::vec3(half, 0.0f);
+        // The receivers: the slice, cut to the scene's bounds when there are some.
+        glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+        if (scene_bounds.empty()) {
+            for (const glm::vec3& p : c.corners) {
+                const glm::vec2 l(transform_point(c.light_view, p));
+                lo = glm::min(lo, l);
+                hi = glm::max(hi, l);
+            }
+        } else if (!slice_box_bounds(c.corners, scene_bounds, c.light_view, lo, hi)) {
+            c.receiver_min = glm::vec2(1.0f);  // nothing receives: every caster is culled
+            c.receiver_max = glm::vec2(-1.0f);
+            continue;
+        }
+        const float margin = receiver_margin_texels * c.texel_world_size;
+        c.receiver_min = glm::max(lo - margin, glm::vec2(c.box_min));
+        c.receiver_max = glm::min(hi + margin, glm::vec2(c.box_max));
     }
     return set;
 }
@@ -220,8 +320,8 @@ bool cascade_touches(const Cascade& cascade, const Aabb& world_box) {
         lo = glm::min(lo, l);
         hi = glm::max(hi, l);
     }
-    return lo.x <= cascade.box_max.x && hi.x >= cascade.box_min.x && lo.y <= cascade.box_max.y &&
-           hi.y >= cascade.box_min.y && lo.z <= cascade.box_max.z && hi.z >= cascade.box_min.z;
+    return lo.x <= cascade.receiver_max.x && hi.x >= cascade.receiver_min.x && lo.y <= cascade.receiver_max.y &&
+           hi.y >= cascade.receiver_min.y && lo.z <= cascade.box_max.z && hi.z >= cascade.box_min.z;
 }
 
 unsigned cascade_mask(const CascadeSet& set, const Aabb& world_box) {

@@ -1,7 +1,9 @@
+#include <sinew/animation/error.hpp>
 #include <sinew/shadows/cascade_colors.hpp>
 #include <sinew/shadows/shadow_uniforms.hpp>
 
 #include <array>
+#include <limits>
 
 namespace sinew::shadows {
 
@@ -11,16 +13,32 @@ glm::mat4 shadow_texture_matrix(const glm::mat4& light_view_proj) {
     return bias * light_view_proj;
 }
 
+std::string shadow_defines(int pcf_radius) {
+    if (pcf_radius < 0 || pcf_radius > max_pcf_radius)
+        throw Error("shadows: PCF radius " + std::to_string(pcf_radius) + " is outside 0.." +
+                    std::to_string(max_pcf_radius));
+    return "#define SINEW_SHADOWS 1\n#define SINEW_SHADOW_PCF_RADIUS " + std::to_string(pcf_radius) + "\n";
+}
+
+CascadeTextureTransform cascade_texture_transform(const CascadeSet& set, int cascade) {
+    // texture = T * light_view_proj * world and light_view = translation * light_space, so
+    // T * light_view_proj * inverse(light_space) is diagonal plus a translation.
+    const glm::mat4 m = shadow_texture_matrix(set.cascades[std::size_t(cascade)].light_view_proj) *
+                        glm::transpose(set.light_space);
+    return {{m[0][0], m[1][1], m[2][2]}, glm::vec3(m[3])};
+}
+
 ShadowUniforms::ShadowUniforms(const engine::Program& p)
     : program_(p.id()),
       map_(p.uniform("uShadowMap")),
-      matrices_(p.uniform("uShadowMatrices")),
-      splits_(p.uniform("uShadowSplits")),
-      count_(p.uniform("uShadowCascadeCount")),
-      blend_(p.uniform("uShadowBlendBand")),
-      offsets_(p.uniform("uShadowNormalOffsets")),
+      light_space_(p.uniform("uShadowLightSpace")),
+      scales_(p.uniform("uShadowScales")),
+      offsets_(p.uniform("uShadowOffsets")),
+      range_(p.uniform("uShadowDepthRange")),
+      blend_starts_(p.uniform("uShadowBlendStarts")),
+      blend_widths_(p.uniform("uShadowBlendWidths")),
+      normal_offsets_(p.uniform("uShadowNormalOffsets")),
       texel_(p.uniform("uShadowTexelSize")),
-      pcf_(p.uniform("uShadowPcfRadius")),
       light_(p.uniform("uShadowLightDirection")),
       colors_(p.uniform("uShadowCascadeColors")) {}
 
@@ -30,22 +48,34 @@ void ShadowUniforms::apply(const CascadeSet& set, const ShadowMapArray& maps, in
     glActiveTexture(GLenum(GL_TEXTURE0 + texture_unit));
     glBindTexture(GL_TEXTURE_2D_ARRAY, maps.texture());
     glActiveTexture(GL_TEXTURE0);
-    std::array<glm::mat4, max_cascades> matrices;
-    std::array<float, max_cascades> offsets{};
-    for (int i = 0; i < max_cascades; ++i) {
-        const Cascade& c = set.cascades[std::size_t(i)];
-        matrices[std::size_t(i)] = shadow_texture_matrix(c.light_view_proj);
-        offsets[std::size_t(i)] = sampling.normal_offset_texels * c.texel_world_size;
-    }
+    std::array<glm::vec3, max_cascades> scales{}, offsets{};
+    std::array<float, max_cascades> normal_offsets{};
     const int count = set.count < maps.layers() ? set.count : maps.layers();
+    // Pixels move into cascade i (i >= 1) across the band that ends at splits[i]; past the last
+    // cascade the bands are out of reach.
+    std::array<float, max_cascades> blend_starts, blend_widths{};
+    blend_starts.fill(std::numeric_limits<float>::max());
+    for (int i = 1; i < count; ++i) {
+        const float split = set.splits[std::size_t(i)];
+        blend_widths[std::size_t(i)] = set.blend_band * (split - set.splits[std::size_t(i) - 1]);
+        blend_starts[std::size_t(i)] = split - blend_widths[std::size_t(i)];
+    }
+    const glm::vec2 range = count > 0 ? glm::vec2(set.splits[0], set.splits[std::size_t(count)]) : glm::vec2(0.0f);
+    for (int i = 0; i < max_cascades; ++i) {
+        const CascadeTextureTransform t = cascade_texture_transform(set, i);
+        scales[std::size_t(i)] = t.scale;
+        offsets[std::size_t(i)] = t.offset;
+        normal_offsets[std::size_t(i)] = sampling.normal_offset_texels * set.cascades[std::size_t(i)].texel_world_size;
+    }
     glUniform1i(map_, texture_unit);
-    glUniformMatrix4fv(matrices_, max_cascades, GL_FALSE, &matrices[0][0][0]);
-    glUniform1fv(splits_, max_cascades + 1, set.splits.data());
-    glUniform1i(count_, count);
-    glUniform1f(blend_, set.blend_band);
-    glUniform1fv(offsets_, max_cascades, offsets.data());
+    glUniformMatrix4fv(light_space_, 1, GL_FALSE, &set.light_space[0][0]);
+    glUniform3fv(scales_, max_cascades, &scales[0][0]);
+    glUniform3fv(offsets_, max_cascades, &offsets[0][0]);
+    glUniform2fv(range_, 1, &range[0]);
+    glUniform1fv(blend_starts_, max_cascades, blend_starts.data());
+    glUniform1fv(blend_widths_, max_cascades, blend_widths.data());
+    glUniform1fv(normal_offsets_, max_cascades, normal_offsets.data());
     glUniform1f(texel_, maps.resolution() > 0 ? 1.0f / float(maps.resolution()) : 0.0f);
-    glUniform1i(pcf_, sampling.pcf_radius);
     glUniform3fv(light_, 1, &set.light_direction[0]);
     glUniform3fv(colors_, max_cascades, &cascade_colors[0][0]);
 }
@@ -69,7 +99,6 @@ void set_single_shadow_uniforms(const engine::Program& p, const LightMatrices& l
     glUniformMatrix4fv(p.uniform("uShadowMatrixSingle"), 1, GL_FALSE, &matrix[0][0]);
     glUniform2fv(p.uniform("uShadowSingleNormalOffset"), 1, &offset[0]);
     glUniform1f(p.uniform("uShadowSingleTexelSize"), map.resolution() > 0 ? 1.0f / float(map.resolution()) : 0.0f);
-    glUniform1i(p.uniform("uShadowSinglePcfRadius"), sampling.pcf_radius);
     glUniform1i(p.uniform("uShadowSinglePerspective"), light.perspective ? 1 : 0);
     glUniform3fv(p.uniform("uShadowSingleLightPosition"), 1, &light.position[0]);
     glUniform3fv(p.uniform("uShadowSingleLightDirection"), 1, &light.direction[0]);

@@ -19,27 +19,24 @@ namespace {
 using namespace sinew;
 using Clock = std::chrono::steady_clock;
 
-viewer::SceneOptions demo_scene(int cascades) {
+viewer::SceneOptions demo_scene(int cascades, int pcf_radius) {
     viewer::SceneOptions o;
     o.clip = "walk";
     o.casters = true;
     o.cascades = cascades;
     o.shadow_size = 2048;
+    o.pcf_radius = pcf_radius;
     return o;
 }
 
 void BM_ShadowCost(benchmark::State& state) {
     auto context = engine::create_headless_context({});
     const engine::ShaderLibrary shaders;
-    viewer::Scene none(*context, shaders, demo_scene(0));
-    viewer::Scene single(*context, shaders, demo_scene(1));
-    viewer::Scene cascades(*context, shaders, demo_scene(4));
     // The argument is the PCF radius of the lit pass: 0 is one hardware 2x2 tap a pixel.
-    for (viewer::Scene* s : {&single, &cascades}) {
-        auto sampling = s->shadow_sampling();
-        sampling.pcf_radius = int(state.range(0));
-        s->configure_shadows(s->shadow_settings(), s->shadow_bias(), sampling);
-    }
+    const int pcf = int(state.range(0));
+    viewer::Scene none(*context, shaders, demo_scene(0, pcf));
+    viewer::Scene single(*context, shaders, demo_scene(1, pcf));
+    viewer::Scene cascades(*context, shaders, demo_scene(4, pcf));
     engine::RenderTarget target(1280, 720);
     double seconds[3] = {0, 0, 0};
     float time = 0.0f;

@@ -65,7 +65,7 @@ int main(int argc, char** argv) try {
         const animation::Model file = import::load(argv[1]);
         std::printf("%s: %zu joints, %zu clips\n", argv[1], file.skeleton.size(), file.clips.size());
         const animation::Model hero = animation::make_demo_character();
-        engine::SkinnedModel gpu(*context, shaders, hero, "#define SINEW_SHADOWS 1\n");
+        engine::SkinnedModel gpu(*context, shaders, hero, shadows::shadow_defines());
         engine::ModelPalettes palettes = engine::make_palettes(hero);
         animation::Animator animator(hero);
         animation::AnimatorInput input;
@@ -84,7 +84,7 @@ int main(int argc, char** argv) try {
         shadows::CascadeSettings settings;
         settings.resolution = 1024;
         const shadows::CascadeSet cascades = shadows::compute_cascades(
-            settings, shadows::cascade_camera(camera, 1.0f), light_direction, {{-1, 0, -1}, {1, 2, 1}});
+            settings, shadows::cascade_camera(camera, 1.0f), light_direction, {{-6, 0, -6}, {6, 2, 6}});
         const shadows::ShadowMapArray maps(settings.resolution, settings.count);
         maps.render(cascades, {}, [&](int, const shadows::Cascade& c) {
             gpu.depth_program().use();
@@ -100,7 +100,7 @@ int main(int argc, char** argv) try {
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glEnable(GL_DEPTH_TEST);
         const glm::mat4 view = camera.view(), projection = camera.projection(1.0f);
-        const engine::Program ground = engine::build_program(shaders, context->api(), {"lit.vert", "lit.frag", "#define SINEW_SHADOWS 1\n"});
+        const engine::Program ground = engine::build_program(shaders, context->api(), {"lit.vert", "lit.frag", shadows::shadow_defines()});
         const engine::Mesh plane = engine::upload(engine::make_plane(6.0f));
         ground.use();
         const glm::mat4 model(1.0f), model_view = view * model, normal = glm::transpose(glm::inverse(model_view));

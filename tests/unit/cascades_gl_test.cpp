@@ -34,6 +34,7 @@ using namespace sinew::shadows;
 namespace fs = std::filesystem;
 
 constexpr int width = 320, height = 200;
+constexpr const char* pcf_3x3 = "#define SINEW_SHADOW_PCF_RADIUS 1\n";
 constexpr float aspect = float(width) / float(height);
 
 struct Object {
@@ -50,7 +51,8 @@ protected:
         desc.api = GetParam();
         context_ = engine::create_headless_context(desc);
         depth_ = build_depth_programs(library_, GetParam());
-        term_ = engine::build_program(library_, GetParam(), {"shadow_term.vert", "shadow_term.frag"});
+        // The receivers use the 3x3 kernel of hardware taps (the lit pass's default is one).
+        term_ = engine::build_program(library_, GetParam(), {"shadow_term.vert", "shadow_term.frag", pcf_3x3});
         plane_ = engine::upload(engine::make_plane(20.0f));
         cube_ = engine::upload(engine::make_cube(0.5f));
         target_ = engine::RenderTarget(width, height);
@@ -64,7 +66,7 @@ protected:
     // mode 0: r = visibility, g = (cascade + 1) / 8; mode 2: shaded and tinted by cascade.
     engine::Image render(const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& objects,
                          const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
-                         const DepthBias& bias = {}, int pcf_radius = 1) {
+                         const DepthBias& bias = {}) {
         maps.render(set, bias, [&](int, const Cascade& c) {
             for (const Object& o : objects) {
                 if (!o.caster) continue;
@@ -72,13 +74,13 @@ protected:
                 o.mesh->draw();
             }
         });
-        return receive(set, maps, objects, view_camera, cascade_view, mode, bias, pcf_radius);
+        return receive(set, maps, objects, view_camera, cascade_view, mode, bias);
     }
 
     // The receiver pass alone, over maps already drawn.
     engine::Image receive(const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& objects,
                           const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
-                          const DepthBias& bias = {}, int pcf_radius = 1) {
+                          const DepthBias& bias = {}) {
         target_.bind();
         glClearColor(0, 0, 0, 1);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -86,7 +88,6 @@ protected:
         glDepthFunc(GL_LESS);
         ShadowSampling sampling;
         sampling.normal_offset_texels = bias.normal_offset_texels;
-        sampling.pcf_radius = pcf_radius;
         set_shadow_uniforms(term_, set, maps, 1, sampling);
         const glm::mat4 view = view_camera.view(), projection = view_camera.projection(aspect);
         glUniformMatrix4fv(term_.uniform("uView"), 1, GL_FALSE, &view[0][0]);
@@ -364,7 +365,7 @@ TEST_P(ShadowGl, StableCascadesDoNotSwimUnderSubTexelCameraMoves) {
 // Single maps: a spot light (perspective) and a directional light (orthographic) over a box.
 TEST_P(ShadowGl, SingleMapShadowLandsWhereTheLightProjectionSays) {
     const engine::Program program = engine::build_program(
-        library_, GetParam(), {"shadow_term.vert", "shadow_term.frag", "#define SINEW_SHADOW_SINGLE 1\n"});
+        library_, GetParam(), {"shadow_term.vert", "shadow_term.frag", std::string(pcf_3x3) + "#define SINEW_SHADOW_SINGLE 1\n"});
     const engine::Camera camera = look({0, 7, 6}, {0, 0, 0});
     const glm::mat4 box = glm::scale(glm::translate(glm::mat4(1), {0.0f, 2.0f, 0.0f}), glm::vec3(2.0f));
     const Aabb box_bounds{{-1.0f, 1.0f, -1.0f}, {1.0f, 3.0f, 1.0f}};

@@ -1,6 +1,8 @@
 // Cascade fitting on the CPU: the split scheme, containment of every slice in its light box,
 // texel snapping and size stability (and their absence with stable off), culling, validation.
+#include <sinew/animation/error.hpp>
 #include <sinew/shadows/cascades.hpp>
+#include <sinew/shadows/shadow_uniforms.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -240,6 +242,91 @@ TEST(CascadeCulling, BoxesTouchOnlyTheCascadesTheyOverlap) {
     EXPECT_EQ(cascade_mask(set, far_box), 4u);
     EXPECT_EQ(cascade_mask(set, behind), 0u);
     EXPECT_EQ(cascade_mask(set, near_box) & 1u, 1u);
+    // Inside slice 0's light box (its bounding sphere's square) but beside the view frustum, and
+    // the light straight down: its shadow falls where no pixel reads slice 0.
+    const Aabb beside{{6.5f, 0, -6.5f}, {7.5f, 1, -5.5f}};
+    const Cascade& c0 = set.cascades[0];
+    const glm::vec3 l = glm::vec3(c0.light_view * glm::vec4(7.0f, 0.5f, -6.0f, 1.0f));
+    ASSERT_TRUE(l.x > c0.box_min.x && l.x < c0.box_max.x && l.y > c0.box_min.y && l.y < c0.box_max.y);
+    EXPECT_FALSE(cascade_touches(c0, beside));
+}
+
+// Culling never drops a caster whose shadow some pixel reading the cascade needs: for random
+// cameras and lights, a small box right above a random point of the fitted slice (toward the
+// light) is drawn into that cascade.
+TEST(CascadeCulling, NeverDropsACasterOverAReceiverOfTheSlice) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), t01(0.0f, 1.0f);
+    int checked = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const glm::vec3 eye(u(rng) * 20, 2 + t01(rng) * 10, u(rng) * 20);
+        const glm::vec3 forward = glm::normalize(glm::vec3(u(rng), -0.3f * t01(rng), u(rng)) + glm::vec3(0.01f));
+        const CascadeCamera camera = make_camera(eye, forward, 30 + 60 * t01(rng), 0.5f + 2 * t01(rng), 0.2f, 200);
+        const glm::vec3 light = glm::normalize(glm::vec3(u(rng), -0.2f - t01(rng), u(rng)));
+        CascadeSettings s;
+        s.count = 4;
+        s.stable = trial % 2 == 0;
+        const CascadeSet set = compute_cascades(s, camera, light, {{-500, -500, -500}, {500, 500, 500}});
+        for (int i = 0; i < set.count; ++i) {
+            const Cascade& c = set.cascades[std::size_t(i)];
+            // A point of the slice: trilinear in its corners (near 4 then far 4).
+            const float a = t01(rng), b = t01(rng), d = t01(rng);
+            const auto bilerp = [&](int o) {
+                const auto& k = c.corners;
+                return glm::mix(glm::mix(k[o + 0], k[o + 1], a), glm::mix(k[o + 3], k[o + 2], a), b);
+            };
+            const glm::vec3 receiver = glm::mix(bilerp(0), bilerp(4), d);
+            const glm::vec3 caster = receiver - light * (0.5f + 5.0f * t01(rng));
+            const Aabb box{caster - glm::vec3(0.01f), caster + glm::vec3(0.01f)};
+            EXPECT_TRUE(cascade_touches(c, box)) << "trial " << trial << " cascade " << i;
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 800);
+}
+
+}  // namespace
+
+namespace {
+
+// shadow.glsl's per-axis scale and offset from light space gives what the full matrix gives.
+TEST(CascadeTexture, ScaleAndOffsetFromLightSpaceEqualTheMatrix) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    float worst = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+        const glm::vec3 eye(u(rng) * 50, 3 + u(rng) * 2, u(rng) * 50);
+        const CascadeCamera camera =
+            make_camera(eye, glm::normalize(glm::vec3(u(rng), -0.2f, u(rng)) + glm::vec3(0.01f)), 60, 1.7f, 0.3f, 300);
+        CascadeSettings s;
+        s.stable = trial % 2 == 0;
+        const glm::vec3 light = glm::normalize(glm::vec3(u(rng), -0.1f - std::abs(u(rng)), u(rng)));
+        const CascadeSet set = compute_cascades(s, camera, light, {{-400, -2, -400}, {400, 40, 400}});
+        EXPECT_LT(glm::length(glm::vec3(set.light_space * glm::vec4(light, 0.0f)) - glm::vec3(0, 0, -1)), 1e-5f);
+        for (int i = 0; i < set.count; ++i) {
+            const CascadeTextureTransform t = cascade_texture_transform(set, i);
+            const glm::mat4 full = shadow_texture_matrix(set.cascades[std::size_t(i)].light_view_proj);
+            for (const glm::vec3& p : set.cascades[std::size_t(i)].corners) {
+                const glm::vec3 expected = glm::vec3(full * glm::vec4(p, 1.0f));
+                const glm::vec3 got = glm::vec3(set.light_space * glm::vec4(p, 1.0f)) * t.scale + t.offset;
+                worst = std::max(worst, glm::length(got - expected));
+            }
+        }
+    }
+    // Texture space is [0, 1]: 1e-5 is a fiftieth of a texel at 2048.
+    EXPECT_LT(worst, 1e-5f);
+    std::printf("scale/offset against the full matrix: worst %.2e (texture space)\n", double(worst));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ShadowDefines, CompileTheKernelInAndRefuseRadiiOutOfRange) {
+    EXPECT_EQ(sinew::shadows::shadow_defines(), "#define SINEW_SHADOWS 1\n#define SINEW_SHADOW_PCF_RADIUS 0\n");
+    EXPECT_NE(sinew::shadows::shadow_defines(2).find("SINEW_SHADOW_PCF_RADIUS 2\n"), std::string::npos);
+    EXPECT_THROW(sinew::shadows::shadow_defines(-1), sinew::Error);
+    EXPECT_THROW(sinew::shadows::shadow_defines(sinew::shadows::max_pcf_radius + 1), sinew::Error);
 }
 
 }  // namespace

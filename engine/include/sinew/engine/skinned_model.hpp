@@ -78,6 +78,8 @@ public:
     std::vector<glm::vec3> capture_positions(const ModelPalettes& palettes, std::size_t mesh) const;
 
     const Program& lit_program() const { return lit_; }
+    // Rebuilds the lit pass with other defines (a different shadow kernel, say).
+    void set_lit_defines(const ShaderLibrary& shaders, Api api, const std::string& lit_defines);
     // shadows' depth pass (shadow_depth.vert with SINEW_SKINNED) sized for this model's palette:
     // set uLightViewProj, then draw_with(depth_program(), ...).
     const Program& depth_program() const { return depth_; }

@@ -74,14 +74,26 @@ struct Cascade {
     glm::mat4 light_view_proj{1.0f};
     // The light box in light-view space: x, y = the projection's extents, z = -far .. -near.
     glm::vec3 box_min{0.0f}, box_max{0.0f};
+    // Where in light-view x, y the pixels that read this cascade can lie: the fitted slice cut
+    // to the scene bounds, widened by receiver_margin_texels. A caster whose light-view x, y
+    // misses this rectangle cannot shadow any of them (the light is orthographic), so it is
+    // culled. Empty (min > max) when the slice holds no part of the scene.
+    glm::vec2 receiver_min{0.0f}, receiver_max{0.0f};
     float texel_world_size = 0;  // world units per shadow-map texel (the larger side if not square)
 };
+
+// Texels around a cascade's receivers that culling keeps: the hardware 2x2 tap, a PCF radius up
+// to 5 and the normal offset all read within it.
+inline constexpr float receiver_margin_texels = 8.0f;
 
 struct CascadeSet {
     int count = 0;
     int resolution = 0;
     float blend_band = 0;
     glm::vec3 light_direction{0, -1, 0};  // normalised, pointing from the light into the scene
+    // World -> light space, the rotation light_rotation(light_direction): every cascade's
+    // light_view is this followed by a translation.
+    glm::mat4 light_space{1.0f};
     std::array<float, max_cascades + 1> splits{};
     std::array<Cascade, max_cascades> cascades{};
 
@@ -100,13 +112,16 @@ glm::mat4 light_rotation(glm::vec3 light_direction);
 // near plane (-x-y, +x-y, +x+y, -x+y), then the far plane in the same order.
 std::array<glm::vec3, 8> frustum_slice_corners(const CascadeCamera& camera, float near_depth, float far_depth);
 
-// Fits every cascade. scene_bounds (world) is every caster: each light box reaches toward the
-// light far enough to include it, so a caster outside a slice still shadows it. Call validate()
-// on the settings first; invalid settings give count 0.
+// Fits every cascade. scene_bounds (world) holds every caster and every receiver: each light box
+// reaches toward the light far enough to include the casters, so one outside a slice still
+// shadows it, and culling cuts each slice to the bounds (the sky and the ground's underside
+// receive nothing). Empty bounds: no cut. Call validate() on the settings first; invalid
+// settings give count 0.
 CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera& camera, glm::vec3 light_direction,
                             const Aabb& scene_bounds = {});
 
-// Does a world AABB touch the cascade's light box (for culling casters per cascade)?
+// Can a caster with this world AABB shadow anything that reads the cascade: does it touch the
+// light box, within the receivers' rectangle in x, y (for culling casters per cascade)?
 bool cascade_touches(const Cascade& cascade, const Aabb& world_box);
 // Bit i set when the world box touches cascade i: draw that caster into those layers only.
 unsigned cascade_mask(const CascadeSet& set, const Aabb& world_box);

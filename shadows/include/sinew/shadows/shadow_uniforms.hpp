@@ -4,15 +4,33 @@
 #include <sinew/shadows/cascades.hpp>
 #include <sinew/shadows/shadow_map.hpp>
 
+#include <string>
+
 namespace sinew::shadows {
 
 struct ShadowSampling {
     float normal_offset_texels = 1.5f;  // see DepthBias::normal_offset_texels
-    int pcf_radius = 1;                 // 0: the hardware 2x2 tap alone; r: (2r+1)^2 taps
 };
+
+inline constexpr int max_pcf_radius = 5;
+
+// The defines a lit program needs before its sources to include shadow.glsl (or
+// shadow_single.glsl): SINEW_SHADOWS, and the PCF kernel, which is compiled in: radius 0 (the
+// default) is the hardware 2x2 tap alone, r is (2r+1)^2 of them, 0..5 (the culling margin,
+// receiver_margin_texels, covers up to 5). Throws sinew::Error outside that.
+std::string shadow_defines(int pcf_radius = 0);
 
 // World -> shadow texture space ([0,1]^3) for a light view-projection.
 glm::mat4 shadow_texture_matrix(const glm::mat4& light_view_proj);
+
+// Cascade i's shadow texture space from the set's light space (CascadeSet::light_space), a
+// per-axis scale and offset: texture = light_space_position * scale + offset. Exact, since every
+// cascade shares the light rotation and projects orthographically; shadow.glsl relies on it.
+struct CascadeTextureTransform {
+    glm::vec3 scale{1.0f};
+    glm::vec3 offset{0.0f};
+};
+CascadeTextureTransform cascade_texture_transform(const CascadeSet& set, int cascade);
 
 // Uniform locations of shadow.glsl in one program, looked up once.
 class ShadowUniforms {
@@ -25,7 +43,7 @@ public:
 
 private:
     GLuint program_ = 0;
-    GLint map_ = -1, matrices_ = -1, splits_ = -1, count_ = -1, blend_ = -1, offsets_ = -1, texel_ = -1, pcf_ = -1,
+    GLint map_ = -1, light_space_ = -1, scales_ = -1, offsets_ = -1, range_ = -1, blend_starts_ = -1, blend_widths_ = -1, normal_offsets_ = -1, texel_ = -1,
           light_ = -1, colors_ = -1;
 };
 
