@@ -1,9 +1,9 @@
 // With SINEW_SHADOWS the cascaded shadow map darkens the diffuse and specular terms (ambient
-// stays), and uShowCascades tints each pixel by the cascade it reads (--show cascades).
+// stays), and SINEW_SHOW_CASCADES tints each pixel by the cascade it reads (--show cascades):
+// a define rather than a uniform, since a uniform branch still costs both sides on llvmpipe.
 #include "phong.glsl"
 #ifdef SINEW_SHADOWS
 #include "shadow.glsl"
-uniform bool uShowCascades;
 #endif
 
 in vec3 vPosViewSpace;
@@ -33,9 +33,9 @@ void main() {
 #ifdef SINEW_SHADOWS
     float view_depth = -vPosViewSpace.z;
     direct *= shadow_visibility(view_depth);
-    if (uShowCascades) {
-        tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade_read(view_depth)), 0.55);
-    }
+#ifdef SINEW_SHOW_CASCADES
+    tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade_read(view_depth)), 0.55);
+#endif
 #endif
     fragColor = vec4(base.rgb * (uAmbient + direct) * tint + uEmissive, base.a);
 }

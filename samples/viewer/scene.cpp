@@ -50,6 +50,13 @@ animation::Model load_model(const SceneOptions& options) {
     return import::load(options.model, import_options);
 }
 
+// The lit programs' defines: the shadow lookup with its kernel, and the cascade tint.
+std::string lit_defines(bool shadows, int pcf_radius, SceneOptions::Show show) {
+    if (!shadows) return {};
+    return shadows::shadow_defines(pcf_radius) +
+           (show == SceneOptions::Show::cascades ? "#define SINEW_SHOW_CASCADES 1\n" : "");
+}
+
 engine::Image checker(int size, int cells) {
     engine::Image image(size, size);
     for (int y = 0; y < size; ++y)
@@ -72,10 +79,10 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       bounds_(samples::animated_bounds(model_, clip_)),
       camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
       animator_(model_),
-      skinned_(context, shaders, model_, options.cascades > 0 ? shadows::shadow_defines(options.pcf_radius) : ""),
+      skinned_(context, shaders, model_, lit_defines(options.cascades > 0, options.pcf_radius, options.show)),
       palettes_(engine::make_palettes(model_)),
       ground_program_(engine::build_program(shaders, context.api(),
-                                            {"lit.vert", "lit.frag", options.cascades > 0 ? shadows::shadow_defines(options.pcf_radius) : ""})),
+                                            {"lit.vert", "lit.frag", lit_defines(options.cascades > 0, options.pcf_radius, options.show)})),
       box_(engine::upload(engine::make_cube())),
       ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}),
       pcf_radius_(options.pcf_radius),
@@ -203,12 +210,8 @@ void Scene::configure_shadows(const shadows::CascadeSettings& settings, const sh
                               const shadows::ShadowSampling& sampling, int pcf_radius) {
     if (!maps_) return;
     if (pcf_radius != pcf_radius_) {
-        const std::string defines = shadows::shadow_defines(pcf_radius);
-        skinned_.set_lit_defines(*shaders_, api_, defines);
-        ground_program_ = engine::build_program(*shaders_, api_, {"lit.vert", "lit.frag", defines});
-        ground_shadows_ = shadows::ShadowUniforms(ground_program_);
-        model_shadows_ = shadows::ShadowUniforms(skinned_.lit_program());
         pcf_radius_ = pcf_radius;
+        build_lit_programs();
     }
     if (const auto problem = settings.validate(); !problem.empty()) throw Error(problem);
     if (settings.count != maps_->layers() || settings.resolution != maps_->resolution())
@@ -216,6 +219,21 @@ void Scene::configure_shadows(const shadows::CascadeSettings& settings, const sh
     shadow_settings_ = settings;
     bias_ = bias;
     sampling_ = sampling;
+}
+
+void Scene::set_show_cascades(bool show) {
+    if (!maps_ || show == show_cascades_) return;
+    show_cascades_ = show;
+    build_lit_programs();
+}
+
+void Scene::build_lit_programs() {
+    const std::string defines =
+        lit_defines(true, pcf_radius_, show_cascades_ ? SceneOptions::Show::cascades : SceneOptions::Show::lit);
+    skinned_.set_lit_defines(*shaders_, api_, defines);
+    ground_program_ = engine::build_program(*shaders_, api_, {"lit.vert", "lit.frag", defines});
+    ground_shadows_ = shadows::ShadowUniforms(ground_program_);
+    model_shadows_ = shadows::ShadowUniforms(skinned_.lit_program());
 }
 
 engine::Image Scene::shadow_maps_image(int cell_size) const {
@@ -239,10 +257,7 @@ void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
     // Nearest first, so early depth rejection spares the ground the pixels the character
     // and the boxes cover (its shading, shadow lookup included, is most of the frame).
     if (model_visible_) {
-        if (maps_) {
-            model_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
-            glUniform1i(skinned_.lit_program().uniform("uShowCascades"), show_cascades_ ? 1 : 0);
-        }
+        if (maps_) model_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
         if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
         skinned_.draw(palettes_, glm::mat4(1.0f), view, projection, light_);
         if (wireframe_ && !gles_) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
@@ -256,10 +271,7 @@ void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
     glUniform1f(ground_program_.uniform("uSpecular"), 0.0f);
     glUniform1f(ground_program_.uniform("uShininess"), light_.shininess);
     glUniform1i(ground_program_.uniform("uTexture"), 0);
-    if (maps_) {
-        ground_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
-        glUniform1i(ground_program_.uniform("uShowCascades"), show_cascades_ ? 1 : 0);
-    }
+    if (maps_) ground_shadows_.apply(cascade_set_, *maps_, 1, sampling_);
     for (const auto& c : casters_) draw_static(box_, c.model, view, projection, c.color, false);
     ground_texture_.bind(0);
     draw_static(ground_, ground_model_, view, projection, glm::vec4(1.0f), true);

@@ -89,7 +89,8 @@ public:
     // nothing without them.
     void configure_shadows(const shadows::CascadeSettings& settings, const shadows::DepthBias& bias,
                            const shadows::ShadowSampling& sampling, int pcf_radius);
-    void set_show_cascades(bool show) { show_cascades_ = show; }
+    // The cascade tint over the lit frame (--show cascades); rebuilds the lit programs.
+    void set_show_cascades(bool show);
     const shadows::CascadeSettings& shadow_settings() const { return shadow_settings_; }
     const shadows::DepthBias& shadow_bias() const { return bias_; }
     const shadows::ShadowSampling& shadow_sampling() const { return sampling_; }
@@ -112,6 +113,7 @@ private:
     void draw_static(const engine::Mesh& mesh, const glm::mat4& model, const glm::mat4& view,
                      const glm::mat4& projection, glm::vec4 color, bool textured);
     void depth_pass();
+    void build_lit_programs();  // from pcf_radius_ and show_cascades_ (with shadows only)
 
     engine::Program ground_program_;
     engine::Mesh ground_;
