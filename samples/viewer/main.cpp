@@ -22,7 +22,7 @@ constexpr Command commands[] = {
     {"info", sinew::viewer::info_command, "info MODEL [--max-palette N]"},
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
-     "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --unstable --casters]\n"
+     "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
      "        [--show lit|cascades|shadowmaps] --out DIR"},
     {"view", sinew::viewer::view_command,
      "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--frames N [--screenshot OUT.png]]"},
