@@ -251,6 +251,34 @@ TEST(CascadeCulling, BoxesTouchOnlyTheCascadesTheyOverlap) {
     EXPECT_FALSE(cascade_touches(c0, beside));
 }
 
+// A scene whose bounds the camera does not see: no cascade has receivers, so nothing is drawn.
+TEST(CascadeCulling, ASliceOutsideTheSceneCullsEverything) {
+    const CascadeCamera camera = make_camera({0, 2, 0}, {0, 0, -1}, 60, 1, 1, 100);
+    const Aabb scene{{-10, 0, 50}, {10, 5, 60}};  // behind the camera
+    const CascadeSet set = compute_cascades(CascadeSettings{}, camera, {0, -1, 0}, scene);
+    ASSERT_EQ(set.count, 4);
+    for (int i = 0; i < set.count; ++i) {
+        EXPECT_GT(set.cascades[std::size_t(i)].receiver_min.x, set.cascades[std::size_t(i)].receiver_max.x) << i;
+        EXPECT_FALSE(cascade_touches(set.cascades[std::size_t(i)], scene)) << i;
+    }
+}
+
+// The demo's case: a box near a camera looking down the ground, the light slanting away from
+// it. The far slice's frustum reaches deep below the ground, where the box's shadow ray would
+// meet it. Cut to a ground slab, the slice no longer does and the box is culled from it; with
+// bounds that reach below, it is not.
+TEST(CascadeCulling, TheSceneBoundsCutTheSliceBelowTheGround) {
+    // Looking down at the ground ahead, so the far slices reach deep below it.
+    const CascadeCamera camera = make_camera({0, 3, 0}, glm::normalize(glm::vec3(0, -0.5f, -1)), 60, 1, 1, 100);
+    const glm::vec3 light = glm::normalize(glm::vec3(0, -1, -1));
+    const Aabb box{{-0.5f, 0, -3.5f}, {0.5f, 2, -2.5f}};
+    const CascadeSet slab = compute_cascades(CascadeSettings{}, camera, light, {{-100, 0, -120}, {100, 2, 10}});
+    const CascadeSet tall = compute_cascades(CascadeSettings{}, camera, light, {{-100, -200, -120}, {100, 200, 10}});
+    EXPECT_TRUE(cascade_touches(slab.cascades[0], box));
+    EXPECT_FALSE(cascade_touches(slab.cascades[3], box));
+    EXPECT_TRUE(cascade_touches(tall.cascades[3], box));
+}
+
 // Culling never drops a caster whose shadow some pixel reading the cascade needs: for random
 // cameras and lights, a small box right above a random point of the fitted slice (toward the
 // light) is drawn into that cascade.
