@@ -301,8 +301,9 @@ CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera
                 hi = glm::max(hi, l);
             }
         } else if (!slice_box_bounds(c.corners, scene_bounds, c.light_view, lo, hi)) {
-            c.receiver_min = glm::vec2(1.0f);  // nothing receives: every caster is culled
-            c.receiver_max = glm::vec2(-1.0f);
+            // Nothing receives: an inverted rectangle that no caster's x, y range can overlap.
+            c.receiver_min = glm::vec2(std::numeric_limits<float>::infinity());
+            c.receiver_max = glm::vec2(-std::numeric_limits<float>::infinity());
             continue;
         }
         const float margin = receiver_margin_texels * c.texel_world_size;

@@ -260,6 +260,7 @@ TEST(CascadeCulling, ASliceOutsideTheSceneCullsEverything) {
     for (int i = 0; i < set.count; ++i) {
         EXPECT_GT(set.cascades[std::size_t(i)].receiver_min.x, set.cascades[std::size_t(i)].receiver_max.x) << i;
         EXPECT_FALSE(cascade_touches(set.cascades[std::size_t(i)], scene)) << i;
+        EXPECT_FALSE(cascade_touches(set.cascades[std::size_t(i)], Aabb{glm::vec3(-1e4f), glm::vec3(1e4f)})) << i;
     }
 }
 
