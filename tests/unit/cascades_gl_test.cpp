@@ -51,8 +51,9 @@ protected:
         desc.api = GetParam();
         context_ = engine::create_headless_context(desc);
         depth_ = build_depth_programs(library_, GetParam());
-        // The receivers use the 3x3 kernel of hardware taps (the lit pass's default is one).
-        term_ = engine::build_program(library_, GetParam(), {"shadow_term.vert", "shadow_term.frag", pcf_3x3});
+        // The receivers: the lit pass's default kernel (one hardware 2x2 tap), and 3x3 of them.
+        term_ = engine::build_program(library_, GetParam(), {"shadow_term.vert", "shadow_term.frag"});
+        term_3x3_ = engine::build_program(library_, GetParam(), {"shadow_term.vert", "shadow_term.frag", pcf_3x3});
         plane_ = engine::upload(engine::make_plane(20.0f));
         cube_ = engine::upload(engine::make_cube(0.5f));
         target_ = engine::RenderTarget(width, height);
@@ -88,17 +89,18 @@ protected:
         glDepthFunc(GL_LESS);
         ShadowSampling sampling;
         sampling.normal_offset_texels = bias.normal_offset_texels;
-        set_shadow_uniforms(term_, set, maps, 1, sampling);
+        const engine::Program& term = wide_kernel_ ? term_3x3_ : term_;
+        set_shadow_uniforms(term, set, maps, 1, sampling);
         const glm::mat4 view = view_camera.view(), projection = view_camera.projection(aspect);
-        glUniformMatrix4fv(term_.uniform("uView"), 1, GL_FALSE, &view[0][0]);
-        glUniformMatrix4fv(term_.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
-        glUniformMatrix4fv(term_.uniform("uCascadeView"), 1, GL_FALSE, &cascade_view[0][0]);
-        glUniform1i(term_.uniform("uShadowTermMode"), mode);
+        glUniformMatrix4fv(term.uniform("uView"), 1, GL_FALSE, &view[0][0]);
+        glUniformMatrix4fv(term.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
+        glUniformMatrix4fv(term.uniform("uCascadeView"), 1, GL_FALSE, &cascade_view[0][0]);
+        glUniform1i(term.uniform("uShadowTermMode"), mode);
         const glm::vec3 base(0.85f, 0.82f, 0.78f);
-        glUniform3fv(term_.uniform("uBaseColor"), 1, &base[0]);
+        glUniform3fv(term.uniform("uBaseColor"), 1, &base[0]);
         for (const Object& o : objects) {
             if (!o.receiver) continue;
-            glUniformMatrix4fv(term_.uniform("uModel"), 1, GL_FALSE, &o.model[0][0]);
+            glUniformMatrix4fv(term.uniform("uModel"), 1, GL_FALSE, &o.model[0][0]);
             o.mesh->draw();
         }
         engine::Image image = target_.read();
@@ -133,7 +135,8 @@ protected:
     std::unique_ptr<engine::Context> context_;
     engine::ShaderLibrary library_;
     DepthPrograms depth_;
-    engine::Program term_;
+    engine::Program term_, term_3x3_;
+    bool wide_kernel_ = false;  // receive() through term_3x3_
     engine::Mesh plane_, cube_;
     engine::RenderTarget target_;
 };
@@ -216,7 +219,9 @@ TEST_P(ShadowGl, BoxShadowLandsWhereTheLightProjectionSays) {
 
 TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
     const engine::Camera camera = look({0, 6, 12}, {0, 0, -10}, 60.0f, 0.5f, 80.0f);
+    for (const bool wide : {false, true})
     for (const glm::vec3 light : {glm::vec3(0, -1, 0), glm::vec3(-0.4f, -1.0f, -0.3f), glm::vec3(0.7f, -0.5f, 0.2f)}) {
+        wide_kernel_ = wide;
         CascadeSettings settings;
         settings.count = 4;
         settings.resolution = 1024;
@@ -237,8 +242,9 @@ TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
         };
         const double biased = acne_fraction(DepthBias{});
         const double unbiased = acne_fraction(DepthBias{0.0f, 0.0f, 0.0f});
-        std::printf("light (%g, %g, %g): self-shadowed plane pixels %.4f%% with the default bias, %.2f%% without\n",
-                    double(light.x), double(light.y), double(light.z), 100 * biased, 100 * unbiased);
+        std::printf("%s, light (%g, %g, %g): self-shadowed plane pixels %.4f%% with the default bias, %.2f%% without\n",
+                    wide ? "3x3 taps" : "1 tap", double(light.x), double(light.y), double(light.z), 100 * biased,
+                    100 * unbiased);
         EXPECT_LE(biased, 0.001) << "light (" << light.x << ", " << light.y << ", " << light.z << ")";
         // The contrast: a slanted light without bias does show acne, so the check can see it.
         if (light.x != 0.0f) {
@@ -343,12 +349,16 @@ TEST_P(ShadowGl, StableCascadesDoNotSwimUnderSubTexelCameraMoves) {
         return render(set, maps, o, camera, cascade_view);
     };
     engine::Image frame;
-    const double stable = changed_fraction(*this, true, objects, view, &frame, draw);
-    const double unstable = changed_fraction(*this, false, objects, view, nullptr, draw);
-    std::printf("[%s] pixels whose shadow term changed per frame (worst of 7): stable %.4f%%, unstable %.4f%%\n",
-                std::string(engine::api_name(GetParam())).c_str(), 100.0 * stable, 100.0 * unstable);
-    EXPECT_LT(stable, 0.001);
-    EXPECT_GT(unstable, stable) << "the tight fit should swim more than the stable one";
+    for (const bool wide : {true, false}) {  // the default kernel last: its frame is saved
+        wide_kernel_ = wide;
+        const double stable = changed_fraction(*this, true, objects, view, &frame, draw);
+        const double unstable = changed_fraction(*this, false, objects, view, nullptr, draw);
+        std::printf("[%s, %s] pixels whose shadow term changed per frame (worst of 7): stable %.4f%%, unstable %.4f%%\n",
+                    std::string(engine::api_name(GetParam())).c_str(), wide ? "3x3 taps" : "1 tap", 100.0 * stable,
+                    100.0 * unstable);
+        EXPECT_LT(stable, 0.001);
+        EXPECT_GT(unstable, stable) << "the tight fit should swim more than the stable one";
+    }
     save(frame, "stability_term");
     // The same scene lit and tinted by cascade, and its four shadow-map layers, to look at.
     CascadeSettings settings;
