@@ -82,9 +82,10 @@ struct Cascade {
     float texel_world_size = 0;  // world units per shadow-map texel (the larger side if not square)
 };
 
-// Texels around a cascade's receivers that culling keeps: the hardware 2x2 tap, a PCF radius up
-// to 5 and the normal offset all read within it.
-inline constexpr float receiver_margin_texels = 8.0f;
+// Texels around a cascade's receivers that culling keeps. A lookup reads within 1 + PCF radius
+// + normal offset texels of its receiver: the hardware 2x2 tap, a radius up to 5
+// (max_pcf_radius) and a normal offset up to 10 texels stay inside.
+inline constexpr float receiver_margin_texels = 16.0f;
 
 struct CascadeSet {
     int count = 0;

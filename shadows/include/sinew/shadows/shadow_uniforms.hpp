@@ -9,7 +9,9 @@
 namespace sinew::shadows {
 
 struct ShadowSampling {
-    float normal_offset_texels = 1.5f;  // see DepthBias::normal_offset_texels
+    // See DepthBias::normal_offset_texels; up to 10, which culling's margin covers
+    // (receiver_margin_texels).
+    float normal_offset_texels = 1.5f;
 };
 
 inline constexpr int max_pcf_radius = 5;
