@@ -51,10 +51,9 @@ animation::Model load_model(const SceneOptions& options) {
 }
 
 // The lit programs' defines: the shadow lookup with its kernel, and the cascade tint.
-std::string lit_defines(bool shadows, int pcf_radius, SceneOptions::Show show) {
+std::string lit_defines(bool shadows, int pcf_radius, bool tint) {
     if (!shadows) return {};
-    return shadows::shadow_defines(pcf_radius) +
-           (show == SceneOptions::Show::cascades ? "#define SINEW_SHOW_CASCADES 1\n" : "");
+    return shadows::shadow_defines(pcf_radius) + (tint ? "#define SINEW_SHOW_CASCADES 1\n" : "");
 }
 
 engine::Image checker(int size, int cells) {
@@ -79,10 +78,10 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       bounds_(samples::animated_bounds(model_, clip_)),
       camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
       animator_(model_),
-      skinned_(context, shaders, model_, lit_defines(options.cascades > 0, options.pcf_radius, options.show)),
+      skinned_(context, shaders, model_, lit_defines(options.cascades > 0, options.pcf_radius, options.show == SceneOptions::Show::cascades)),
       palettes_(engine::make_palettes(model_)),
       ground_program_(engine::build_program(shaders, context.api(),
-                                            {"lit.vert", "lit.frag", lit_defines(options.cascades > 0, options.pcf_radius, options.show)})),
+                                            {"lit.vert", "lit.frag", lit_defines(options.cascades > 0, options.pcf_radius, options.show == SceneOptions::Show::cascades)})),
       box_(engine::upload(engine::make_cube())),
       ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}),
       pcf_radius_(options.pcf_radius),
@@ -228,8 +227,7 @@ void Scene::set_show_cascades(bool show) {
 }
 
 void Scene::build_lit_programs() {
-    const std::string defines =
-        lit_defines(true, pcf_radius_, show_cascades_ ? SceneOptions::Show::cascades : SceneOptions::Show::lit);
+    const std::string defines = lit_defines(true, pcf_radius_, show_cascades_);
     skinned_.set_lit_defines(*shaders_, api_, defines);
     ground_program_ = engine::build_program(*shaders_, api_, {"lit.vert", "lit.frag", defines});
     ground_shadows_ = shadows::ShadowUniforms(ground_program_);
