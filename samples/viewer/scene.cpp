@@ -50,10 +50,11 @@ animation::Model load_model(const SceneOptions& options) {
     return import::load(options.model, import_options);
 }
 
-// The lit programs' defines: the shadow lookup with its kernel, and the cascade tint.
-std::string lit_defines(bool shadows, int pcf_radius, bool tint) {
-    if (!shadows) return {};
-    return shadows::shadow_defines(pcf_radius) + (tint ? "#define SINEW_SHOW_CASCADES 1\n" : "");
+// The lit programs' defines: the shadow lookup with its kernel and cascade count (0: no
+// shadows), and the cascade tint.
+std::string lit_defines(int cascades, int pcf_radius, bool tint) {
+    if (cascades == 0) return {};
+    return shadows::shadow_defines(pcf_radius, cascades) + (tint ? "#define SINEW_SHOW_CASCADES 1\n" : "");
 }
 
 engine::Image checker(int size, int cells) {
@@ -78,10 +79,10 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       bounds_(samples::animated_bounds(model_, clip_)),
       camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
       animator_(model_),
-      skinned_(context, shaders, model_, lit_defines(options.cascades > 0, options.pcf_radius, options.show == SceneOptions::Show::cascades)),
+      skinned_(context, shaders, model_, lit_defines(options.cascades, options.pcf_radius, options.show == SceneOptions::Show::cascades)),
       palettes_(engine::make_palettes(model_)),
       ground_program_(engine::build_program(shaders, context.api(),
-                                            {"lit.vert", "lit.frag", lit_defines(options.cascades > 0, options.pcf_radius, options.show == SceneOptions::Show::cascades)})),
+                                            {"lit.vert", "lit.frag", lit_defines(options.cascades, options.pcf_radius, options.show == SceneOptions::Show::cascades)})),
       box_(engine::upload(engine::make_cube())),
       ground_texture_(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true}),
       pcf_radius_(options.pcf_radius),
@@ -208,16 +209,15 @@ void Scene::depth_pass() {
 void Scene::configure_shadows(const shadows::CascadeSettings& settings, const shadows::DepthBias& bias,
                               const shadows::ShadowSampling& sampling, int pcf_radius) {
     if (!maps_) return;
-    if (pcf_radius != pcf_radius_) {
-        pcf_radius_ = pcf_radius;
-        build_lit_programs();
-    }
     if (const auto problem = settings.validate(); !problem.empty()) throw Error(problem);
+    const bool rebuild = pcf_radius != pcf_radius_ || settings.count != shadow_settings_.count;
     if (settings.count != maps_->layers() || settings.resolution != maps_->resolution())
         maps_ = std::make_unique<shadows::ShadowMapArray>(settings.resolution, settings.count);
     shadow_settings_ = settings;
     bias_ = bias;
     sampling_ = sampling;
+    pcf_radius_ = pcf_radius;
+    if (rebuild) build_lit_programs();
 }
 
 void Scene::set_show_cascades(bool show) {
@@ -227,7 +227,7 @@ void Scene::set_show_cascades(bool show) {
 }
 
 void Scene::build_lit_programs() {
-    const std::string defines = lit_defines(true, pcf_radius_, show_cascades_);
+    const std::string defines = lit_defines(shadow_settings_.count, pcf_radius_, show_cascades_);
     skinned_.set_lit_defines(*shaders_, api_, defines);
     ground_program_ = engine::build_program(*shaders_, api_, {"lit.vert", "lit.frag", defines});
     ground_shadows_ = shadows::ShadowUniforms(ground_program_);

@@ -113,7 +113,7 @@ private:
     void draw_static(const engine::Mesh& mesh, const glm::mat4& model, const glm::mat4& view,
                      const glm::mat4& projection, glm::vec4 color, bool textured);
     void depth_pass();
-    void build_lit_programs();  // from pcf_radius_ and show_cascades_ (with shadows only)
+    void build_lit_programs();  // from the cascade count, pcf_radius_ and show_cascades_ (with shadows only)
 
     engine::Program ground_program_;
     engine::Mesh ground_;

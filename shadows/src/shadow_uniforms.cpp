@@ -13,11 +13,14 @@ glm::mat4 shadow_texture_matrix(const glm::mat4& light_view_proj) {
     return bias * light_view_proj;
 }
 
-std::string shadow_defines(int pcf_radius) {
+std::string shadow_defines(int pcf_radius, int cascades) {
     if (pcf_radius < 0 || pcf_radius > max_pcf_radius)
         throw Error("shadows: PCF radius " + std::to_string(pcf_radius) + " is outside 0.." +
                     std::to_string(max_pcf_radius));
-    return "#define SINEW_SHADOWS 1\n#define SINEW_SHADOW_PCF_RADIUS " + std::to_string(pcf_radius) + "\n";
+    if (cascades < 1 || cascades > max_cascades)
+        throw Error("shadows: " + std::to_string(cascades) + " cascades is outside 1.." + std::to_string(max_cascades));
+    return "#define SINEW_SHADOWS 1\n#define SINEW_SHADOW_PCF_RADIUS " + std::to_string(pcf_radius) +
+           "\n#define SINEW_SHADOW_CASCADES " + std::to_string(cascades) + "\n";
 }
 
 CascadeTextureTransform cascade_texture_transform(const CascadeSet& set, int cascade) {

@@ -351,8 +351,12 @@ TEST(CascadeTexture, ScaleAndOffsetFromLightSpaceEqualTheMatrix) {
 
 namespace {
 
-TEST(ShadowDefines, CompileTheKernelInAndRefuseRadiiOutOfRange) {
-    EXPECT_EQ(sinew::shadows::shadow_defines(), "#define SINEW_SHADOWS 1\n#define SINEW_SHADOW_PCF_RADIUS 0\n");
+TEST(ShadowDefines, CompileTheKernelAndTheCountInAndRefuseThemOutOfRange) {
+    EXPECT_EQ(sinew::shadows::shadow_defines(),
+              "#define SINEW_SHADOWS 1\n#define SINEW_SHADOW_PCF_RADIUS 0\n#define SINEW_SHADOW_CASCADES 8\n");
+    EXPECT_NE(sinew::shadows::shadow_defines(0, 3).find("SINEW_SHADOW_CASCADES 3\n"), std::string::npos);
+    EXPECT_THROW(sinew::shadows::shadow_defines(0, 0), sinew::Error);
+    EXPECT_THROW(sinew::shadows::shadow_defines(0, sinew::shadows::max_cascades + 1), sinew::Error);
     EXPECT_NE(sinew::shadows::shadow_defines(2).find("SINEW_SHADOW_PCF_RADIUS 2\n"), std::string::npos);
     EXPECT_THROW(sinew::shadows::shadow_defines(-1), sinew::Error);
     EXPECT_THROW(sinew::shadows::shadow_defines(sinew::shadows::max_pcf_radius + 1), sinew::Error);

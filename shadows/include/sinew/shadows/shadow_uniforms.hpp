@@ -17,10 +17,12 @@ struct ShadowSampling {
 inline constexpr int max_pcf_radius = 5;
 
 // The defines a lit program needs before its sources to include shadow.glsl (or
-// shadow_single.glsl): SINEW_SHADOWS, and the PCF kernel, which is compiled in: radius 0 (the
-// default) is the hardware 2x2 tap alone, r is (2r+1)^2 of them, 0..5 (the culling margin,
-// receiver_margin_texels, covers up to 5). Throws sinew::Error outside that.
-std::string shadow_defines(int pcf_radius = 0);
+// shadow_single.glsl): SINEW_SHADOWS, the PCF kernel and the cascade count, both compiled in.
+// Radius 0 (the default) is the hardware 2x2 tap alone, r is (2r+1)^2 of them, 0..5 (the
+// culling margin, receiver_margin_texels, covers up to 5). cascades, 1..max_cascades, is the
+// most the program reads: build it for the set's count (each costs the vertex stage a
+// coordinate and the fragment stage a compare). Throws sinew::Error outside those ranges.
+std::string shadow_defines(int pcf_radius = 0, int cascades = max_cascades);
 
 // World -> shadow texture space ([0,1]^3) for a light view-projection.
 glm::mat4 shadow_texture_matrix(const glm::mat4& light_view_proj);
