@@ -81,10 +81,12 @@ void add_capsule(SkinnedMesh& mesh, glm::vec3 a, glm::vec3 b, float radius_a, fl
         float radius;
         float t;       // 0..1 along the body, for the weights
     };
+    // The poles' rings have radius exactly 0 (cos(pi/2) is not, in floats): their vertices
+    // coincide, so the capsule is a closed surface (animation::encloses_volume).
     std::vector<Station> stations;
     for (int i = 0; i <= cap_rings; ++i) {
         const float angle = glm::half_pi<float>() * (1.0f - float(i) / cap_rings);
-        stations.push_back({-radius_a * std::sin(angle), radius_a * std::cos(angle), 0.0f});
+        stations.push_back({-radius_a * std::sin(angle), i == 0 ? 0.0f : radius_a * std::cos(angle), 0.0f});
     }
     for (int i = 1; i < body_rings; ++i) {
         const float t = float(i) / body_rings;
@@ -92,7 +94,7 @@ void add_capsule(SkinnedMesh& mesh, glm::vec3 a, glm::vec3 b, float radius_a, fl
     }
     for (int i = 0; i <= cap_rings; ++i) {
         const float angle = glm::half_pi<float>() * float(i) / cap_rings;
-        stations.push_back({length + radius_b * std::sin(angle), radius_b * std::cos(angle), 1.0f});
+        stations.push_back({length + radius_b * std::sin(angle), i == cap_rings ? 0.0f : radius_b * std::cos(angle), 1.0f});
     }
     for (const auto& s : stations) {
         const float along = glm::clamp(s.along / length, 0.0f, 1.0f);

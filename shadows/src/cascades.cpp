@@ -152,12 +152,6 @@ bool slice_box_bounds(const std::array<glm::vec3, 8>& corners, const Aabb& box, 
 
 }  // namespace
 
-std::array<glm::vec3, 8> Aabb::corners() const {
-    return {glm::vec3(min.x, min.y, min.z), glm::vec3(max.x, min.y, min.z), glm::vec3(min.x, max.y, min.z),
-            glm::vec3(max.x, max.y, min.z), glm::vec3(min.x, min.y, max.z), glm::vec3(max.x, min.y, max.z),
-            glm::vec3(min.x, max.y, max.z), glm::vec3(max.x, max.y, max.z)};
-}
-
 CascadeCamera cascade_camera(const engine::Camera& camera, float aspect) {
     CascadeCamera c;
     c.view = camera.view();

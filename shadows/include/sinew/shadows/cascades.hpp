@@ -8,6 +8,7 @@
 // positive distance along the camera's forward axis (-view.z). Light space is the light view's
 // space: the light looks down its -Z, so larger z is nearer the light. Projections are GL clip
 // space (depth -1..1).
+#include <sinew/animation/bounds.hpp>
 #include <sinew/engine/camera.hpp>
 
 #include <glm/glm.hpp>
@@ -20,13 +21,7 @@ namespace sinew::shadows {
 
 inline constexpr int max_cascades = 8;
 
-struct Aabb {
-    glm::vec3 min{1.0f};
-    glm::vec3 max{-1.0f};  // min > max: empty (the default)
-
-    bool empty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
-    std::array<glm::vec3, 8> corners() const;
-};
+using animation::Aabb;
 
 // The camera whose view the cascades cover: its view matrix and perspective parameters.
 struct CascadeCamera {
