@@ -1,5 +1,6 @@
-#include <sinew/engine/skinned_model.hpp>
+#include <sinew/animation/bounds.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/engine/skinned_model.hpp>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -111,7 +112,8 @@ SkinnedModel::SkinnedModel(Context& context, const ShaderLibrary& shaders, const
         }
     }
     for (const auto& mesh : model.meshes) {
-        Part part{upload_skinned(mesh), glm::vec4(0.8f, 0.8f, 0.8f, 1.0f), -1};
+        Part part{upload_skinned(mesh), glm::vec4(0.8f, 0.8f, 0.8f, 1.0f), -1,
+                  animation::encloses_volume(mesh.positions, mesh.indices)};
         if (mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size()) {
             part.base_color = model.materials[std::size_t(mesh.material)].base_color;
             part.texture = material_texture[std::size_t(mesh.material)];
@@ -120,13 +122,36 @@ SkinnedModel::SkinnedModel(Context& context, const ShaderLibrary& shaders, const
     }
 }
 
-void SkinnedModel::draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world) const {
+void SkinnedModel::draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world,
+                             bool cull_closed) const {
     const GLint palette = program.uniform("uPalette");
     glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, glm::value_ptr(world));
+    const GLboolean culling = glIsEnabled(GL_CULL_FACE);
+    GLint cull_mode = GL_BACK, front_face = GL_CCW;
+    if (cull_closed) {
+        glGetIntegerv(GL_CULL_FACE_MODE, &cull_mode);
+        glGetIntegerv(GL_FRONT_FACE, &front_face);
+        glFrontFace(GL_CCW);
+        glCullFace(glm::determinant(glm::mat3(world)) < 0.0f ? GL_FRONT : GL_BACK);
+    }
     for (std::size_t i = 0; i < meshes_.size(); ++i) {
         if (palettes.meshes[i].empty()) continue;
+        if (cull_closed) {
+            if (meshes_[i].closed)
+                glEnable(GL_CULL_FACE);
+            else
+                glDisable(GL_CULL_FACE);
+        }
         upload_palette(palette, palettes.meshes[i]);
         meshes_[i].mesh.draw();
+    }
+    if (cull_closed) {
+        glCullFace(GLenum(cull_mode));
+        glFrontFace(GLenum(front_face));
+        if (culling)
+            glEnable(GL_CULL_FACE);
+        else
+            glDisable(GL_CULL_FACE);
     }
 }
 

@@ -116,6 +116,28 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
         const engine::Image gpu_image = target.read();
         context->check_errors(std::string("silhouette ") + label);
 
+        // The character is closed: with its back faces culled (what the depth pass asks for)
+        // the silhouette is the same, and the caller's culling state comes back.
+        ASSERT_TRUE(gpu.closed(0));
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glCullFace(GL_FRONT);
+        gpu.draw_with(flat, palettes, glm::mat4(1.0f), true);
+        const engine::Image culled = target.read();
+        GLint cull_mode = 0;
+        glGetIntegerv(GL_CULL_FACE_MODE, &cull_mode);
+        EXPECT_EQ(cull_mode, GL_FRONT);
+        EXPECT_FALSE(glIsEnabled(GL_CULL_FACE));
+        glCullFace(GL_BACK);
+        std::size_t silhouette = 0, changed = 0;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const bool a = drawn(engine::get_pixel(gpu_image, x, y)), b = drawn(engine::get_pixel(culled, x, y));
+                silhouette += a;
+                changed += a != b;
+            }
+        std::printf("silhouette %s: back faces culled, %zu of %zu pixels changed\n", label, changed, silhouette);
+        EXPECT_LE(changed, silhouette / 1000) << label << ": culling back faces changed the silhouette";
+
         // The independent path: pose_model's world-space vertices, not the GPU's palettes.
         software.clear();
         engine::RasterOptions options;

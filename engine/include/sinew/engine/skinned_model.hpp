@@ -69,8 +69,14 @@ public:
     void draw(const ModelPalettes& palettes, const glm::mat4& world, const glm::mat4& view,
               const glm::mat4& projection, const Light& light) const;
     // Draws every mesh with `program` after uploading each mesh's palette to uPalette and
-    // setting uModel: the hook the depth passes use.
-    void draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world) const;
+    // setting uModel: the hook the depth passes use. With cull_closed, the back faces of the
+    // meshes that enclose a volume (animation::encloses_volume) are culled (front faces
+    // counter-clockwise, flipped when `world` mirrors): a depth pass gets the same map for half
+    // the rasterizing. Leaves face culling as it found it.
+    void draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world,
+                   bool cull_closed = false) const;
+    // Does mesh i enclose a volume (animation::encloses_volume)?
+    bool closed(std::size_t mesh) const { return meshes_[mesh].closed; }
 
     // The GPU's skinned positions of one mesh in model space (before `world`), captured from
     // the vertex stage by transform feedback: what the tests compare with the CPU reference.
@@ -93,6 +99,7 @@ private:
         Mesh mesh;
         glm::vec4 base_color{1.0f};
         int texture = -1;  // index into textures_
+        bool closed = false;
     };
     const animation::Model* model_;
     std::vector<Part> meshes_;
