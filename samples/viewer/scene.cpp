@@ -1,5 +1,6 @@
 #include "scene.hpp"
 
+#include <sinew/animation/bounds.hpp>
 #include <sinew/animation/demo_character.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/engine/geometry.hpp>
@@ -145,6 +146,7 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
         // The shadowed range: the camera's, but not past where the scene ends.
         camera_.far_plane = std::min(camera_.far_plane, glm::length(camera_.position - center) + radius * 45.0f);
     }
+    for (const auto& mesh : model_.meshes) slot_bounds_.push_back(animation::slot_bounds(mesh));
     skeleton_lines_ = std::make_unique<engine::SkeletonLines>(context, shaders, model_.skeleton);
     skeleton_visible_ = options.skeleton;
     gles_ = context.is_gles();
@@ -180,26 +182,33 @@ void Scene::depth_pass() {
     const shadows::CascadeCamera cascade_camera = shadows::cascade_camera(camera_, aspect_);
     const glm::vec3 light_direction = glm::normalize(bounds_.center() - light_.position);
     cascade_set_ = shadows::compute_cascades(shadow_settings_, cascade_camera, light_direction, scene_bounds_);
-    const shadows::Aabb model_box{bounds_.min, bounds_.max};
+    // This frame's pose, boxed from the palettes (the model sits at the origin).
+    animation::Aabb model_box;
+    for (std::size_t i = 0; i < model_.meshes.size(); ++i)
+        model_box.add(animation::skinned_bounds(slot_bounds_[i], palettes_.meshes[i]));
     const auto triangles = [](const engine::Mesh& m) { return std::size_t(m.index_count() / 3); };
     std::size_t model_triangles = 0;
     for (const auto& mesh : model_.meshes) model_triangles += mesh.triangle_count();
-    maps_->render(cascade_set_, bias_, [&](int i, const shadows::Cascade& cascade) {
-        auto& stats = stats_[std::size_t(i)];
+    maps_->render(cascade_set_, bias_, [&](shadows::CascadeLayer& layer) {
+        const shadows::Cascade& cascade = layer.cascade();
+        auto& stats = stats_[std::size_t(layer.index())];
         stats = {};
-        // Casters that cannot shadow what this cascade covers are not drawn into its layer.
+        // Casters that cannot shadow what this cascade covers are not drawn into its layer. The
+        // boxes are closed: their back faces would never be the nearest depth.
+        glEnable(GL_CULL_FACE);
         for (const auto& c : casters_) {
-            if (!shadows::cascade_touches(cascade, c.box)) continue;
+            if (!layer.admit(c.box)) continue;
             shadows::set_depth_uniforms(depth_programs_.static_mesh, cascade.light_view_proj, c.model);
             box_.draw();
             ++stats.draws;
             stats.triangles += triangles(box_);
         }
-        if (model_visible_ && shadows::cascade_touches(cascade, model_box)) {
+        glDisable(GL_CULL_FACE);
+        if (model_visible_ && layer.admit(model_box)) {
             const auto& depth = skinned_.depth_program();
             depth.use();
             glUniformMatrix4fv(depth.uniform("uLightViewProj"), 1, GL_FALSE, glm::value_ptr(cascade.light_view_proj));
-            skinned_.draw_with(depth, palettes_, glm::mat4(1.0f));
+            skinned_.draw_with(depth, palettes_, glm::mat4(1.0f), true);
             stats.draws += int(model_.meshes.size());
             stats.triangles += model_triangles;
         }

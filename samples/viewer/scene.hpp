@@ -6,6 +6,7 @@
 #include "../common/framing.hpp"
 
 #include <sinew/animation/animator.hpp>
+#include <sinew/animation/bounds.hpp>
 #include <sinew/animation/model.hpp>
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
@@ -135,6 +136,7 @@ private:
     shadows::ShadowUniforms ground_shadows_, model_shadows_;
     shadows::CascadeSet cascade_set_;
     std::array<CascadeStats, shadows::max_cascades> stats_{};
+    std::vector<std::vector<animation::Aabb>> slot_bounds_;  // per mesh (animation::slot_bounds)
     bool show_cascades_ = false;
     float aspect_ = 4.0f / 3.0f;
     std::unique_ptr<engine::SkeletonLines> skeleton_lines_;

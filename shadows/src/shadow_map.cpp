@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace sinew::shadows {
@@ -37,6 +38,10 @@ SavedDepthPassState save_state() {
     s.depth_test = glIsEnabled(GL_DEPTH_TEST);
     glGetBooleanv(GL_DEPTH_WRITEMASK, &s.depth_mask);
     glGetIntegerv(GL_DEPTH_FUNC, &s.depth_func);
+    s.scissor_test = glIsEnabled(GL_SCISSOR_TEST);
+    glGetIntegerv(GL_SCISSOR_BOX, s.scissor);
+    // The depth pass covers whole layers (and scissors its own clears).
+    glDisable(GL_SCISSOR_TEST);
     return s;
 }
 
@@ -54,12 +59,16 @@ void restore_state(const SavedDepthPassState& s) {
         glDisable(GL_DEPTH_TEST);
     glDepthMask(s.depth_mask);
     glDepthFunc(GLenum(s.depth_func));
+    glScissor(s.scissor[0], s.scissor[1], s.scissor[2], s.scissor[3]);
+    if (s.scissor_test)
+        glEnable(GL_SCISSOR_TEST);
+    else
+        glDisable(GL_SCISSOR_TEST);
 }
 
 void prepare_depth_target(int resolution, float factor, float units) {
     glViewport(0, 0, resolution, resolution);
     glDepthMask(GL_TRUE);
-    glClear(GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glEnable(GL_POLYGON_OFFSET_FILL);
@@ -73,7 +82,82 @@ void check_resolution(int resolution, int layers) {
         throw Error("shadows: " + std::to_string(layers) + " layers is outside 1.." + std::to_string(max_cascades));
 }
 
+bool overlap(const TexelRect& a, const TexelRect& b) {
+    return a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1;  // touching counts
+}
+
+TexelRect unite(const TexelRect& a, const TexelRect& b) {
+    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+// Adds r to a layer's footprints, merged with those it overlaps so a texel is cleared once.
+// Past max_rects separate ones (each a clear call) they collapse into their bounding rect.
+void add_footprint(std::vector<TexelRect>& rects, TexelRect r) {
+    constexpr std::size_t max_rects = 16;
+    for (bool merged = true; merged;) {
+        merged = false;
+        for (auto it = rects.begin(); it != rects.end(); ++it)
+            if (overlap(*it, r)) {
+                r = unite(*it, r);
+                rects.erase(it);
+                merged = true;
+                break;
+            }
+    }
+    rects.push_back(r);
+    if (rects.size() > max_rects) {
+        for (const TexelRect& q : rects) r = unite(r, q);
+        rects.assign(1, r);
+    }
+}
+
+// Clears what `drawn` says the layer holds: all of it when that covers a quarter of the layer
+// or more (a full clear is the fast path everywhere; on llvmpipe a scissored one draws a quad,
+// about four times the cost a texel), else each rectangle scissored.
+void clear_drawn(std::vector<TexelRect>& drawn, int resolution) {
+    long long area = 0;
+    for (const TexelRect& r : drawn) area += r.area();
+
+    glDepthMask(GL_TRUE);
+    if (area * 4 >= (long long)resolution * resolution) {
+        glClear(GL_DEPTH_BUFFER_BIT);
+    } else if (!drawn.empty()) {
+        glEnable(GL_SCISSOR_TEST);
+        for (const TexelRect& r : drawn) {
+            glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+            glClear(GL_DEPTH_BUFFER_BIT);
+        }
+        glDisable(GL_SCISSOR_TEST);
+    }
+    drawn.clear();
+}
+
 }  // namespace
+
+TexelRect cascade_footprint(const Cascade& cascade, int resolution, const Aabb& world_box) {
+    if (world_box.empty() || resolution <= 0) return {};
+    glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (const glm::vec3& p : world_box.corners()) {
+        const glm::vec2 t(shadow_texel_position(cascade, resolution, p));
+        lo = glm::min(lo, t);
+        hi = glm::max(hi, t);
+    }
+    // A texel of slack each side: the rasterizer's coverage of an edge through a texel.
+    const float size = float(resolution);
+    lo = glm::clamp(glm::floor(lo) - 1.0f, glm::vec2(0.0f), glm::vec2(size));
+    hi = glm::clamp(glm::ceil(hi) + 1.0f, glm::vec2(0.0f), glm::vec2(size));
+    if (!(lo.x < hi.x && lo.y < hi.y)) return {};
+    return {int(lo.x), int(lo.y), int(hi.x), int(hi.y)};
+}
+
+bool CascadeLayer::admit(const Aabb& world_box) {
+    if (!cascade_touches(cascade_, world_box)) return false;
+    const TexelRect r = cascade_footprint(cascade_, resolution_, world_box);
+    if (!r.empty()) add_footprint(drawn_, r);
+    return true;
+}
+
+void CascadeLayer::admit_all() { drawn_.assign(1, TexelRect{0, 0, resolution_, resolution_}); }
 
 float depth_units_for(float world, float depth_range) {
     // One unit of a 24-bit fixed-point depth buffer is 2^-24 of the [0, 1] window depth range.
@@ -115,11 +199,18 @@ SavedDepthPassState ShadowMapArray::begin() const {
     return saved;
 }
 
-void ShadowMapArray::begin_cascade(int i, const CascadeSet& set, const DepthBias& bias) const {
+CascadeLayer ShadowMapArray::begin_cascade(int i, const CascadeSet& set, const DepthBias& bias) {
     const Cascade& c = set.cascades[std::size_t(i)];
     glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, texture_.get(), 0, i);
+    auto& drawn = drawn_[std::size_t(i)];
+    clear_drawn(drawn, resolution_);
     const float range = c.box_max.z - c.box_min.z;
     prepare_depth_target(resolution_, bias.slope, depth_units_for(bias.constant_texels * c.texel_world_size, range));
+    return CascadeLayer(i, c, resolution_, drawn);
+}
+
+void ShadowMapArray::invalidate() {
+    for (auto& drawn : drawn_) drawn.assign(1, TexelRect{0, 0, resolution_, resolution_});
 }
 
 void ShadowMapArray::end(const SavedDepthPassState& saved) const { restore_state(saved); }
@@ -195,6 +286,8 @@ SavedDepthPassState ShadowMap::begin(const LightMatrices& light, const DepthBias
     // A perspective depth buffer is not linear: the constant part is a plain unit count there.
     const float units = light.perspective ? bias.constant_texels * 4.0f
                                           : depth_units_for(bias.constant_texels * light.texel_world_size, light.depth_range);
+    glDepthMask(GL_TRUE);
+    glClear(GL_DEPTH_BUFFER_BIT);
     prepare_depth_target(resolution_, bias.slope, units);
     return saved;
 }

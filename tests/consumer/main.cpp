@@ -4,6 +4,7 @@
 // cascaded shadows, and checks that the character's shadow darkens the ground.
 //   consumer MODEL_FILE [FRAME.png]
 #include <sinew/animation/animator.hpp>
+#include <sinew/animation/bounds.hpp>
 #include <sinew/animation/demo_character.hpp>
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
@@ -85,11 +86,17 @@ int main(int argc, char** argv) try {
         settings.resolution = 1024;
         const shadows::CascadeSet cascades = shadows::compute_cascades(
             settings, shadows::cascade_camera(camera, 1.0f), light_direction, {{-6, 0, -6}, {6, 2, 6}});
-        const shadows::ShadowMapArray maps(settings.resolution, settings.count);
-        maps.render(cascades, {}, [&](int, const shadows::Cascade& c) {
+        // The character's box this frame, from its palette: what culling and the next frame's
+        // clear go by.
+        const std::vector<animation::Aabb> slots = animation::slot_bounds(hero.meshes[0]);
+        const animation::Aabb hero_box = animation::skinned_bounds(slots, palettes.meshes[0]);
+        shadows::ShadowMapArray maps(settings.resolution, settings.count);
+        maps.render(cascades, {}, [&](shadows::CascadeLayer& layer) {
+            if (!layer.admit(hero_box)) return;
             gpu.depth_program().use();
-            glUniformMatrix4fv(gpu.depth_program().uniform("uLightViewProj"), 1, GL_FALSE, glm::value_ptr(c.light_view_proj));
-            gpu.draw_with(gpu.depth_program(), palettes, glm::mat4(1.0f));
+            glUniformMatrix4fv(gpu.depth_program().uniform("uLightViewProj"), 1, GL_FALSE,
+                               glm::value_ptr(layer.cascade().light_view_proj));
+            gpu.draw_with(gpu.depth_program(), palettes, glm::mat4(1.0f), true);
         });
 
         // The game draws its own ground with sinew's lit shader (any shader including

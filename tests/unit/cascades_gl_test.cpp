@@ -65,13 +65,14 @@ protected:
 
     // The shadow term seen by `view_camera` with cascades `set` (fitted to cascade_view).
     // mode 0: r = visibility, g = (cascade + 1) / 8; mode 2: shaded and tinted by cascade.
-    engine::Image render(const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& objects,
+    engine::Image render(const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& objects,
                          const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
                          const DepthBias& bias = {}) {
-        maps.render(set, bias, [&](int, const Cascade& c) {
+        maps.render(set, bias, [&](CascadeLayer& layer) {
+            layer.admit_all();  // the objects have no boxes: every caster goes into every layer
             for (const Object& o : objects) {
                 if (!o.caster) continue;
-                set_depth_uniforms(depth_.static_mesh, c.light_view_proj, o.model);
+                set_depth_uniforms(depth_.static_mesh, layer.cascade().light_view_proj, o.model);
                 o.mesh->draw();
             }
         });
@@ -79,7 +80,7 @@ protected:
     }
 
     // The receiver pass alone, over maps already drawn.
-    engine::Image receive(const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& objects,
+    engine::Image receive(const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& objects,
                           const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
                           const DepthBias& bias = {}) {
         target_.bind();
@@ -160,7 +161,7 @@ TEST_P(ShadowGl, BoxShadowLandsWhereTheLightProjectionSays) {
     settings.resolution = 1024;
     const Aabb scene{{-20, -0.1f, -20}, {20, 3.1f, 20}};
     const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0}, scene);
-    const ShadowMapArray maps(settings.resolution, settings.count);
+    ShadowMapArray maps(settings.resolution, settings.count);
     // The plane alone receives, so every pixel shows the plane; the box only casts.
     const engine::Image term =
         render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box, true, false}}, camera, camera.view());
@@ -227,7 +228,7 @@ TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
         settings.resolution = 1024;
         const Aabb scene{{-20, -0.1f, -20}, {20, 0.1f, 20}};
         const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), light, scene);
-        const ShadowMapArray maps(settings.resolution, settings.count);
+        ShadowMapArray maps(settings.resolution, settings.count);
         auto acne_fraction = [&](const DepthBias& bias) {
             const engine::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
             int surface = 0, acne = 0;
@@ -265,7 +266,7 @@ TEST_P(ShadowGl, OutsideTheMapReadsLit) {
     const glm::mat4 slab = glm::scale(glm::translate(glm::mat4(1), {0, 3, 0}), {80, 0.2f, 80});
     const Aabb scene{{-40, -0.1f, -40}, {40, 3.2f, 40}};
     const CascadeSet set = compute_cascades(settings, cascade_camera(narrow, aspect), {0, -1, 0}, scene);
-    const ShadowMapArray maps(settings.resolution, 1);
+    ShadowMapArray maps(settings.resolution, 1);
     const engine::Image term =
         render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, slab, true, false}}, overview, narrow.view());
     const Cascade& c = set.cascades[0];
@@ -300,7 +301,7 @@ TEST_P(ShadowGl, OutsideTheMapReadsLit) {
 // texel per frame, so any change in the picture is the shadow swimming (the view stays put).
 double changed_fraction(ShadowGl& test, bool stable, std::vector<Object> objects, const engine::Camera& view,
                         engine::Image* last_frame,
-                        const std::function<engine::Image(const CascadeSet&, const ShadowMapArray&,
+                        const std::function<engine::Image(const CascadeSet&, ShadowMapArray&,
                                                           const std::vector<Object>&, const engine::Camera&,
                                                           const glm::mat4&)>& render) {
     CascadeSettings settings;
@@ -309,7 +310,7 @@ double changed_fraction(ShadowGl& test, bool stable, std::vector<Object> objects
     settings.stable = stable;
     const Aabb scene{{-20, -0.1f, -20}, {20, 4.0f, 20}};
     const glm::vec3 light(-0.4f, -1.0f, -0.3f);
-    const ShadowMapArray maps(settings.resolution, settings.count);
+    ShadowMapArray maps(settings.resolution, settings.count);
     const float texel = compute_cascades(settings, cascade_camera(view, aspect), light, scene).cascades[0].texel_world_size;
     engine::Image previous;
     double worst = 0;
@@ -344,7 +345,7 @@ TEST_P(ShadowGl, StableCascadesDoNotSwimUnderSubTexelCameraMoves) {
         objects.push_back({&cube_, glm::scale(m, glm::vec3(1.0f + 0.5f * float(i)))});
     }
     const engine::Camera view = look({0.3f, 3.0f, 6.0f}, {0.0f, 0.0f, -12.0f}, 60.0f, 0.3f, 60.0f);
-    auto draw = [&](const CascadeSet& set, const ShadowMapArray& maps, const std::vector<Object>& o,
+    auto draw = [&](const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& o,
                     const engine::Camera& camera, const glm::mat4& cascade_view) {
         return render(set, maps, o, camera, cascade_view);
     };
@@ -366,7 +367,7 @@ TEST_P(ShadowGl, StableCascadesDoNotSwimUnderSubTexelCameraMoves) {
     settings.resolution = 1024;
     const CascadeSet set = compute_cascades(settings, cascade_camera(view, aspect), {-0.4f, -1.0f, -0.3f},
                                             Aabb{{-20, -0.1f, -20}, {20, 4.0f, 20}});
-    const ShadowMapArray maps(settings.resolution, settings.count);
+    ShadowMapArray maps(settings.resolution, settings.count);
     save(render(set, maps, objects, view, view.view(), 2), "scene_tinted");
     save(render(set, maps, objects, view, view.view(), 1), "scene_lit");
     save(ShadowMapView(library_, GetParam()).render(maps, 200), "scene_shadowmaps");
@@ -462,7 +463,7 @@ TEST_P(ShadowGl, SkinnedCasterShadowFollowsItsPalette) {
     settings.resolution = 1024;
     const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0},
                                             Aabb{{-20, -0.1f, -20}, {20, 4.0f, 20}});
-    const ShadowMapArray maps(settings.resolution, 1);
+    ShadowMapArray maps(settings.resolution, 1);
     auto pixel_of = [&](glm::vec3 p) {
         const glm::vec4 clip = camera.view_projection(aspect) * glm::vec4(p, 1);
         const glm::vec2 ndc = glm::vec2(clip) / clip.w;
@@ -471,8 +472,12 @@ TEST_P(ShadowGl, SkinnedCasterShadowFollowsItsPalette) {
     for (const float shift : {0.0f, 4.0f}) {
         // Joint 0: a translation by (shift, 2.5, 0), as three rows of an affine 3x4 matrix.
         const glm::vec4 palette[3] = {{1, 0, 0, shift}, {0, 1, 0, 2.5f}, {0, 0, 1, 0}, };
-        maps.render(set, DepthBias{}, [&](int, const Cascade& c) {
-            set_depth_uniforms(depth_.skinned_mesh, c.light_view_proj, glm::mat4(1));
+        // The box the joint moves the cube to: the previous shift's footprint is what this
+        // render clears, so the shadow must not stay behind there.
+        const Aabb box{{shift - 1.0f, 1.5f, -1.0f}, {shift + 1.0f, 3.5f, 1.0f}};
+        maps.render(set, DepthBias{}, [&](CascadeLayer& layer) {
+            ASSERT_TRUE(layer.admit(box));
+            set_depth_uniforms(depth_.skinned_mesh, layer.cascade().light_view_proj, glm::mat4(1));
             glUniform4fv(depth_.skinned_mesh.uniform("uPalette"), 3, &palette[0][0]);
             skinned.draw();
         });
@@ -484,7 +489,7 @@ TEST_P(ShadowGl, SkinnedCasterShadowFollowsItsPalette) {
 }
 
 TEST_P(ShadowGl, DepthPassRestoresTheCallersState) {
-    const ShadowMapArray maps(256, 2);
+    ShadowMapArray maps(256, 2);
     CascadeSettings settings;
     settings.count = 2;
     settings.resolution = 256;
@@ -494,8 +499,11 @@ TEST_P(ShadowGl, DepthPassRestoresTheCallersState) {
     glDisable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     int calls = 0;
-    maps.render(set, DepthBias{}, [&](int i, const Cascade&) {
-        EXPECT_EQ(i, calls++);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(1, 2, 30, 40);
+    maps.render(set, DepthBias{}, [&](CascadeLayer& layer) {
+        EXPECT_EQ(layer.index(), calls++);
+        EXPECT_FALSE(glIsEnabled(GL_SCISSOR_TEST));
         GLint viewport[4];
         glGetIntegerv(GL_VIEWPORT, viewport);
         EXPECT_EQ(viewport[2], 256);
@@ -512,8 +520,103 @@ TEST_P(ShadowGl, DepthPassRestoresTheCallersState) {
     EXPECT_FALSE(glIsEnabled(GL_DEPTH_TEST));
     EXPECT_FALSE(glIsEnabled(GL_POLYGON_OFFSET_FILL));
     EXPECT_EQ(func, GL_LEQUAL);
+    GLint scissor[4] = {};
+    glGetIntegerv(GL_SCISSOR_BOX, scissor);
+    EXPECT_TRUE(glIsEnabled(GL_SCISSOR_TEST));
+    EXPECT_EQ(scissor[0], 1);
+    EXPECT_EQ(scissor[3], 40);
+    glDisable(GL_SCISSOR_TEST);
     glDepthFunc(GL_LESS);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+// A caster moving between frames: the array that clears only last frame's footprints holds,
+// every frame, the same layers as a fresh (fully cleared) array given the same casters. Boxes
+// cross cascade edges, leave the map and come back; the camera moves too.
+TEST_P(ShadowGl, FootprintClearsLeaveTheLayersAFullClearWould) {
+    CascadeSettings settings;
+    settings.count = 3;
+    settings.resolution = 512;
+    ShadowMapArray tracked(settings.resolution, settings.count);
+    const ShadowMapView view(library_, GetParam());
+    const Aabb scene{{-30, -0.1f, -40}, {30, 6.0f, 10}};
+    auto fill = [&](ShadowMapArray& maps, const CascadeSet& set, const std::vector<Aabb>& boxes) {
+        maps.render(set, DepthBias{}, [&](CascadeLayer& layer) {
+            for (const Aabb& b : boxes) {
+                if (!layer.admit(b)) continue;
+                const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1), (b.min + b.max) * 0.5f), b.max - b.min);
+                set_depth_uniforms(depth_.static_mesh, layer.cascade().light_view_proj, model);
+                cube_.draw();  // make_cube(0.5): the unit box, scaled to b
+            }
+        });
+    };
+    std::size_t cleared_rects = 0;
+    for (int frame = 0; frame < 8; ++frame) {
+        const float t = float(frame);
+        std::vector<Aabb> boxes;
+        for (int i = 0; i < 5; ++i) {
+            // Drifting along z through the cascades; box 4 jumps out of the map and back.
+            const float z = 2.0f - 4.0f * float(i) - 1.5f * t * float(i % 3);
+            const glm::vec3 c(2.0f * std::sin(t + float(i)), 1.0f + 0.5f * float(i), i == 4 && frame % 3 == 1 ? 500.0f : z);
+            boxes.push_back({c - glm::vec3(0.5f, 1.0f, 0.5f), c + glm::vec3(0.5f, 1.0f, 0.5f)});
+        }
+        const engine::Camera camera = look({0.3f * t, 4, 8 - 0.5f * t}, {0, 0, -6});
+        const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), glm::normalize(glm::vec3(0.4f, -1, -0.3f)), scene);
+        for (int i = 0; i < settings.count; ++i) cleared_rects += tracked.drawn(i).size();
+        fill(tracked, set, boxes);
+        ShadowMapArray fresh(settings.resolution, settings.count);
+        fill(fresh, set, boxes);
+        const engine::Image a = view.render(tracked, settings.resolution), b = view.render(fresh, settings.resolution);
+        ASSERT_EQ(a.rgba.size(), b.rgba.size());
+        std::size_t differ = 0;
+        for (std::size_t k = 0; k < a.rgba.size(); ++k) differ += a.rgba[k] != b.rgba[k];
+        ASSERT_EQ(differ, 0u) << "frame " << frame << ": a footprint clear left depth behind";
+        if (frame == 7) save(a, "footprint_layers");
+        // The footprints are small: far from a whole layer each.
+        for (int i = 0; i < settings.count; ++i) {
+            long long area = 0;
+            for (const TexelRect& r : tracked.drawn(i)) area += r.area();
+            EXPECT_LT(area * 4, (long long)settings.resolution * settings.resolution) << "layer " << i;
+        }
+    }
+    EXPECT_GT(cleared_rects, 10u) << "the test should have exercised scissored clears";
+}
+
+// Footprints merge where they overlap, collapse past 16 apart, and invalidate() asks for whole
+// clears.
+TEST_P(ShadowGl, FootprintsMergeAndInvalidateClearsWhole) {
+    CascadeSettings settings;
+    settings.count = 1;
+    settings.resolution = 256;
+    ShadowMapArray maps(settings.resolution, 1);
+    const CascadeSet set = compute_cascades(settings, cascade_camera(look({0, 10, 0.01f}, {0, 0, 0}), aspect), {0, -1, 0},
+                                            Aabb{{-20, -0.1f, -20}, {20, 4.0f, 20}});
+    maps.render(set, DepthBias{}, [&](CascadeLayer& layer) {
+        EXPECT_TRUE(layer.admit(Aabb{{0, 0, 0}, {1, 1, 1}}));
+        EXPECT_TRUE(layer.admit(Aabb{{0.5f, 0, 0.5f}, {1.5f, 1, 1.5f}}));
+        EXPECT_FALSE(layer.admit(Aabb{{500, 0, 0}, {501, 1, 1}})) << "outside every receiver";
+    });
+    ASSERT_EQ(maps.drawn(0).size(), 1u);
+    const TexelRect merged = maps.drawn(0)[0];
+    const TexelRect second = cascade_footprint(set.cascades[0], settings.resolution, Aabb{{0.5f, 0, 0.5f}, {1.5f, 1, 1.5f}});
+    EXPECT_LE(merged.x0, second.x0);
+    EXPECT_GE(merged.x1, second.x1);
+    maps.render(set, DepthBias{}, [&](CascadeLayer& layer) {
+        for (int i = 0; i < 20; ++i) {
+            const float x = -9.0f + float(i);
+            EXPECT_TRUE(layer.admit(Aabb{{x, 0, 0}, {x + 0.1f, 0.1f, 0.1f}}));
+        }
+    });
+    ASSERT_EQ(maps.drawn(0).size(), 1u) << "twenty apart collapse into their bounding rectangle";
+    const TexelRect all = maps.drawn(0)[0];
+    for (int i = 0; i < 20; ++i) {
+        const float x = -9.0f + float(i);
+        const TexelRect r = cascade_footprint(set.cascades[0], settings.resolution, Aabb{{x, 0, 0}, {x + 0.1f, 0.1f, 0.1f}});
+        EXPECT_TRUE(all.x0 <= r.x0 && all.y0 <= r.y0 && all.x1 >= r.x1 && all.y1 >= r.y1) << i;
+    }
+    maps.invalidate();
+    ASSERT_EQ(maps.drawn(0).size(), 1u);
+    EXPECT_EQ(maps.drawn(0)[0].area(), (long long)settings.resolution * settings.resolution);
 }
 
 TEST_P(ShadowGl, SkinnedDepthProgramBuildsAndShadowMapsAreMoveOnly) {

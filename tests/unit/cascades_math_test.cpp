@@ -2,6 +2,7 @@
 // texel snapping and size stability (and their absence with stable off), culling, validation.
 #include <sinew/animation/error.hpp>
 #include <sinew/shadows/cascades.hpp>
+#include <sinew/shadows/shadow_map.hpp>
 #include <sinew/shadows/shadow_uniforms.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -350,6 +351,45 @@ TEST(CascadeTexture, ScaleAndOffsetFromLightSpaceEqualTheMatrix) {
 }  // namespace
 
 namespace {
+
+// The footprint holds every corner of the box in texels (inside the map), with a texel spare.
+TEST(CascadeFootprint, HoldsTheProjectedBox) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-8.0f, 8.0f);
+    sinew::shadows::CascadeSettings settings;
+    settings.count = 3;
+    settings.resolution = 1024;
+    sinew::engine::Camera camera;
+    camera.position = {1, 5, 9};
+    camera.target = {0, 0, 0};
+    const auto set = sinew::shadows::compute_cascades(settings, sinew::shadows::cascade_camera(camera, 1.5f),
+                                                      glm::normalize(glm::vec3(0.3f, -1, 0.2f)));
+    int inside_map = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const glm::vec3 a(u(rng), u(rng) * 0.3f, u(rng)), b = a + glm::abs(glm::vec3(u(rng), u(rng), u(rng))) * 0.2f;
+        const sinew::shadows::Aabb box{a, b};
+        for (int i = 0; i < settings.count; ++i) {
+            const auto& cascade = set.cascades[std::size_t(i)];
+            const sinew::shadows::TexelRect r = sinew::shadows::cascade_footprint(cascade, settings.resolution, box);
+            EXPECT_GE(r.x0, 0);
+            EXPECT_LE(r.x1, settings.resolution);
+            for (const glm::vec3& corner : box.corners()) {
+                const glm::vec3 t = sinew::shadows::shadow_texel_position(cascade, settings.resolution, corner);
+                if (t.x < 1 || t.y < 1 || t.x > float(settings.resolution - 1) || t.y > float(settings.resolution - 1)) continue;
+                ++inside_map;
+                ASSERT_FALSE(r.empty());
+                EXPECT_LE(float(r.x0), t.x - 1.0f);
+                EXPECT_GE(float(r.x1), t.x + 1.0f);
+                EXPECT_LE(float(r.y0), t.y - 1.0f);
+                EXPECT_GE(float(r.y1), t.y + 1.0f);
+            }
+        }
+    }
+    EXPECT_GT(inside_map, 1000);
+    EXPECT_TRUE(sinew::shadows::cascade_footprint(set.cascades[0], settings.resolution, {}).empty());
+    const sinew::shadows::Aabb far_away{{1e4f, 0, 1e4f}, {1e4f + 1, 1, 1e4f + 1}};
+    EXPECT_TRUE(sinew::shadows::cascade_footprint(set.cascades[0], settings.resolution, far_away).empty());
+}
 
 TEST(ShadowDefines, CompileTheKernelAndTheCountInAndRefuseThemOutOfRange) {
     EXPECT_EQ(sinew::shadows::shadow_defines(),

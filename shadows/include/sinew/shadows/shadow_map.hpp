@@ -7,15 +7,26 @@
 // COMPARE_REF_TO_TEXTURE with LEQUAL and linear filtering (hardware 2x2 PCF), clamp to edge;
 // the sampling shaders treat positions outside the map as lit (GLES 3.0 has no border colour).
 //
-// The depth pass draws the caller's casters: render(set, bias, draw) calls draw(i, cascade)
-// once per cascade with that layer bound and cleared; the caller binds a depth program
-// (DepthPrograms: shadow_depth.vert with and without SINEW_SKINNED), sets uLightViewProj to
-// cascade.light_view_proj (set_depth_uniforms) and draws what cascade_touches() lets through.
+// The depth pass draws the caller's casters: render(set, bias, draw) calls draw(layer) once per
+// cascade with that layer bound and ready; for each caster the caller asks layer.admit(box),
+// and for those admitted binds a depth program (DepthPrograms: shadow_depth.vert with and
+// without SINEW_SKINNED), sets uLightViewProj to layer.cascade().light_view_proj
+// (set_depth_uniforms) and draws.
+//
+// admit() culls (cascade_touches) and records the caster's footprint, the texels its
+// light-space box covers, so the next render clears only those (scissored glClear) rather than
+// the whole layer: on llvmpipe a full clear of four 2048^2 layers costs more than drawing the
+// demo's casters into them. Draw nothing that admit() did not let through, or its depth stays
+// in the layer; admit_all() marks the whole layer instead (the next render clears all of it).
 #include <sinew/engine/gl.hpp>
 #include <sinew/engine/shader.hpp>
 #include <sinew/shadows/cascades.hpp>
 
 #include <glm/glm.hpp>
+
+#include <array>
+#include <span>
+#include <vector>
 
 namespace sinew::shadows {
 
@@ -45,6 +56,41 @@ struct SavedDepthPassState {
     GLboolean depth_test = GL_FALSE;
     GLboolean depth_mask = GL_TRUE;
     GLint depth_func = GL_LESS;
+    GLboolean scissor_test = GL_FALSE;
+    GLint scissor[4] = {0, 0, 0, 0};
+};
+
+// Texels [x0, x1) x [y0, y1) of a shadow map layer.
+struct TexelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    long long area() const { return empty() ? 0 : (long long)(x1 - x0) * (y1 - y0); }
+};
+
+// The texels of a cascade's map (resolution^2) that a world box's light-space box covers,
+// widened by a texel for rasterization, clipped to the map; empty when it misses.
+TexelRect cascade_footprint(const Cascade& cascade, int resolution, const Aabb& world_box);
+
+// One cascade's layer while ShadowMapArray::render fills it: attached, what the previous
+// render drew there cleared, the viewport, depth state and the cascade's polygon offset set.
+class CascadeLayer {
+public:
+    int index() const { return index_; }
+    const Cascade& cascade() const { return cascade_; }
+    // Can a caster with this world box shadow what reads the cascade (cascade_touches)? If so
+    // its footprint is recorded, for the next render to clear: draw only what this admits.
+    bool admit(const Aabb& world_box);
+    // The whole layer counts as drawn (for casters without a box).
+    void admit_all();
+
+private:
+    friend class ShadowMapArray;
+    CascadeLayer(int index, const Cascade& cascade, int resolution, std::vector<TexelRect>& drawn)
+        : index_(index), cascade_(cascade), resolution_(resolution), drawn_(drawn) {}
+    int index_;
+    const Cascade& cascade_;
+    int resolution_;
+    std::vector<TexelRect>& drawn_;
 };
 
 class ShadowMapArray {
@@ -59,27 +105,35 @@ public:
     int layers() const { return layers_; }
     explicit operator bool() const { return bool(texture_); }
 
-    SavedDepthPassState begin() const;
-    // Attaches layer i, sets the viewport, clears depth and sets the cascade's polygon offset.
-    void begin_cascade(int i, const CascadeSet& set, const DepthBias& bias) const;
-    void end(const SavedDepthPassState& saved) const;
-
-    // draw(int cascade, const Cascade&) once per cascade of the set (at most layers()).
+    // draw(CascadeLayer&) once per cascade of the set (at most layers()).
     template <class Draw>
-    void render(const CascadeSet& set, const DepthBias& bias, Draw&& draw) const {
+    void render(const CascadeSet& set, const DepthBias& bias, Draw&& draw) {
         const SavedDepthPassState saved = begin();
         const int n = set.count < layers_ ? set.count : layers_;
         for (int i = 0; i < n; ++i) {
-            begin_cascade(i, set, bias);
-            draw(i, set.cascades[std::size_t(i)]);
+            CascadeLayer layer = begin_cascade(i, set, bias);
+            draw(layer);
         }
         end(saved);
     }
 
+    // What the last render drew into layer i (merged footprints): what the next one clears.
+    std::span<const TexelRect> drawn(int layer) const { return drawn_[std::size_t(layer)]; }
+    // Forget the footprints: the next render clears every layer it draws whole (for when the
+    // texture was written some other way).
+    void invalidate();
+
 private:
+    SavedDepthPassState begin() const;
+    // Attaches layer i, clears what the last render drew there, sets the viewport, the depth
+    // state and the cascade's polygon offset.
+    CascadeLayer begin_cascade(int i, const CascadeSet& set, const DepthBias& bias);
+    void end(const SavedDepthPassState& saved) const;
+
     engine::TextureHandle texture_;
     engine::FramebufferHandle framebuffer_;
     int resolution_ = 0, layers_ = 0;
+    std::array<std::vector<TexelRect>, max_cascades> drawn_;
 };
 
 // A single light's matrices: view, projection (orthographic or perspective) and their product.
