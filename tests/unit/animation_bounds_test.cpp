@@ -14,6 +14,7 @@
 
 #include <cstdio>
 #include <random>
+#include <span>
 #include <vector>
 
 using namespace sinew::animation;
@@ -31,6 +32,17 @@ glm::mat4 random_affine(std::mt19937& rng) {
         for (int r = 0; r < 3; ++r) m[c][r] = u(rng) * 2.0f;  // rotation, scale and shear
     m[3] = glm::vec4(u(rng) * 5.0f, u(rng) * 5.0f, u(rng) * 5.0f, 1.0f);
     return m;
+}
+
+// Linear blend skinning of the mesh's positions on the CPU, the reference the GPU matches.
+bool skin(const SkinnedMesh& mesh, std::span<const glm::mat4> palette, std::span<glm::vec3> out) {
+    SkinningJob job;
+    job.palette = palette;
+    job.joint_slots = mesh.joint_slots;
+    job.weights = mesh.weights;
+    job.positions = mesh.positions;
+    job.out_positions = out;
+    return job.run();
 }
 
 TEST(Bounds, AddGrowsFromEmpty) {
@@ -83,13 +95,7 @@ TEST(Bounds, SkinnedBoundsHoldTheDemoCharacterInEveryPose) {
             ASSERT_TRUE(sampling.run());
             ASSERT_TRUE((LocalToModelJob{&model.skeleton, locals, models}.run()));
             ASSERT_TRUE((PaletteJob{models, mesh.joints, mesh.inverse_bind, palette, rows, {}}.run()));
-            SkinningJob skinning;
-            skinning.palette = palette;
-            skinning.joint_slots = mesh.joint_slots;
-            skinning.weights = mesh.weights;
-            skinning.positions = mesh.positions;
-            skinning.out_positions = skinned;
-            ASSERT_TRUE(skinning.run());
+            ASSERT_TRUE(skin(mesh, palette, skinned));
             const Aabb box = skinned_bounds(slots, rows);
             Aabb tight;
             for (const glm::vec3& p : skinned) {
@@ -124,13 +130,7 @@ TEST(Bounds, SkinnedBoundsHoldForArbitraryPalettes) {
     std::vector<glm::vec3> skinned(mesh.positions.size());
     for (int trial = 0; trial < 50; ++trial) {
         for (int s = 0; s < slot_count; ++s) rows[std::size_t(s)] = to_rows(palette[std::size_t(s)] = random_affine(rng));
-        SkinningJob skinning;
-        skinning.palette = palette;
-        skinning.joint_slots = mesh.joint_slots;
-        skinning.weights = mesh.weights;
-        skinning.positions = mesh.positions;
-        skinning.out_positions = skinned;
-        ASSERT_TRUE(skinning.run());
+        ASSERT_TRUE(skin(mesh, palette, skinned));
         const Aabb box = skinned_bounds(slots, rows);
         for (const glm::vec3& p : skinned) ASSERT_TRUE(inside(box, p, 1e-4f)) << trial;
     }
