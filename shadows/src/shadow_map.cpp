@@ -117,7 +117,6 @@ void add_footprint(std::vector<TexelRect>& rects, TexelRect r) {
 void clear_drawn(std::vector<TexelRect>& drawn, int resolution) {
     long long area = 0;
     for (const TexelRect& r : drawn) area += r.area();
-
     glDepthMask(GL_TRUE);
     if (area * 4 >= (long long)resolution * resolution) {
         glClear(GL_DEPTH_BUFFER_BIT);

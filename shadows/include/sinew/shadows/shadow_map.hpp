@@ -117,7 +117,8 @@ public:
         end(saved);
     }
 
-    // What the last render drew into layer i (merged footprints): what the next one clears.
+    // What the last render drew into a layer, 0 <= layer < layers() (the footprints, merged):
+    // what the next render clears there.
     std::span<const TexelRect> drawn(int layer) const { return drawn_[std::size_t(layer)]; }
     // Forget the footprints: the next render clears every layer it draws whole (for when the
     // texture was written some other way).
