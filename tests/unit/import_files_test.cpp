@@ -1,7 +1,12 @@
 // The importer on real files from assimp-testmodels, against a second, independent evaluator
 // that reads Assimp's scene graph directly (its own key search, Assimp's own slerp and
 // matrices), and on bad input.
+#include <sinew/animation/bounds.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/palette.hpp>
+#include <sinew/animation/pose.hpp>
+#include <sinew/animation/sampling.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/import/load.hpp>
 
@@ -10,7 +15,9 @@
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -351,6 +358,56 @@ TEST(ImportFiles, MoreFilesMatchTheReference) {
         if (model.meshes.empty()) continue;  // e.g. BVH: a skeleton only
         check_against_reference(path);
     }
+}
+
+// The per-frame skinned box (animation::skinned_bounds, what shadow culling and footprints use)
+// holds every vertex pose_model puts out, for real files' clips; and which meshes are closed.
+TEST(ImportFiles, SkinnedBoundsHoldEveryPosedVertex) {
+    int meshes = 0, closed = 0;
+    for (const char* file : {"glTF2/simple_skin/simple_skin.gltf", "FBX/huesitos.fbx", "X/anim_test.x", "X/BCN_Epileptic.X",
+                             "X/Testwuson.X", "FBX/animation_with_skeleton.fbx", "CSM/ThomasFechten.csm",
+                             "Collada/anims_with_full_rotations_between_keys.DAE"}) {
+        const std::string path = models + "/" + file;
+        if (!std::filesystem::exists(path)) continue;
+        SCOPED_TRACE(path);
+        const animation::Model model = import::load(path);
+        std::vector<std::vector<animation::Aabb>> slots;
+        for (const auto& mesh : model.meshes) {
+            slots.push_back(animation::slot_bounds(mesh));
+            ++meshes;
+            closed += animation::encloses_volume(mesh.positions, mesh.indices);
+        }
+        std::vector<glm::mat4> joint_models(model.skeleton.size());
+        const int clips = std::max(1, int(model.clips.size()));
+        for (int clip = 0; clip < clips; ++clip) {
+            const bool rest = model.clips.empty();
+            const float duration = rest ? 0.0f : model.clips[std::size_t(clip)].duration();
+            for (int k = 0; k < 8; ++k) {
+                const float t = duration * float(k) / 8.0f;
+                animation::Pose locals(model.skeleton);
+                if (!rest) {
+                    const animation::Clip& c = model.clips[std::size_t(clip)];
+                    animation::SamplingContext context(c);
+                    ASSERT_TRUE((animation::SamplingJob{&c, t, animation::Wrap::loop, &context, model.skeleton.rest(), locals}.run()));
+                }
+                ASSERT_TRUE((animation::LocalToModelJob{&model.skeleton, locals, joint_models}.run()));
+                const auto posed = animation::pose_model(model, rest ? -1 : clip, t);
+                for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+                    const auto& mesh = model.meshes[m];
+                    std::vector<animation::AffineRows> rows(mesh.joints.size());
+                    ASSERT_TRUE((animation::PaletteJob{joint_models, mesh.joints, mesh.inverse_bind, {}, rows, {}}.run()));
+                    const animation::Aabb box = animation::skinned_bounds(slots[m], rows);
+                    const float slack = 1e-4f * (1.0f + glm::length(box.max - box.min));
+                    for (const glm::vec3& p : posed[m].positions)
+                        ASSERT_TRUE(glm::all(glm::greaterThanEqual(p, box.min - slack)) &&
+                                    glm::all(glm::lessThanEqual(p, box.max + slack)))
+                            << "mesh " << m << " clip " << clip << " t " << t;
+                }
+            }
+        }
+    }
+    EXPECT_GT(meshes, 8);
+    std::printf("%d of %d meshes enclose a volume (their depth pass culls back faces)\n", closed, meshes);
 }
 
 // ---- Bad input ----
