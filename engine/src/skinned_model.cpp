@@ -126,11 +126,9 @@ void SkinnedModel::draw_with(const Program& program, const ModelPalettes& palett
                              bool cull_closed) const {
     const GLint palette = program.uniform("uPalette");
     glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, glm::value_ptr(world));
-    const GLboolean culling = glIsEnabled(GL_CULL_FACE);
-    GLint cull_mode = GL_BACK, front_face = GL_CCW;
+    // No glGet here: it would stall a threaded driver once per draw. The caller owns the state
+    // (shadows' depth pass saves and restores it once).
     if (cull_closed) {
-        glGetIntegerv(GL_CULL_FACE_MODE, &cull_mode);
-        glGetIntegerv(GL_FRONT_FACE, &front_face);
         glFrontFace(GL_CCW);
         glCullFace(glm::determinant(glm::mat3(world)) < 0.0f ? GL_FRONT : GL_BACK);
     }
@@ -146,12 +144,8 @@ void SkinnedModel::draw_with(const Program& program, const ModelPalettes& palett
         meshes_[i].mesh.draw();
     }
     if (cull_closed) {
-        glCullFace(GLenum(cull_mode));
-        glFrontFace(GLenum(front_face));
-        if (culling)
-            glEnable(GL_CULL_FACE);
-        else
-            glDisable(GL_CULL_FACE);
+        glDisable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
     }
 }
 

@@ -194,7 +194,8 @@ void Scene::depth_pass() {
         auto& stats = stats_[std::size_t(layer.index())];
         stats = {};
         // Casters that cannot shadow what this cascade covers are not drawn into its layer. The
-        // boxes are closed: their back faces would never be the nearest depth.
+        // boxes are closed: their back faces would never be the nearest depth (the pass set
+        // back-face culling up; it is on only here and in draw_with).
         glEnable(GL_CULL_FACE);
         for (const auto& c : casters_) {
             if (!layer.admit(c.box)) continue;

@@ -40,8 +40,15 @@ SavedDepthPassState save_state() {
     glGetIntegerv(GL_DEPTH_FUNC, &s.depth_func);
     s.scissor_test = glIsEnabled(GL_SCISSOR_TEST);
     glGetIntegerv(GL_SCISSOR_BOX, s.scissor);
-    // The depth pass covers whole layers (and scissors its own clears).
+    s.cull_face = glIsEnabled(GL_CULL_FACE);
+    glGetIntegerv(GL_CULL_FACE_MODE, &s.cull_mode);
+    glGetIntegerv(GL_FRONT_FACE, &s.front_face);
+    // The depth pass covers whole layers (and scissors its own clears); casters cull back faces
+    // where they are closed (SkinnedModel::draw_with's cull_closed).
     glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
     return s;
 }
 
@@ -64,6 +71,12 @@ void restore_state(const SavedDepthPassState& s) {
         glEnable(GL_SCISSOR_TEST);
     else
         glDisable(GL_SCISSOR_TEST);
+    glCullFace(GLenum(s.cull_mode));
+    glFrontFace(GLenum(s.front_face));
+    if (s.cull_face)
+        glEnable(GL_CULL_FACE);
+    else
+        glDisable(GL_CULL_FACE);
 }
 
 void prepare_depth_target(int resolution, float factor, float units) {

@@ -106,7 +106,7 @@ TEST(Bounds, SkinnedBoundsHoldTheDemoCharacterInEveryPose) {
         }
     }
     // Each slot's box turns with its joint, so the union is a little looser than the vertices.
-    EXPECT_LT(worst_growth, 1.3f);
+    EXPECT_LT(worst_growth, 1.1f);
     std::printf("skinned box diagonal / vertices' box diagonal: worst %.3f\n", double(worst_growth));
 }
 

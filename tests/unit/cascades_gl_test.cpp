@@ -501,9 +501,15 @@ TEST_P(ShadowGl, DepthPassRestoresTheCallersState) {
     int calls = 0;
     glEnable(GL_SCISSOR_TEST);
     glScissor(1, 2, 30, 40);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_FRONT);
     maps.render(set, DepthBias{}, [&](CascadeLayer& layer) {
         EXPECT_EQ(layer.index(), calls++);
         EXPECT_FALSE(glIsEnabled(GL_SCISSOR_TEST));
+        EXPECT_FALSE(glIsEnabled(GL_CULL_FACE));
+        GLint mode = 0;
+        glGetIntegerv(GL_CULL_FACE_MODE, &mode);
+        EXPECT_EQ(mode, GL_BACK);
         GLint viewport[4];
         glGetIntegerv(GL_VIEWPORT, viewport);
         EXPECT_EQ(viewport[2], 256);
@@ -526,6 +532,12 @@ TEST_P(ShadowGl, DepthPassRestoresTheCallersState) {
     EXPECT_EQ(scissor[0], 1);
     EXPECT_EQ(scissor[3], 40);
     glDisable(GL_SCISSOR_TEST);
+    GLint cull_mode = 0;
+    glGetIntegerv(GL_CULL_FACE_MODE, &cull_mode);
+    EXPECT_TRUE(glIsEnabled(GL_CULL_FACE));
+    EXPECT_EQ(cull_mode, GL_FRONT);
+    glDisable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
     glDepthFunc(GL_LESS);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }

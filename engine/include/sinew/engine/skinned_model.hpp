@@ -72,7 +72,8 @@ public:
     // setting uModel: the hook the depth passes use. With cull_closed, the back faces of the
     // meshes that enclose a volume (animation::encloses_volume) are culled (front faces
     // counter-clockwise, flipped when `world` mirrors): a depth pass gets the same map for half
-    // the rasterizing. Leaves face culling as it found it.
+    // the rasterizing. Then it leaves face culling off (GL_BACK, GL_CCW); shadows' depth pass
+    // restores the caller's culling state when it ends.
     void draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world,
                    bool cull_closed = false) const;
     // Does mesh i enclose a volume (animation::encloses_volume)?

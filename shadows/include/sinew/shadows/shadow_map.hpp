@@ -47,7 +47,8 @@ struct DepthBias {
 float depth_units_for(float world, float depth_range);
 
 // The state the depth pass changes (framebuffer, viewport, polygon offset, depth test, mask and
-// function), saved at begin and restored at end.
+// function, scissor, face culling), saved at begin and restored at end. The pass starts with
+// scissor and culling off, culling set to back faces, counter-clockwise front.
 struct SavedDepthPassState {
     GLint framebuffer = 0;
     GLint viewport[4] = {0, 0, 0, 0};
@@ -58,6 +59,8 @@ struct SavedDepthPassState {
     GLint depth_func = GL_LESS;
     GLboolean scissor_test = GL_FALSE;
     GLint scissor[4] = {0, 0, 0, 0};
+    GLboolean cull_face = GL_FALSE;
+    GLint cull_mode = GL_BACK, front_face = GL_CCW;
 };
 
 // Texels [x0, x1) x [y0, y1) of a shadow map layer.
