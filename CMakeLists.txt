@@ -41,9 +41,18 @@ include(cmake/sinew_library.cmake)
 
 include(cmake/sinew_dependencies.cmake)
 
+# Arrows point one way: animation <- raster <- cascades; animation, raster <- engine <- shadows
+# (with cascades) <- renderer; engine <- platform; animation <- demo. See docs/DESIGN.md.
 add_subdirectory(animation)
+add_subdirectory(raster)
 add_subdirectory(engine)
+add_subdirectory(platform)
 add_subdirectory(shadows)
+add_subdirectory(renderer)
+add_subdirectory(demo)
+if(SINEW_SAMPLES OR SINEW_TESTS OR SINEW_BENCHMARKS)
+  add_subdirectory(tooling)
+endif()
 
 # The command-line parser of the samples and the sinew command (fuzzed on its own).
 if(SINEW_SAMPLES OR SINEW_FUZZ)

@@ -6,11 +6,13 @@ include(CMakePackageConfigHelpers)
 set(SINEW_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/sinew)
 set(SINEW_INSTALL_SHADERDIR ${CMAKE_INSTALL_DATADIR}/sinew/shaders)
 
-install(TARGETS sinew_animation sinew_import sinew_engine sinew_shadows EXPORT sinewTargets
+install(TARGETS sinew_animation sinew_import sinew_raster sinew_cascades sinew_demo sinew_engine sinew_platform
+  sinew_shadows sinew_renderer EXPORT sinewTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(dir animation/include animation/assimp/include engine/include shadows/include)
+foreach(dir animation/include animation/assimp/include raster/include shadows/cascades/include demo/include
+    engine/include platform/include shadows/include renderer/include)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir})
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()

@@ -1,6 +1,6 @@
 
 add_library(sinew_sample_support STATIC common/sample.cpp common/framing.cpp)
-target_link_libraries(sinew_sample_support PUBLIC sinew_cli sinew::engine)
+target_link_libraries(sinew_sample_support PUBLIC sinew_cli sinew::engine sinew::platform PkgConfig::epoxy)
 target_compile_definitions(sinew_sample_support PRIVATE SINEW_SAMPLE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
 # The course samples, one program each: samples/NN_name/main.cpp.
@@ -16,12 +16,12 @@ foreach(dir ${sample_dirs})
 endforeach()
 
 # The software rasterizer's sample reads model files too.
-target_link_libraries(08_software_raster PRIVATE sinew::import)
+target_link_libraries(08_software_raster PRIVATE sinew::import sinew::raster sinew::demo)
 
-# The scene the sinew command renders (demo or file, ground, casters, shadows), also used by
-# the benchmarks.
+# The sample content the sinew command draws through the frame renderer (demo or file, ground,
+# boxes, camera framing), also used by the benchmarks.
 add_library(sinew_scene STATIC viewer/scene.cpp)
-target_link_libraries(sinew_scene PUBLIC sinew_sample_support sinew::import sinew::shadows)
+target_link_libraries(sinew_scene PUBLIC sinew_sample_support sinew::import sinew::renderer sinew::demo)
 target_include_directories(sinew_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
 
 file(GLOB sinew_command_sources CONFIGURE_DEPENDS viewer/cmd_*.cpp viewer/main.cpp)
@@ -32,5 +32,5 @@ find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # Dear ImGui's GLFW and OpenGL 3 backends are inside Debian's libimgui.a; their headers are here.
 target_include_directories(sinew PRIVATE /usr/include/imgui/backends)
-target_link_libraries(sinew PRIVATE sinew_scene
+target_link_libraries(sinew PRIVATE sinew_scene sinew_tooling
   PkgConfig::imgui glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

@@ -1,3 +1,5 @@
-# sinew::shadows: cascade math (pure, testable), GL shadow maps and their visualization.
+add_subdirectory(cascades)
+
+# sinew::shadows: GL shadow maps (cascade arrays and single maps), their uniforms and views.
 sinew_library(shadows)
-target_link_libraries(sinew_shadows PUBLIC sinew::engine)
+target_link_libraries(sinew_shadows PUBLIC sinew::engine sinew::cascades PRIVATE PkgConfig::epoxy)

@@ -18,11 +18,12 @@ function(sinew_unit_test module)
   gtest_discover_tests(${module}_tests TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-sinew_unit_test(animation sinew::animation)
+sinew_unit_test(animation sinew::animation sinew::demo)
 sinew_unit_test(import sinew::import)
-sinew_unit_test(raster sinew::engine)
-sinew_unit_test(cascades sinew::shadows)
-sinew_unit_test(engine sinew::engine)
+sinew_unit_test(raster sinew::raster sinew_tooling)
+sinew_unit_test(cascades sinew::shadows sinew::platform PkgConfig::epoxy)
+sinew_unit_test(engine sinew::engine sinew::platform sinew_tooling PkgConfig::epoxy)
+sinew_unit_test(renderer sinew::renderer sinew::platform sinew::demo PkgConfig::epoxy)
 sinew_unit_test(cli sinew_cli)
 
 if(SINEW_SAMPLES)
@@ -60,3 +61,18 @@ if(TARGET sinew)
   set_tests_properties(import_info_invalid_off PROPERTIES LABELS import PASS_REGULAR_EXPRESSION "^sinew info: import: .*OutOfMemory.off: the OFF header promises")
 endif()
 # ---- end of animation import block
+
+# ---- Targets along the arrows: the GL engine makes no window or context, the GL-free parts
+# link without GL, and the public headers sit beside a game's own GL loader.
+foreach(part animation cascades raster)
+  add_executable(link_only_${part} link/only_${part}.cpp)
+  target_link_libraries(link_only_${part} PRIVATE sinew::${part})
+endforeach()
+add_test(NAME link_targets_along_the_arrows
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link/check_links.sh $<TARGET_FILE:sinew_engine>
+          $<TARGET_FILE:link_only_animation> $<TARGET_FILE:link_only_cascades> $<TARGET_FILE:link_only_raster>)
+set_tests_properties(link_targets_along_the_arrows PROPERTIES LABELS unit)
+add_executable(link_own_loader_headers link/own_loader_headers.cpp)
+target_link_libraries(link_own_loader_headers PRIVATE sinew::renderer sinew::platform)
+add_test(NAME link_own_loader_headers COMMAND link_own_loader_headers)
+set_tests_properties(link_own_loader_headers PROPERTIES LABELS unit)

@@ -1,8 +1,9 @@
+#include <sinew/animation/error.hpp>
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/gl.hpp>
 
+#include <epoxy/gl.h>
 #include <dlfcn.h>
-#include <sinew/animation/error.hpp>
 
 #include <cstdio>
 #include <string>
@@ -72,13 +73,14 @@ std::string Context::description() const {
     return text(GL_RENDERER) + " | " + text(GL_VERSION);
 }
 
-void Context::install_debug_output() {
+bool Context::install_debug_output() {
     // KHR_debug is core in GL 4.3 and an extension on GL 3.3 / GLES 3.0 (Mesa has it);
     // without it, errors are found by check_errors() through glGetError.
-    if (!epoxy_has_gl_extension("GL_KHR_debug")) return;
+    if (!epoxy_has_gl_extension("GL_KHR_debug")) return false;
     glEnable(GL_DEBUG_OUTPUT);
     glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
     glDebugMessageCallback(debug_callback, this);
+    return true;
 }
 
 namespace {
@@ -99,7 +101,7 @@ bool has_current_context() {
 
 class AdoptedContext final : public Context {
 public:
-    explicit AdoptedContext(const ContextDesc& desc) : Context(desc.api, desc.log) {
+    explicit AdoptedContext(const AdoptDesc& desc) : Context(desc.api, desc.log) {
         // Asking GL anything without a current context is undefined: ask EGL and GLX first,
         // through whichever of them the process has loaded (a current context loaded it).
         if (!has_current_context() || epoxy_gl_version() == 0)
@@ -107,15 +109,35 @@ public:
         if (epoxy_is_desktop_gl() != (desc.api == Api::gl33))
             throw Error(std::string("context: the current context is ") + (epoxy_is_desktop_gl() ? "desktop GL" : "GLES") +
                         ", not " + std::string(api_name(desc.api)));
-        if (desc.debug) install_debug_output();
+        if (desc.debug_output && epoxy_has_gl_extension("GL_KHR_debug")) {
+            // The game's debug output, put back in the destructor: its callback must not keep
+            // a pointer to this object once it is gone.
+            glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, &saved_callback_);
+            glGetPointerv(GL_DEBUG_CALLBACK_USER_PARAM, &saved_user_);
+            saved_output_ = glIsEnabled(GL_DEBUG_OUTPUT);
+            saved_synchronous_ = glIsEnabled(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+            restore_debug_ = install_debug_output();
+        }
+    }
+    ~AdoptedContext() override {
+        if (!restore_debug_) return;
+        glDebugMessageCallback(reinterpret_cast<GLDEBUGPROC>(saved_callback_), saved_user_);
+        if (saved_output_) glEnable(GL_DEBUG_OUTPUT); else glDisable(GL_DEBUG_OUTPUT);
+        if (saved_synchronous_) glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS); else glDisable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
     }
     bool headless() const override { return true; }
     void make_current() override {}
+
+private:
+    bool restore_debug_ = false;
+    void* saved_callback_ = nullptr;
+    void* saved_user_ = nullptr;
+    bool saved_output_ = false, saved_synchronous_ = false;
 };
 
 }  // namespace
 
-std::unique_ptr<Context> adopt_current_context(const ContextDesc& desc) { return std::make_unique<AdoptedContext>(desc); }
+std::unique_ptr<Context> adopt_current_context(const AdoptDesc& desc) { return std::make_unique<AdoptedContext>(desc); }
 
 namespace {
 
@@ -127,6 +149,16 @@ Handle generate(Generate gen) {
 }
 
 }  // namespace
+
+namespace gl_delete {
+void buffer(std::uint32_t n) { glDeleteBuffers(1, &n); }
+void vertex_array(std::uint32_t n) { glDeleteVertexArrays(1, &n); }
+void texture(std::uint32_t n) { glDeleteTextures(1, &n); }
+void framebuffer(std::uint32_t n) { glDeleteFramebuffers(1, &n); }
+void renderbuffer(std::uint32_t n) { glDeleteRenderbuffers(1, &n); }
+void program(std::uint32_t n) { glDeleteProgram(n); }
+void shader(std::uint32_t n) { glDeleteShader(n); }
+}  // namespace gl_delete
 
 BufferHandle make_buffer() { return generate<BufferHandle>(glGenBuffers); }
 VertexArrayHandle make_vertex_array() { return generate<VertexArrayHandle>(glGenVertexArrays); }

@@ -1,5 +1,7 @@
-#include <sinew/engine/framebuffer.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/engine/framebuffer.hpp>
+
+#include <epoxy/gl.h>
 
 #include <algorithm>
 #include <string>

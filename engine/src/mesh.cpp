@@ -1,5 +1,7 @@
 #include <sinew/engine/mesh.hpp>
 
+#include <epoxy/gl.h>
+
 namespace sinew::engine {
 
 Mesh::Mesh(std::span<const std::byte> vertices, GLsizei stride, std::span<const VertexAttribute> attributes,

@@ -1,5 +1,7 @@
-#include <sinew/engine/shader.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/engine/shader.hpp>
+
+#include <epoxy/gl.h>
 
 #include <algorithm>
 #include <cstring>
@@ -121,6 +123,10 @@ ShaderLibrary::Expanded ShaderLibrary::expand(Api api, std::string_view name, st
     expand_into(*this, name, out, 0);
     return out;
 }
+
+void Program::use() const { glUseProgram(handle_.get()); }
+
+std::int32_t Program::uniform(const char* name) const { return glGetUniformLocation(handle_.get(), name); }
 
 Program build_program(const ShaderLibrary& library, Api api, const ProgramDesc& desc) {
     const auto vertex = compile(GL_VERTEX_SHADER, library.expand(api, desc.vertex, desc.defines));

@@ -1,6 +1,12 @@
 #include <sinew/engine/texture.hpp>
 
+#include <epoxy/gl.h>
+
 namespace sinew::engine {
+
+static_assert(texture_param::repeat == GL_REPEAT && texture_param::clamp_to_edge == GL_CLAMP_TO_EDGE &&
+              texture_param::mirrored_repeat == GL_MIRRORED_REPEAT && texture_param::nearest == GL_NEAREST &&
+              texture_param::linear == GL_LINEAR && texture_param::linear_mipmap_linear == GL_LINEAR_MIPMAP_LINEAR);
 
 Texture::Texture(const Image& image, const TextureDesc& desc)
     : handle_(make_texture()), width_(image.width), height_(image.height) {

@@ -5,6 +5,7 @@
 
 #include <sinew/engine/mesh.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/glm.hpp>
 
 namespace {

@@ -8,6 +8,7 @@
 #include <sinew/engine/mesh.hpp>
 #include <sinew/engine/texture.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace {
@@ -16,8 +17,8 @@ using namespace sinew;
 
 // White where the surface stays, black in the holes: one big hole in the middle of each face
 // and four small ones near the corners.
-engine::Image make_hole_mask(int size) {
-    engine::Image mask(size, size);
+raster::Image make_hole_mask(int size) {
+    raster::Image mask(size, size);
     const glm::vec3 holes[] = {{0.5f, 0.5f, 0.2f},   {0.18f, 0.18f, 0.08f}, {0.82f, 0.18f, 0.08f},
                                {0.18f, 0.82f, 0.08f}, {0.82f, 0.82f, 0.08f}};
     for (int y = 0; y < size; ++y) {

@@ -9,6 +9,7 @@
 #include <sinew/engine/mesh.hpp>
 #include <sinew/engine/transform.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <vector>

@@ -12,6 +12,7 @@
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/mesh.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace {

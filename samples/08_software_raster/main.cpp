@@ -8,10 +8,10 @@
 #include "framing.hpp"
 #include "sample.hpp"
 
-#include <sinew/animation/demo_character.hpp>
 #include <sinew/animation/model_pose.hpp>
-#include <sinew/engine/raster.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/import/load.hpp>
+#include <sinew/raster/raster.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -24,15 +24,15 @@ using namespace sinew;
 
 constexpr std::string_view sample_name = "08_software_raster";
 
-engine::ShadeMode parse_mode(const std::string& text) {
-    if (text == "flat") return engine::ShadeMode::flat;
-    if (text == "gouraud") return engine::ShadeMode::gouraud;
-    if (text == "wireframe") return engine::ShadeMode::wireframe;
-    if (text == "mask") return engine::ShadeMode::mask;
+raster::ShadeMode parse_mode(const std::string& text) {
+    if (text == "flat") return raster::ShadeMode::flat;
+    if (text == "gouraud") return raster::ShadeMode::gouraud;
+    if (text == "wireframe") return raster::ShadeMode::wireframe;
+    if (text == "mask") return raster::ShadeMode::mask;
     throw Error("--mode: '" + text + "' is not flat, gouraud, wireframe or mask");
 }
 
-engine::Color to_color(glm::vec4 c) {
+raster::Color to_color(glm::vec4 c) {
     const auto channel = [](float v) { return std::uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
     return {channel(c.r), channel(c.g), channel(c.b), 255};
 }
@@ -40,7 +40,7 @@ engine::Color to_color(glm::vec4 c) {
 // Flags first: until a flag is taken, Args reads its value as a positional argument.
 struct Choices {
     std::string clip;
-    engine::ShadeMode mode = engine::ShadeMode::flat;
+    raster::ShadeMode mode = raster::ShadeMode::flat;
     std::optional<glm::vec3> camera;
     std::optional<std::string> file;  // empty: the demo character
 };
@@ -57,7 +57,7 @@ Choices parse_choices(cli::Args& args) {
 }
 
 animation::Model load_model(const Choices& choices) {
-    if (!choices.file) return animation::make_demo_character();
+    if (!choices.file) return demo::make_character();
     // No uniform array to fit: keep every mesh whole.
     import::Options options;
     options.max_palette_joints = 1024;
@@ -77,26 +77,26 @@ public:
             std::fprintf(stderr, "%.*s: warning: %s\n", int(sample_name.size()), sample_name.data(), warning.c_str());
     }
 
-    engine::Image render(const samples::Frame& frame) override {
-        const bool mask = mode_ == engine::ShadeMode::mask;
-        target_.clear(mask ? engine::Color{0, 0, 0, 255} : engine::Color{20, 20, 26, 255});
+    raster::Image render(const samples::Frame& frame) override {
+        const bool mask = mode_ == raster::ShadeMode::mask;
+        target_.clear(mask ? raster::Color{0, 0, 0, 255} : raster::Color{20, 20, 26, 255});
         const auto posed = animation::pose_model(model_, clip_, float(frame.time));
         const glm::mat4 view_projection = camera_.view_projection(float(frame.width) / float(frame.height));
-        engine::RasterOptions options;
+        raster::RasterOptions options;
         options.mode = mode_;
         // The light of `sinew render`: above, to the right and in front of the model.
         options.light_direction = glm::normalize(glm::vec3(0.6f, 1.0f, 0.8f));
         options.ambient = 0.25f;
         // Imported meshes are not always closed or consistently wound: filled modes draw both
         // sides like the GL scene does; the wireframe shows front faces only, to stay legible.
-        options.cull_back_faces = mode_ == engine::ShadeMode::wireframe;
+        options.cull_back_faces = mode_ == raster::ShadeMode::wireframe;
         for (std::size_t m = 0; m < model_.meshes.size(); ++m) {
             const auto& mesh = model_.meshes[m];
             options.base = {255, 255, 255, 255};
             if (!mask && mesh.material >= 0 && std::size_t(mesh.material) < model_.materials.size())
                 options.base = to_color(model_.materials[std::size_t(mesh.material)].base_color);
             // World space already: pose_model applies every node up to the scene root.
-            engine::render_mesh(target_, {posed[m].positions, posed[m].normals, mesh.indices}, view_projection,
+            raster::render_mesh(target_, {posed[m].positions, posed[m].normals, mesh.indices}, view_projection,
                                 glm::mat4(1.0f), options);
         }
         return target_.color;
@@ -105,9 +105,9 @@ public:
 private:
     animation::Model model_;
     int clip_ = -1;
-    engine::ShadeMode mode_ = engine::ShadeMode::flat;
+    raster::ShadeMode mode_ = raster::ShadeMode::flat;
     engine::Camera camera_;
-    engine::RasterTarget target_;
+    raster::RasterTarget target_;
 };
 
 }  // namespace

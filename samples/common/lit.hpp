@@ -2,6 +2,7 @@
 // Setting the uniforms of shaders/lit.vert + lit.frag (the handbook's names).
 #include <sinew/engine/shader.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/glm.hpp>
 
 namespace sinew::samples {

@@ -2,6 +2,9 @@
 
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/image.hpp>
+#include <sinew/platform/context.hpp>
+
+#include <epoxy/gl.h>
 
 #include <chrono>
 #include <cstdio>
@@ -59,7 +62,7 @@ Frame frame_at(const SampleOptions& options, int k, int width, int height) {
 }
 
 // Called once every frame has rendered; a failure removes the frames already written.
-void write_frames(const std::vector<engine::Image>& images, const std::filesystem::path& out, std::string_view name) {
+void write_frames(const std::vector<raster::Image>& images, const std::filesystem::path& out, std::string_view name) {
     std::vector<std::filesystem::path> written;
     try {
         for (std::size_t k = 0; k < images.size(); ++k) {
@@ -92,7 +95,7 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
     desc.width = options.size.width;
     desc.height = options.size.height;
     desc.title = std::string(name);
-    auto context = options.headless ? engine::create_headless_context(desc) : engine::create_window_context(desc);
+    auto context = options.headless ? platform::create_headless_context(desc) : platform::create_window_context(desc);
     const engine::ShaderLibrary shaders(shader_folder ? std::filesystem::path(*shader_folder) : std::filesystem::path());
 
     SampleContext sample_context{*context, shaders, options, args};
@@ -101,7 +104,7 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
 
     if (options.headless) {
         engine::RenderTarget target(options.size.width, options.size.height);
-        std::vector<engine::Image> images;
+        std::vector<raster::Image> images;
         for (int k = 0; k < options.frames; ++k) {
             target.bind();
             sample->draw(frame_at(options, k, target.width(), target.height()));
@@ -148,7 +151,7 @@ int run_software_sample(int argc, char** argv, std::string_view name, const Soft
         if (args.value("--shaders")) throw Error("--shaders: this sample draws without GL shaders");
         auto sample = factory(options, args);
         args.finish();
-        std::vector<engine::Image> images;
+        std::vector<raster::Image> images;
         for (int k = 0; k < options.frames; ++k)
             images.push_back(sample->render(frame_at(options, k, options.size.width, options.size.height)));
         write_frames(images, options.out, name);

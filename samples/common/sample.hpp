@@ -61,7 +61,7 @@ int run_sample(int argc, char** argv, std::string_view name, const SampleFactory
 class SoftwareSample {
 public:
     virtual ~SoftwareSample() = default;
-    virtual engine::Image render(const Frame& frame) = 0;
+    virtual raster::Image render(const Frame& frame) = 0;
 };
 
 // Takes the sample's own flags from args.

@@ -2,13 +2,14 @@
 #include "commands.hpp"
 
 #include <sinew/engine/image.hpp>
+#include <sinew/tooling/image_compare.hpp>
 
 #include <cstdio>
 
 namespace sinew::viewer {
 
 int compare_command(cli::Args& args) {
-    engine::CompareThresholds t;
+    tooling::CompareThresholds t;
     t.fail = cli::parse_double("--fail", args.value_or("--fail", "0.004"));
     t.fail_percent = cli::parse_double("--fail-percent", args.value_or("--fail-percent", "0"));
     t.hard_fail = cli::parse_double("--hard-fail", args.value_or("--hard-fail", "1"));
@@ -21,16 +22,16 @@ int compare_command(cli::Args& args) {
 
     const auto a = engine::load_image(*a_path);
     const auto b = engine::load_image(*b_path);
-    const auto c = engine::compare_images(a, b, t);
-    const bool pass = engine::passes(c, t);
+    const auto c = tooling::compare_images(a, b, t);
+    const bool pass = tooling::passes(c, t);
 
     std::printf("max error   %.6f at (%d, %d)\n", c.max_error, c.max_x, c.max_y);
     std::printf("mean error  %.6f\n", c.mean_error);
     std::printf("PSNR        %.2f dB\n", c.psnr);
     std::printf("failing     %zu of %zu pixels (%.4f%%) above %.6f\n", c.failing_pixels, c.pixels,
-                engine::failing_percent(c), t.fail);
+                tooling::failing_percent(c), t.fail);
     std::printf("%s\n", pass ? "PASS" : "FAIL");
-    if (diff_path) engine::save_image(engine::difference_image(a, b), *diff_path);
+    if (diff_path) engine::save_image(tooling::difference_image(a, b), *diff_path);
     return pass ? 0 : 1;
 }
 

@@ -5,6 +5,8 @@
 
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/image.hpp>
+#include <sinew/platform/context.hpp>
+#include <sinew/tooling/image_compare.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -48,14 +50,14 @@ int render_command(cli::Args& args) {
 
     engine::ContextDesc desc;
     desc.api = api;
-    auto context = engine::create_headless_context(desc);
+    auto context = platform::create_headless_context(desc);
     const engine::ShaderLibrary shaders(shader_folder ? std::filesystem::path(*shader_folder) : std::filesystem::path());
     Scene scene(*context, shaders, scene_options);
     for (const auto& warning : scene.model().warnings) context->log("warning: " + warning);
 
     engine::RenderTarget target(size.width, size.height);
     std::vector<std::filesystem::path> written;
-    std::vector<engine::Image> thumbnails;
+    std::vector<raster::Image> thumbnails;
     const Progress progress("render", frames);
     try {
         for (int k = 0; k < frames; ++k) {
@@ -73,7 +75,7 @@ int render_command(cli::Args& args) {
         if (frames > 1) {
             written.push_back(out / "contact_sheet.png");
             const int columns = int(std::ceil(std::sqrt(double(frames))));
-            engine::save_image(engine::contact_sheet(thumbnails, columns, std::min(size.width, 240)), written.back());
+            engine::save_image(tooling::contact_sheet(thumbnails, columns, std::min(size.width, 240)), written.back());
         }
     } catch (...) {
         for (auto& p : written) std::filesystem::remove(p, ec);

@@ -24,6 +24,8 @@
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/image.hpp>
+#include <sinew/platform/context.hpp>
+#include <sinew/tooling/image_compare.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -46,7 +48,7 @@ struct Case {
     float time = 0.0f;
     int width = 320, height = 240;
     engine::Api api = engine::Api::gl33;
-    engine::CompareThresholds thresholds{4.0 / 255.0, 0.5, 0.25};
+    tooling::CompareThresholds thresholds{4.0 / 255.0, 0.5, 0.25};
     std::vector<std::string> checks;
     std::string golden;
 };
@@ -55,7 +57,7 @@ struct Outcome {
     std::string name;
     bool pass = false;
     std::vector<std::string> problems;
-    engine::ImageComparison comparison;
+    tooling::ImageComparison comparison;
     bool has_golden = false;
     bool updated = false;
 };
@@ -147,13 +149,13 @@ std::vector<Case> parse_spec(const fs::path& path) {
     return cases;
 }
 
-bool differs(const engine::Image& a, const engine::Image& b, int x, int y) {
+bool differs(const raster::Image& a, const raster::Image& b, int x, int y) {
     const auto* p = a.pixel(x, y);
     const auto* q = b.pixel(x, y);
     return std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 6;
 }
 
-void check_covers_pose(const Case& k, const Scene& scene, const engine::Image& frame, const engine::Image& background,
+void check_covers_pose(const Case& k, const Scene& scene, const raster::Image& frame, const raster::Image& background,
                        Outcome& outcome) {
     // Where the CPU reference puts each vertex the GPU frame must show the model: a pixel
     // (or, on the silhouette's edge, a neighbour) that differs from the frame without it.
@@ -178,7 +180,7 @@ void check_covers_pose(const Case& k, const Scene& scene, const engine::Image& f
     }
 }
 
-void check_ground_lit(const Case& k, const Scene& scene, const engine::Image& frame, Outcome& outcome) {
+void check_ground_lit(const Case& k, const Scene& scene, const raster::Image& frame, Outcome& outcome) {
     // A ground point beside the model's feet, on the camera's right (the light's side).
     const auto& b = scene.bounds();
     const auto camera = scene.camera();
@@ -202,7 +204,7 @@ void check_ground_lit(const Case& k, const Scene& scene, const engine::Image& fr
                                    ") is dark (luminance " + std::to_string(luminance) + ")");
 }
 
-void check_model_shadow(const Case& k, const Scene& scene, const engine::Image& frame, const engine::Image& background,
+void check_model_shadow(const Case& k, const Scene& scene, const raster::Image& frame, const raster::Image& background,
                         Outcome& outcome) {
     if (!scene.has_shadows()) {
         outcome.problems.push_back("model_shadow: the case has no shadows (\"cascades\": 0)");
@@ -305,7 +307,7 @@ int validate_command(cli::Args& args) {
         if (!context) {
             engine::ContextDesc desc;
             desc.api = k.api;
-            context = engine::create_headless_context(desc);
+            context = platform::create_headless_context(desc);
         }
         context->make_current();
         Outcome o;
@@ -314,14 +316,14 @@ int validate_command(cli::Args& args) {
         engine::RenderTarget target(k.width, k.height);
         target.bind();
         scene.draw(k.time, k.width, k.height);
-        const engine::Image frame = k.scene.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(k.height / 2)
+        const raster::Image frame = k.scene.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(k.height / 2)
                                                                                    : target.read();
         const int errors_before = context->error_count();
         if (!k.checks.empty()) {
             scene.set_model_visible(false);
             target.bind();
             scene.draw(k.time, k.width, k.height);
-            const engine::Image background = target.read();
+            const raster::Image background = target.read();
             for (const auto& check : k.checks) {
                 if (check == "covers_pose") check_covers_pose(k, scene, frame, background, o);
                 if (check == "ground_lit") check_ground_lit(k, scene, frame, o);
@@ -337,7 +339,7 @@ int validate_command(cli::Args& args) {
             o.updated = true;
         }
         if (fs::exists(golden)) {
-            const engine::Image expected = engine::load_image(golden);
+            const raster::Image expected = engine::load_image(golden);
             o.has_golden = true;
             if (expected.width != frame.width || expected.height != frame.height) {
                 o.problems.push_back("golden " + golden.string() + " is " + std::to_string(expected.width) + "x" +
@@ -345,14 +347,14 @@ int validate_command(cli::Args& args) {
                                      "x" + std::to_string(frame.height));
                 o.has_golden = false;
             } else {
-                o.comparison = engine::compare_images(frame, expected, k.thresholds);
-                if (!engine::passes(o.comparison, k.thresholds))
+                o.comparison = tooling::compare_images(frame, expected, k.thresholds);
+                if (!tooling::passes(o.comparison, k.thresholds))
                     o.problems.push_back("differs from the golden: " + std::to_string(o.comparison.failing_pixels) +
                                          " pixels above " + std::to_string(k.thresholds.fail) + ", max error " +
                                          std::to_string(o.comparison.max_error));
                 if (report) {
                     engine::save_image(expected, *report / (k.name + ".golden.png"));
-                    engine::save_image(engine::difference_image(frame, expected), *report / (k.name + ".diff.png"));
+                    engine::save_image(tooling::difference_image(frame, expected), *report / (k.name + ".diff.png"));
                 }
             }
         } else {

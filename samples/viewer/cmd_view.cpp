@@ -6,10 +6,12 @@
 #include "commands.hpp"
 #include "scene.hpp"
 
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/image.hpp>
+#include <sinew/platform/context.hpp>
 
+#include <epoxy/gl.h>  // before GLFW, which would include GL/gl.h
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
@@ -101,7 +103,7 @@ int view_command(cli::Args& args) {
     desc.width = size.width;
     desc.height = size.height;
     desc.title = "sinew view";
-    auto context = engine::create_window_context(desc);
+    auto context = platform::create_window_context(desc);
     const engine::ShaderLibrary shaders(shader_folder ? std::filesystem::path(*shader_folder) : std::filesystem::path());
     Scene scene(*context, shaders, options);
     for (const auto& warning : scene.model().warnings) context->log("warning: " + warning);
@@ -135,7 +137,7 @@ int view_command(cli::Args& args) {
     float fade_elapsed = -1.0f, fade_target_time = 0.0f;
     std::vector<float> full_mask(model.skeleton.size(), 1.0f);
     const std::vector<float> upper_mask =
-        options.model.empty() ? animation::demo_upper_body_mask(model.skeleton) : full_mask;
+        options.model.empty() ? demo::upper_body_mask(model.skeleton) : full_mask;
     int show_mode = options.show == SceneOptions::Show::cascades ? 1 : options.show == SceneOptions::Show::shadowmaps ? 2 : 0;
     engine::Texture shadow_map_texture;
     double smoothed_ms = 0.0;
@@ -182,10 +184,8 @@ int view_command(cli::Args& args) {
                 ImGui::Checkbox("wireframe", &wireframe);
             }
             if (scene.has_shadows() && ImGui::CollapsingHeader("shadows", ImGuiTreeNodeFlags_DefaultOpen)) {
-            auto settings = scene.shadow_settings();
-            auto bias = scene.shadow_bias();
-            auto sampling = scene.shadow_sampling();
-            bool changed = ImGui::SliderInt("cascades", &settings.count, 1, 4);
+            auto settings = scene.renderer().shadow_settings();
+            bool changed = ImGui::SliderInt("cascades", &settings.cascades, 1, 4);
             changed |= ImGui::SliderFloat("lambda", &settings.lambda, 0.0f, 1.0f);
             int resolution_step = int(std::log2(float(settings.resolution)));
             if (ImGui::SliderInt("resolution", &resolution_step, 8, 12, "")) {
@@ -195,12 +195,11 @@ int view_command(cli::Args& args) {
             ImGui::SameLine();
             ImGui::Text("%d", settings.resolution);
             changed |= ImGui::Checkbox("stable", &settings.stable);
-            changed |= ImGui::SliderFloat("slope bias", &bias.slope, 0.0f, 6.0f);
-            changed |= ImGui::SliderFloat("constant bias (texels)", &bias.constant_texels, 0.0f, 8.0f);
-            changed |= ImGui::SliderFloat("normal offset (texels)", &sampling.normal_offset_texels, 0.0f, 6.0f);
-            int pcf_radius = scene.pcf_radius();
-            changed |= ImGui::SliderInt("PCF radius", &pcf_radius, 0, 3);
-            if (changed) scene.configure_shadows(settings, bias, sampling, pcf_radius);
+            changed |= ImGui::SliderFloat("slope bias", &settings.bias.slope, 0.0f, 6.0f);
+            changed |= ImGui::SliderFloat("constant bias (texels)", &settings.bias.constant_texels, 0.0f, 8.0f);
+            changed |= ImGui::SliderFloat("normal offset (texels)", &settings.bias.normal_offset_texels, 0.0f, 6.0f);
+            changed |= ImGui::SliderInt("PCF radius", &settings.pcf_radius, 0, 3);
+            if (changed) scene.configure_shadows(settings);
             ImGui::RadioButton("lit", &show_mode, 0);
             ImGui::SameLine();
             ImGui::RadioButton("cascades", &show_mode, 1);
@@ -298,7 +297,7 @@ int view_command(cli::Args& args) {
         }
         if (screenshot && k == frames - 1) {
             glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-            engine::Image shot = engine::read_pixels(w, h);
+            raster::Image shot = engine::read_pixels(w, h);
             for (std::size_t i = 3; i < shot.rgba.size(); i += 4) shot.rgba[i] = 255;
             engine::save_image(shot, *screenshot);
         }

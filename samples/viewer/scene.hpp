@@ -10,20 +10,14 @@
 #include <sinew/animation/model.hpp>
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
-#include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/mesh.hpp>
 #include <sinew/engine/skinned_model.hpp>
 #include <sinew/engine/texture.hpp>
-#include <sinew/shadows/cascades.hpp>
-#include <sinew/shadows/shadow_map.hpp>
-#include <sinew/shadows/shadow_map_view.hpp>
-#include <sinew/shadows/shadow_uniforms.hpp>
+#include <sinew/renderer/frame_renderer.hpp>
 
 #include <glm/glm.hpp>
 
-#include <memory>
 #include <optional>
-#include <array>
 #include <string>
 #include <vector>
 
@@ -53,6 +47,9 @@ using Bounds = samples::Bounds;
 // --casters`.
 SceneOptions parse_scene_options(cli::Args& args);
 
+// The sample's content drawn through the library's frame renderer: the model and its animator,
+// the ground, the demo's boxes, the camera framing and the light. The frame itself (culling,
+// depth passes, lit pass, views) is renderer::FrameRenderer's.
 class Scene {
 public:
     Scene(engine::Context& context, const engine::ShaderLibrary& shaders, const SceneOptions& options);
@@ -61,9 +58,9 @@ public:
     // The same with a full animator input (cross-fades, layers), for the interactive viewer.
     void draw(const animation::AnimatorInput& input, int width, int height);
     void set_camera(const engine::Camera& camera) { camera_ = camera; }
-    void set_skeleton_visible(bool visible) { skeleton_visible_ = visible; }
+    void set_skeleton_visible(bool visible);
     // Lines instead of filled triangles for the model (desktop GL only: GLES has no polygon mode).
-    void set_wireframe(bool wireframe) { wireframe_ = wireframe; }
+    void set_wireframe(bool wireframe);
     // Leaves the model out of draw() (the ground alone), for checks that need the background.
     void set_model_visible(bool visible) { model_visible_ = visible; }
     // Pixel (x right, y down from the top) where a world point lands in a frame of that size.
@@ -75,75 +72,31 @@ public:
     // The pose of the last draw: model-space joint matrices.
     std::span<const glm::mat4> joint_models() const { return animator_.models(); }
 
-    // Shadows of the last draw: the cascades, the depth layers as one image (--show
-    // shadowmaps), and the casters each cascade drew.
-    bool has_shadows() const { return maps_ != nullptr; }
-    const shadows::CascadeSet& cascades() const { return cascade_set_; }
-    engine::Image shadow_maps_image(int cell_size) const;
-    struct CascadeStats {
-        int draws = 0;
-        std::size_t triangles = 0;
-    };
-    std::span<const CascadeStats> cascade_stats() const { return {stats_.data(), std::size_t(cascade_set_.count)}; }
-    // Changes the cascades (count and resolution reallocate the maps), the bias and the
-    // sampling of a scene built with shadows (a new PCF radius rebuilds the lit programs); does
-    // nothing without them.
-    void configure_shadows(const shadows::CascadeSettings& settings, const shadows::DepthBias& bias,
-                           const shadows::ShadowSampling& sampling, int pcf_radius);
-    // The cascade tint over the lit frame (--show cascades); rebuilds the lit programs.
+    renderer::FrameRenderer& renderer() { return renderer_; }
+    const renderer::FrameRenderer& renderer() const { return renderer_; }
+    bool has_shadows() const { return renderer_.has_shadows(); }
+    const shadows::CascadeSet& cascades() const { return renderer_.cascades(); }
+    raster::Image shadow_maps_image(int cell_size) const { return renderer_.shadow_maps_image(cell_size); }
+    // New shadow settings for a scene built with shadows (nothing happens without them).
+    void configure_shadows(const renderer::ShadowSettings& settings);
     void set_show_cascades(bool show);
-    const shadows::CascadeSettings& shadow_settings() const { return shadow_settings_; }
-    const shadows::DepthBias& shadow_bias() const { return bias_; }
-    const shadows::ShadowSampling& shadow_sampling() const { return sampling_; }
-    int pcf_radius() const { return pcf_radius_; }
 
 private:
     animation::Model model_;
     int clip_ = -1;
     Bounds bounds_;
     engine::Camera camera_;
-    engine::Light light_;
+    glm::vec3 light_position_{0.0f};
     animation::Animator animator_;
     engine::SkinnedModel skinned_;
     engine::ModelPalettes palettes_;
-    struct Caster {
-        glm::mat4 model;
-        shadows::Aabb box;
-        glm::vec4 color;
-    };
-    void draw_static(const engine::Mesh& mesh, const glm::mat4& model, const glm::mat4& view,
-                     const glm::mat4& projection, glm::vec4 color, bool textured);
-    void depth_pass();
-    void build_lit_programs();  // from the cascade count, pcf_radius_ and show_cascades_ (with shadows only)
-
-    engine::Program ground_program_;
     engine::Mesh ground_;
     engine::Mesh box_;
     engine::Texture ground_texture_;
-    glm::mat4 ground_model_{1.0f};
-    std::vector<Caster> casters_;
-    shadows::Aabb scene_bounds_;  // casters and receivers
-    // Shadows (when options.cascades > 0).
-    shadows::CascadeSettings shadow_settings_;
-    shadows::DepthBias bias_;
-    shadows::ShadowSampling sampling_;
-    int pcf_radius_ = 0;
-    const engine::ShaderLibrary* shaders_;
-    engine::Api api_;
-    std::unique_ptr<shadows::ShadowMapArray> maps_;
-    std::unique_ptr<shadows::ShadowMapView> map_view_;
-    shadows::DepthPrograms depth_programs_;
-    shadows::ShadowUniforms ground_shadows_, model_shadows_;
-    shadows::CascadeSet cascade_set_;
-    std::array<CascadeStats, shadows::max_cascades> stats_{};
-    std::vector<std::vector<animation::Aabb>> slot_bounds_;  // per mesh (animation::slot_bounds)
-    bool show_cascades_ = false;
-    float aspect_ = 4.0f / 3.0f;
-    std::unique_ptr<engine::SkeletonLines> skeleton_lines_;
+    std::vector<renderer::StaticMesh> statics_;  // the boxes, then the ground
+    shadows::Aabb scene_bounds_;                 // casters and receivers
+    renderer::FrameRenderer renderer_;
     bool model_visible_ = true;
-    bool skeleton_visible_ = false;
-    bool wireframe_ = false;
-    bool gles_ = false;
 };
 
 using samples::find_clip;

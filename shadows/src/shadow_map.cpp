@@ -1,6 +1,7 @@
 #include <sinew/animation/error.hpp>
 #include <sinew/shadows/shadow_map.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
@@ -30,19 +31,25 @@ void check_complete(const char* what, int resolution, int layers) {
 
 SavedDepthPassState save_state() {
     SavedDepthPassState s;
+    GLint depth_func = 0, cull_mode = 0, front_face = 0;
+    GLboolean depth_mask = GL_TRUE;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &s.framebuffer);
     glGetIntegerv(GL_VIEWPORT, s.viewport);
     s.polygon_offset = glIsEnabled(GL_POLYGON_OFFSET_FILL);
     glGetFloatv(GL_POLYGON_OFFSET_FACTOR, &s.offset_factor);
     glGetFloatv(GL_POLYGON_OFFSET_UNITS, &s.offset_units);
     s.depth_test = glIsEnabled(GL_DEPTH_TEST);
-    glGetBooleanv(GL_DEPTH_WRITEMASK, &s.depth_mask);
-    glGetIntegerv(GL_DEPTH_FUNC, &s.depth_func);
+    glGetBooleanv(GL_DEPTH_WRITEMASK, &depth_mask);
+    glGetIntegerv(GL_DEPTH_FUNC, &depth_func);
     s.scissor_test = glIsEnabled(GL_SCISSOR_TEST);
     glGetIntegerv(GL_SCISSOR_BOX, s.scissor);
     s.cull_face = glIsEnabled(GL_CULL_FACE);
-    glGetIntegerv(GL_CULL_FACE_MODE, &s.cull_mode);
-    glGetIntegerv(GL_FRONT_FACE, &s.front_face);
+    glGetIntegerv(GL_CULL_FACE_MODE, &cull_mode);
+    glGetIntegerv(GL_FRONT_FACE, &front_face);
+    s.depth_mask = depth_mask == GL_TRUE;
+    s.depth_func = std::uint32_t(depth_func);
+    s.cull_mode = std::uint32_t(cull_mode);
+    s.front_face = std::uint32_t(front_face);
     // The depth pass covers whole layers (and scissors its own clears); casters cull back faces
     // where they are closed (SkinnedModel::draw_with's cull_closed).
     glDisable(GL_SCISSOR_TEST);
@@ -64,7 +71,7 @@ void restore_state(const SavedDepthPassState& s) {
         glEnable(GL_DEPTH_TEST);
     else
         glDisable(GL_DEPTH_TEST);
-    glDepthMask(s.depth_mask);
+    glDepthMask(s.depth_mask ? GL_TRUE : GL_FALSE);
     glDepthFunc(GLenum(s.depth_func));
     glScissor(s.scissor[0], s.scissor[1], s.scissor[2], s.scissor[3]);
     if (s.scissor_test)
@@ -146,6 +153,16 @@ void clear_drawn(std::vector<TexelRect>& drawn, int resolution) {
 
 }  // namespace
 
+CascadeCamera cascade_camera(const engine::Camera& camera, float aspect) {
+    CascadeCamera c;
+    c.view = camera.view();
+    c.fov_y_degrees = camera.fov_y_degrees;
+    c.aspect = aspect;
+    c.near_plane = camera.near_plane;
+    c.far_plane = camera.far_plane;
+    return c;
+}
+
 TexelRect cascade_footprint(const Cascade& cascade, int resolution, const Aabb& world_box) {
     if (world_box.empty() || resolution <= 0) return {};
     glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
@@ -215,6 +232,7 @@ CascadeLayer ShadowMapArray::begin_cascade(int i, const CascadeSet& set, const D
     const Cascade& c = set.cascades[std::size_t(i)];
     glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, texture_.get(), 0, i);
     auto& drawn = drawn_[std::size_t(i)];
+    if (!footprint_clears_) drawn.assign(1, TexelRect{0, 0, resolution_, resolution_});
     clear_drawn(drawn, resolution_);
     const float range = c.box_max.z - c.box_min.z;
     prepare_depth_target(resolution_, bias.slope, depth_units_for(bias.constant_texels * c.texel_world_size, range));

@@ -1,6 +1,8 @@
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/shadows/shadow_map_view.hpp>
 
+#include <epoxy/gl.h>
+
 #include <algorithm>
 
 namespace sinew::shadows {
@@ -9,10 +11,10 @@ ShadowMapView::ShadowMapView(const engine::ShaderLibrary& library, engine::Api a
     : program_(engine::build_program(library, api, {"shadow_debug.vert", "shadow_debug.frag"})),
       empty_vao_(engine::make_vertex_array()) {}
 
-engine::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, int count) const {
+raster::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, int count) const {
     const int layers = count <= 0 ? maps.layers() : std::min(count, maps.layers());
     const int gap = 4;
-    engine::Image out(layers * cell_size + (layers - 1) * gap, cell_size);
+    raster::Image out(layers * cell_size + (layers - 1) * gap, cell_size);
     for (std::size_t i = 0; i < out.rgba.size(); i += 4) {
         out.rgba[i] = 40, out.rgba[i + 1] = 40, out.rgba[i + 2] = 48, out.rgba[i + 3] = 255;
     }
@@ -39,7 +41,7 @@ engine::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, i
     for (int layer = 0; layer < layers; ++layer) {
         glUniform1f(program_.uniform("uLayer"), float(layer));
         glDrawArrays(GL_TRIANGLES, 0, 3);
-        const engine::Image cell = target.read();
+        const raster::Image cell = target.read();
         const int x0 = layer * (cell_size + gap);
         for (int y = 0; y < cell_size; ++y)
             std::copy_n(cell.pixel(0, y), std::size_t(cell_size) * 4, out.pixel(x0, y));

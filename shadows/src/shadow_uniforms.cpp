@@ -2,6 +2,8 @@
 #include <sinew/shadows/cascade_colors.hpp>
 #include <sinew/shadows/shadow_uniforms.hpp>
 
+#include <epoxy/gl.h>
+
 #include <array>
 #include <limits>
 

@@ -2,10 +2,9 @@
 //   bench_raster --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // "triangles" is triangles submitted per second (a whole frame: clear, vertex stage, culling
 // of the hidden half, fill with depth test); the target is 10 M/s for flat + edge function.
-#include <sinew/engine/raster.hpp>
+#include <sinew/raster/raster.hpp>
 
 #include <benchmark/benchmark.h>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
@@ -14,7 +13,7 @@
 
 namespace {
 
-using namespace sinew::engine;
+using namespace sinew::raster;
 
 struct Mesh {
     std::vector<glm::vec3> positions, normals;

@@ -7,7 +7,9 @@
 
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/framebuffer.hpp>
+#include <sinew/platform/context.hpp>
 
+#include <epoxy/gl.h>
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -30,7 +32,7 @@ viewer::SceneOptions demo_scene(int cascades, int pcf_radius) {
 }
 
 void BM_ShadowCost(benchmark::State& state) {
-    auto context = engine::create_headless_context({});
+    auto context = platform::create_headless_context({});
     const engine::ShaderLibrary shaders;
     // The argument is the PCF radius of the lit pass: 0 is one hardware 2x2 tap a pixel.
     const int pcf = int(state.range(0));
@@ -57,7 +59,7 @@ void BM_ShadowCost(benchmark::State& state) {
     state.counters["cascades4_ms"] = seconds[2] / n * 1e3;
     state.counters["one_map_x"] = seconds[1] / seconds[0];
     state.counters["cascades4_x"] = seconds[2] / seconds[0];
-    const auto stats = cascades.cascade_stats();
+    const auto stats = cascades.renderer().cascade_stats();
     for (std::size_t i = 0; i < stats.size(); ++i) {
         state.counters["c" + std::to_string(i) + "_draws"] = stats[i].draws;
         state.counters["c" + std::to_string(i) + "_tris"] = double(stats[i].triangles);

@@ -2,21 +2,24 @@
 // animation work and the palette upload timed separately.
 //
 // Each frame: every character samples its clip (its own phase), runs local-to-model and its
-// palette; then the ground and every character are drawn, each with one glUniform4fv for its
-// palette; glFinish closes the frame so the rasterizer's threads are counted.
+// palette; then the library's frame renderer draws every character (no shadows), each with one
+// glUniform4fv for its palette; glFinish closes the frame so the rasterizer's threads are
+// counted.
 // Counters (medians with --benchmark_repetitions): frame_ms, animation_ms, upload_us,
 // palette_bytes per frame, and the two shares of the frame the issue sets targets for.
 #include <sinew/animation/animator.hpp>
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/geometry.hpp>
 #include <sinew/engine/mesh.hpp>
 #include <sinew/engine/skinned_model.hpp>
+#include <sinew/platform/context.hpp>
+#include <sinew/renderer/frame_renderer.hpp>
 
+#include <epoxy/gl.h>
 #include <benchmark/benchmark.h>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <chrono>
@@ -30,9 +33,11 @@ using Clock = std::chrono::steady_clock;
 
 struct Crowd {
     std::unique_ptr<engine::Context> context;
-    animation::Model model = animation::make_demo_character();
+    animation::Model model = demo::make_character();
     engine::ShaderLibrary shaders;
     std::unique_ptr<engine::SkinnedModel> gpu;
+    std::unique_ptr<renderer::FrameRenderer> frame;
+    engine::Program upload_program;  // the lit program's palette, for timing the uploads alone
     std::unique_ptr<engine::RenderTarget> target;
     std::vector<animation::Animator> animators;
     std::vector<engine::ModelPalettes> palettes;
@@ -40,8 +45,11 @@ struct Crowd {
     std::vector<float> phases;
 
     explicit Crowd(int count) {
-        context = engine::create_headless_context({});
-        gpu = std::make_unique<engine::SkinnedModel>(*context, shaders, model);
+        context = platform::create_headless_context({});
+        gpu = std::make_unique<engine::SkinnedModel>(*context, model);
+        frame = std::make_unique<renderer::FrameRenderer>(*context, shaders, renderer::ShadowSettings{.cascades = 0},
+                                                          renderer::View{.clear_color = {0.5f, 0.6f, 0.7f, 1.0f}});
+        upload_program = engine::build_program(shaders, context->api(), {"skinned.vert", "lit.frag", gpu->skinning_defines()});
         target = std::make_unique<engine::RenderTarget>(1280, 720);
         for (int i = 0; i < count; ++i) {
             animators.emplace_back(model);
@@ -60,8 +68,9 @@ void BM_CrowdFrame(benchmark::State& state) {
     engine::Camera camera;
     camera.position = {0.0f, 3.0f, 9.0f};
     camera.target = {0.0f, 0.9f, -3.0f};
-    const glm::mat4 view = camera.view(), projection = camera.projection(1280.0f / 720.0f);
-    const engine::Light light;
+    std::vector<renderer::Character> characters;
+    for (int i = 0; i < count; ++i)
+        characters.push_back({crowd.gpu.get(), &crowd.palettes[std::size_t(i)], crowd.worlds[std::size_t(i)]});
     float time = 0.0f;
     double animation_seconds = 0.0, upload_seconds = 0.0, frame_seconds = 0.0;
     std::size_t bytes = 0;
@@ -79,19 +88,15 @@ void BM_CrowdFrame(benchmark::State& state) {
         animation_seconds += std::chrono::duration<double>(Clock::now() - animation_start).count();
 
         crowd.target->bind();
-        glClearColor(0.5f, 0.6f, 0.7f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        glEnable(GL_DEPTH_TEST);
-        for (int i = 0; i < count; ++i)
-            crowd.gpu->draw(crowd.palettes[std::size_t(i)], crowd.worlds[std::size_t(i)], view, projection, light);
+        crowd.frame->render({.camera = camera, .width = 1280, .height = 720, .characters = characters});
         glFinish();
         frame_seconds += std::chrono::duration<double>(Clock::now() - frame_start).count();
 
         // The uploads alone, as many as the frame made, timed apart so their share is honest
         // (inside the frame they interleave with draws).
         const auto upload_start = Clock::now();
-        crowd.gpu->lit_program().use();
-        const GLint location = crowd.gpu->lit_program().uniform("uPalette");
+        crowd.upload_program.use();
+        const GLint location = crowd.upload_program.uniform("uPalette");
         for (int i = 0; i < count; ++i)
             for (const auto& mesh : crowd.palettes[std::size_t(i)].meshes) engine::upload_palette(location, mesh);
         glFinish();

@@ -2,6 +2,7 @@
 // exit code 2, no crash, and no files written.
 #include "process.hpp"
 
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>

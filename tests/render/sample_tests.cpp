@@ -3,7 +3,9 @@
 #include "process.hpp"
 
 #include <sinew/engine/image.hpp>
+#include <sinew/tooling/image_compare.hpp>
 
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +16,7 @@
 
 namespace {
 
-using sinew::engine::Image;
+using sinew::raster::Image;
 namespace fs = std::filesystem;
 
 constexpr int width = 256, height = 192;
@@ -41,10 +43,10 @@ bool is_background(Rgb c) { return c.r < 0.15 && c.g < 0.15 && c.b < 0.17; }
 // round a few edge pixels differently. A channel off by more than 4/255 fails a pixel, and up
 // to 0.5% of the pixels may fail (antialiased-looking edges of thin features), never one by
 // more than 64/255 (a moved or missing object).
-constexpr sinew::engine::CompareThresholds sample_thresholds{4.0 / 255.0, 0.5, 64.0 / 255.0};
+constexpr sinew::tooling::CompareThresholds sample_thresholds{4.0 / 255.0, 0.5, 64.0 / 255.0};
 
 void compare_with_golden(const Image& actual, const std::string& golden_name,
-                         const sinew::engine::CompareThresholds& t = sample_thresholds) {
+                         const sinew::tooling::CompareThresholds& t = sample_thresholds) {
     const fs::path golden = fs::path(SINEW_SOURCE_DIR) / "tests/golden" / (golden_name + ".png");
     const fs::path out = fs::path(SINEW_TEST_OUT) / "golden";
     fs::create_directories(out);
@@ -56,11 +58,11 @@ void compare_with_golden(const Image& actual, const std::string& golden_name,
     }
     ASSERT_TRUE(fs::exists(golden)) << "no golden " << golden << " (SINEW_UPDATE_GOLDEN=1 makes it)";
     const Image expected = sinew::engine::load_image(golden);
-    const auto c = sinew::engine::compare_images(actual, expected, t);
-    const double percent = sinew::engine::failing_percent(c);
-    if (!sinew::engine::passes(c, t)) {
+    const auto c = sinew::tooling::compare_images(actual, expected, t);
+    const double percent = sinew::tooling::failing_percent(c);
+    if (!sinew::tooling::passes(c, t)) {
         sinew::engine::save_image(actual, out / (golden_name + ".actual.png"));
-        sinew::engine::save_image(sinew::engine::difference_image(actual, expected), out / (golden_name + ".diff.png"));
+        sinew::engine::save_image(sinew::tooling::difference_image(actual, expected), out / (golden_name + ".diff.png"));
         ADD_FAILURE() << golden_name << ": " << c.failing_pixels << " pixels (" << percent << "%) above " << t.fail
                       << ", max error " << c.max_error << " at (" << c.max_x << ", " << c.max_y
                       << "); actual and diff written to " << out;

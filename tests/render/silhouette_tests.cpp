@@ -5,19 +5,21 @@
 // float rounding of a centre: a few pixels along the outline, far under 2% of the area. A
 // wrong pose, camera, winding or clip shows as a whole limb out of place, well over it.
 #include <sinew/animation/animator.hpp>
-#include <sinew/animation/demo_character.hpp>
 #include <sinew/animation/model_pose.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/image.hpp>
-#include <sinew/engine/raster.hpp>
 #include <sinew/engine/shader.hpp>
 #include <sinew/engine/skinned_model.hpp>
+#include <sinew/platform/context.hpp>
+#include <sinew/raster/raster.hpp>
+#include <sinew/tooling/silhouette.hpp>
 
-#include <gtest/gtest.h>
-
+#include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
+#include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -37,28 +39,28 @@ struct Moment {
 // Mid-stride, the other stride, and the arm raised: three different outlines.
 constexpr Moment moments[] = {{"walk", 0.0f}, {"walk", 0.37f}, {"wave", 0.8f}};
 
-bool drawn(engine::Color c) { return c.r > 127; }
+bool drawn(raster::Color c) { return c.r > 127; }
 
 // Grey where both drew, red where only the GPU did, green where only the software rasterizer.
-engine::Image overlay(const engine::Image& gpu, const engine::Image& cpu) {
-    engine::Image out(gpu.width, gpu.height);
+raster::Image overlay(const raster::Image& gpu, const raster::Image& cpu) {
+    raster::Image out(gpu.width, gpu.height);
     for (int y = 0; y < gpu.height; ++y)
         for (int x = 0; x < gpu.width; ++x) {
-            const bool g = drawn(engine::get_pixel(gpu, x, y)), c = drawn(engine::get_pixel(cpu, x, y));
-            engine::set_pixel(out, x, y,
-                              g && c ? engine::Color{110, 110, 110, 255}
-                              : g    ? engine::Color{255, 40, 40, 255}
-                              : c    ? engine::Color{40, 255, 40, 255}
-                                     : engine::Color{0, 0, 0, 255});
+            const bool g = drawn(raster::get_pixel(gpu, x, y)), c = drawn(raster::get_pixel(cpu, x, y));
+            raster::set_pixel(out, x, y,
+                              g && c ? raster::Color{110, 110, 110, 255}
+                              : g    ? raster::Color{255, 40, 40, 255}
+                              : c    ? raster::Color{40, 255, 40, 255}
+                                     : raster::Color{0, 0, 0, 255});
         }
     return out;
 }
 
 // Drawn pixels on the image border: the character must be framed whole.
-int border_pixels(const engine::Image& image) {
+int border_pixels(const raster::Image& image) {
     int n = 0;
-    for (int x = 0; x < image.width; ++x) n += drawn(engine::get_pixel(image, x, 0)) + drawn(engine::get_pixel(image, x, image.height - 1));
-    for (int y = 0; y < image.height; ++y) n += drawn(engine::get_pixel(image, 0, y)) + drawn(engine::get_pixel(image, image.width - 1, y));
+    for (int x = 0; x < image.width; ++x) n += drawn(raster::get_pixel(image, x, 0)) + drawn(raster::get_pixel(image, x, image.height - 1));
+    for (int y = 0; y < image.height; ++y) n += drawn(raster::get_pixel(image, 0, y)) + drawn(raster::get_pixel(image, image.width - 1, y));
     return n;
 }
 
@@ -69,16 +71,16 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
     const engine::Api api = engine::parse_api(api_name);
     engine::ContextDesc desc;
     desc.api = api;
-    auto context = engine::create_headless_context(desc);
+    auto context = platform::create_headless_context(desc);
     const engine::ShaderLibrary shaders;
-    const animation::Model model = animation::make_demo_character();
-    const engine::SkinnedModel gpu(*context, shaders, model);
+    const animation::Model model = demo::make_character();
+    const engine::SkinnedModel gpu(*context, model);
     const engine::Program flat = engine::build_program(
         shaders, api, {"skinned.vert", "color.frag", gpu.skinning_defines()});
     auto palettes = engine::make_palettes(model);
     animation::Animator animator(model);
     engine::RenderTarget target(width, height);
-    engine::RasterTarget software(width, height);
+    raster::RasterTarget software(width, height);
 
     // The character is 1.8 tall on y = 0, facing +Z; seen from the front right, a little above.
     engine::Camera camera;
@@ -113,7 +115,7 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
         glUniformMatrix4fv(flat.uniform("uProjection"), 1, GL_FALSE, glm::value_ptr(projection));
         glUniform4f(flat.uniform("uColor"), 1.0f, 1.0f, 1.0f, 1.0f);
         gpu.draw_with(flat, palettes, glm::mat4(1.0f));
-        const engine::Image gpu_image = target.read();
+        const raster::Image gpu_image = target.read();
         context->check_errors(std::string("silhouette ") + label);
 
         // The character is closed: with its back faces culled (what the depth pass asks for)
@@ -122,7 +124,7 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glCullFace(GL_FRONT);
         gpu.draw_with(flat, palettes, glm::mat4(1.0f), true);
-        const engine::Image culled = target.read();
+        const raster::Image culled = target.read();
         GLint cull_mode = 0;
         glGetIntegerv(GL_CULL_FACE_MODE, &cull_mode);
         EXPECT_EQ(cull_mode, GL_BACK);
@@ -130,7 +132,7 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
         std::size_t silhouette = 0, changed = 0;
         for (int y = 0; y < height; ++y)
             for (int x = 0; x < width; ++x) {
-                const bool a = drawn(engine::get_pixel(gpu_image, x, y)), b = drawn(engine::get_pixel(culled, x, y));
+                const bool a = drawn(raster::get_pixel(gpu_image, x, y)), b = drawn(raster::get_pixel(culled, x, y));
                 silhouette += a;
                 changed += a != b;
             }
@@ -139,20 +141,20 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
 
         // The independent path: pose_model's world-space vertices, not the GPU's palettes.
         software.clear();
-        engine::RasterOptions options;
-        options.mode = engine::ShadeMode::mask;
+        raster::RasterOptions options;
+        options.mode = raster::ShadeMode::mask;
         options.cull_back_faces = false;
         const auto posed = animation::pose_model(model, clip, moment.seconds);
         for (std::size_t m = 0; m < model.meshes.size(); ++m)
-            engine::render_mesh(software, {posed[m].positions, posed[m].normals, model.meshes[m].indices},
+            raster::render_mesh(software, {posed[m].positions, posed[m].normals, model.meshes[m].indices},
                                 projection * view, glm::mat4(1.0f), options);
-        const engine::Image& cpu_image = software.color;
+        const raster::Image& cpu_image = software.color;
 
         engine::save_image(gpu_image, out / (std::string(label) + "_gpu.png"));
         engine::save_image(cpu_image, out / (std::string(label) + "_software.png"));
         engine::save_image(overlay(gpu_image, cpu_image), out / (std::string(label) + "_overlay.png"));
 
-        const auto overlap = engine::compare_silhouettes(gpu_image, cpu_image, drawn);
+        const auto overlap = tooling::compare_silhouettes(gpu_image, cpu_image, drawn);
         const double iou = overlap.iou();
         std::printf("silhouette %s: IoU %.5f (both %zu, GPU only %zu, software only %zu)\n", label, iou,
                     overlap.both, overlap.only_first, overlap.only_second);

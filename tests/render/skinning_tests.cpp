@@ -3,17 +3,22 @@
 // real files, at several times. Tolerance 1e-4 of the bounding-box diagonal (float rounding
 // of a 4-term blend, far below a pixel).
 #include <sinew/animation/animator.hpp>
-#include <sinew/animation/demo_character.hpp>
 #include <sinew/animation/model_pose.hpp>
-#include <sinew/engine/camera.hpp>
-#include <sinew/engine/image.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/skinning.hpp>
+#include <sinew/demo/character.hpp>
+#include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/framebuffer.hpp>
+#include <sinew/engine/image.hpp>
 #include <sinew/engine/skinned_model.hpp>
 #include <sinew/import/load.hpp>
+#include <sinew/platform/context.hpp>
+#include <sinew/renderer/frame_renderer.hpp>
+#include <sinew/tooling/image_compare.hpp>
+#include <sinew/tooling/skinning_capture.hpp>
 
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -31,7 +36,7 @@ struct Case {
 void PrintTo(const Case& c, std::ostream* os) { *os << c.model << " on " << engine::api_name(c.api); }
 
 animation::Model load(const std::string& name, std::size_t palette_limit = 1024) {
-    if (name == "demo") return animation::make_demo_character();
+    if (name == "demo") return demo::make_character();
     import::Options options;
     options.max_palette_joints = palette_limit;
     return import::load(std::string(SINEW_ASSIMP_MODELS) + "/" + name, options);
@@ -63,10 +68,11 @@ TEST_P(GpuSkinning, TransformFeedbackMatchesCpuSkinning) {
     const auto& [name, api] = GetParam();
     engine::ContextDesc desc;
     desc.api = api;
-    auto context = engine::create_headless_context(desc);
+    auto context = platform::create_headless_context(desc);
     const engine::ShaderLibrary shaders;
     const animation::Model model = load(name);
-    engine::SkinnedModel gpu(*context, shaders, model);
+    engine::SkinnedModel gpu(*context, model);
+    const tooling::SkinningCapture capture(shaders, api, gpu);
     auto palettes = engine::make_palettes(model);
     animation::Animator animator(model);
     // Surfaceless EGL has no default framebuffer; draws need a complete one even when nothing
@@ -82,7 +88,7 @@ TEST_P(GpuSkinning, TransformFeedbackMatchesCpuSkinning) {
         engine::compute_palettes(model, animator.models(), palettes);
         for (std::size_t m = 0; m < model.meshes.size(); ++m) {
             const auto cpu = cpu_skin(model.meshes[m], animator.models());
-            const auto captured = gpu.capture_positions(palettes, m);
+            const auto captured = capture.positions(palettes, m);
             ASSERT_EQ(captured.size(), cpu.size());
             glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
             for (const auto& p : cpu) {
@@ -127,7 +133,7 @@ TEST(PaletteSplit, SplitMeshRendersLikeTheUnsplitOne) {
     for (auto api : {engine::Api::gl33, engine::Api::gles30}) {
         engine::ContextDesc desc;
         desc.api = api;
-        auto context = engine::create_headless_context(desc);
+        auto context = platform::create_headless_context(desc);
         const engine::ShaderLibrary shaders;
         const animation::Model whole = load("X/Testwuson.X", 1024);
         const animation::Model split = load("X/Testwuson.X", 16);
@@ -147,10 +153,10 @@ TEST(PaletteSplit, SplitMeshRendersLikeTheUnsplitOne) {
         camera.position = camera.target + glm::vec3(0.3f, 0.2f, 1.0f) * radius * 2.5f;
         camera.near_plane = radius * 0.1f;
         camera.far_plane = radius * 10.0f;
-        const glm::mat4 view = camera.view(), projection = camera.projection(1.0f);
+        renderer::FrameRenderer frame(*context, shaders, {.cascades = 0}, {.clear_color = {0, 0, 0, 1}});
 
         const auto render = [&](const animation::Model& model) {
-            engine::SkinnedModel gpu(*context, shaders, model);
+            engine::SkinnedModel gpu(*context, model);
             auto palettes = engine::make_palettes(model);
             animation::Animator animator(model);
             animation::AnimatorInput input;
@@ -159,21 +165,19 @@ TEST(PaletteSplit, SplitMeshRendersLikeTheUnsplitOne) {
             engine::compute_palettes(model, animator.models(), palettes);
             engine::RenderTarget target(192, 192);
             target.bind();
-            glClearColor(0, 0, 0, 1);
-            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-            glEnable(GL_DEPTH_TEST);
-            gpu.draw(palettes, glm::mat4(1.0f), view, projection, {});
+            const renderer::Character character{&gpu, &palettes};
+            frame.render({.camera = camera, .width = 192, .height = 192, .characters = {&character, 1}});
             return target.read();
         };
-        const engine::Image a = render(whole), b = render(split);
+        const raster::Image a = render(whole), b = render(split);
         std::filesystem::create_directories(SINEW_TEST_OUT);
         engine::save_image(b, std::string(SINEW_TEST_OUT) + "/palette_split_" + std::string(engine::api_name(api)) + ".png");
         std::size_t drawn = 0;
         for (std::size_t i = 0; i < a.rgba.size(); i += 4) drawn += a.rgba[i] + a.rgba[i + 1] + a.rgba[i + 2] > 0;
         EXPECT_GT(drawn, a.rgba.size() / 4 / 20) << "the model covers a good part of the frame";
         // Same triangles, same palette matrices: the frames match but for rounding in the blend.
-        const auto c = engine::compare_images(b, a, engine::CompareThresholds{2.0 / 255.0, 0.1, 0.25});
-        EXPECT_TRUE(engine::passes(c, {2.0 / 255.0, 0.1, 0.25}))
+        const auto c = tooling::compare_images(b, a, tooling::CompareThresholds{2.0 / 255.0, 0.1, 0.25});
+        EXPECT_TRUE(tooling::passes(c, {2.0 / 255.0, 0.1, 0.25}))
             << engine::api_name(api) << ": " << c.failing_pixels << " pixels differ, max " << c.max_error;
         EXPECT_EQ(context->error_count(), 0);
     }

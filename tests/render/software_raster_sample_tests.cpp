@@ -14,7 +14,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sinew::engine::Image;
+using sinew::raster::Image;
 using sinew::test::bin;
 using sinew::test::run_program;
 

@@ -1,13 +1,13 @@
 // Boxes: an affine transform of a box, the per-frame box of a skinned mesh (every skinned vertex
 // inside it, for clip poses and for arbitrary palettes), and which meshes enclose a volume.
 #include <sinew/animation/bounds.hpp>
-#include <sinew/animation/demo_character.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/model.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/sampling.hpp>
 #include <sinew/animation/skinning.hpp>
+#include <sinew/demo/character.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -78,7 +78,7 @@ TEST(Bounds, TransformIsTheTightBoxOfTheTransformedCorners) {
 // Poses the demo character's clips on the CPU (linear blend skinning, the GPU path's method):
 // every skinned vertex lies in skinned_bounds, and the box is close to the vertices' own box.
 TEST(Bounds, SkinnedBoundsHoldTheDemoCharacterInEveryPose) {
-    const Model model = make_demo_character();
+    const Model model = sinew::demo::make_character();
     ASSERT_FALSE(model.clips.empty());
     const SkinnedMesh& mesh = model.meshes.at(0);
     const std::vector<Aabb> slots = slot_bounds(mesh);
@@ -202,7 +202,7 @@ TEST(Bounds, OpenInsideOutAndBrokenMeshesDoNot) {
 
 // The demo character's capsules are closed and meet along their joint rings.
 TEST(Bounds, TheDemoCharacterEnclosesAVolume) {
-    const Model model = make_demo_character();
+    const Model model = sinew::demo::make_character();
     for (const SkinnedMesh& mesh : model.meshes) EXPECT_TRUE(encloses_volume(mesh.positions, mesh.indices)) << mesh.name;
 }
 

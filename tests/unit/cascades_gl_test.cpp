@@ -8,11 +8,13 @@
 #include <sinew/engine/geometry.hpp>
 #include <sinew/engine/mesh.hpp>
 #include <sinew/engine/shader.hpp>
+#include <sinew/platform/context.hpp>
 #include <sinew/shadows/cascades.hpp>
 #include <sinew/shadows/shadow_map.hpp>
 #include <sinew/shadows/shadow_map_view.hpp>
 #include <sinew/shadows/shadow_uniforms.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
@@ -20,11 +22,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <span>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace {
@@ -49,7 +51,7 @@ protected:
     void SetUp() override {
         engine::ContextDesc desc;
         desc.api = GetParam();
-        context_ = engine::create_headless_context(desc);
+        context_ = platform::create_headless_context(desc);
         depth_ = build_depth_programs(library_, GetParam());
         // The receivers: the lit pass's default kernel (one hardware 2x2 tap), and 3x3 of them.
         term_ = engine::build_program(library_, GetParam(), {"shadow_term.vert", "shadow_term.frag"});
@@ -65,7 +67,7 @@ protected:
 
     // The shadow term seen by `view_camera` with cascades `set` (fitted to cascade_view).
     // mode 0: r = visibility, g = (cascade + 1) / 8; mode 2: shaded and tinted by cascade.
-    engine::Image render(const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& objects,
+    raster::Image render(const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& objects,
                          const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
                          const DepthBias& bias = {}) {
         maps.render(set, bias, [&](CascadeLayer& layer) {
@@ -80,7 +82,7 @@ protected:
     }
 
     // The receiver pass alone, over maps already drawn.
-    engine::Image receive(const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& objects,
+    raster::Image receive(const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& objects,
                           const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
                           const DepthBias& bias = {}) {
         target_.bind();
@@ -104,7 +106,7 @@ protected:
             glUniformMatrix4fv(term.uniform("uModel"), 1, GL_FALSE, &o.model[0][0]);
             o.mesh->draw();
         }
-        engine::Image image = target_.read();
+        raster::Image image = target_.read();
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         return image;
     }
@@ -119,16 +121,16 @@ protected:
         return p + (q - p) * t;
     }
 
-    void save(const engine::Image& image, const std::string& name) {
+    void save(const raster::Image& image, const std::string& name) {
         const fs::path out = fs::path(SINEW_TEST_OUT) / "shadows";
         fs::create_directories(out);
         engine::save_image(image, out / (name + "_" + std::string(engine::api_name(GetParam())) + ".png"));
     }
 
-    static float visibility(const engine::Image& image, int x, int y) { return float(image.pixel(x, y)[0]) / 255.0f; }
+    static float visibility(const raster::Image& image, int x, int y) { return float(image.pixel(x, y)[0]) / 255.0f; }
     // Mode 0 writes a cascade index or a visibility or a Lambert term on every surface pixel;
     // the background is cleared to black.
-    static bool is_surface(const engine::Image& image, int x, int y) {
+    static bool is_surface(const raster::Image& image, int x, int y) {
         const auto* p = image.pixel(x, y);
         return p[0] > 0 || p[1] > 0 || p[2] > 0;
     }
@@ -163,7 +165,7 @@ TEST_P(ShadowGl, BoxShadowLandsWhereTheLightProjectionSays) {
     const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0}, scene);
     ShadowMapArray maps(settings.resolution, settings.count);
     // The plane alone receives, so every pixel shows the plane; the box only casts.
-    const engine::Image term =
+    const raster::Image term =
         render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box, true, false}}, camera, camera.view());
 
     const glm::mat4 view = camera.view();
@@ -209,7 +211,7 @@ TEST_P(ShadowGl, BoxShadowLandsWhereTheLightProjectionSays) {
     save(render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box}}, camera, camera.view(), 2), "box_tinted");
     save(render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box}}, camera, camera.view(), 1), "box_lit");
     const ShadowMapView view_layers(library_, GetParam());
-    const engine::Image layers = view_layers.render(maps, 256);
+    const raster::Image layers = view_layers.render(maps, 256);
     EXPECT_EQ(layers.width, 2 * 256 + 4);
     // The box is the only thing above the plane: its depth is nearer the light (darker).
     const auto* centre = layers.pixel(128, 128);
@@ -230,7 +232,7 @@ TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
         const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), light, scene);
         ShadowMapArray maps(settings.resolution, settings.count);
         auto acne_fraction = [&](const DepthBias& bias) {
-            const engine::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
+            const raster::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
             int surface = 0, acne = 0;
             for (int y = 0; y < height; ++y)
                 for (int x = 0; x < width; ++x) {
@@ -267,7 +269,7 @@ TEST_P(ShadowGl, OutsideTheMapReadsLit) {
     const Aabb scene{{-40, -0.1f, -40}, {40, 3.2f, 40}};
     const CascadeSet set = compute_cascades(settings, cascade_camera(narrow, aspect), {0, -1, 0}, scene);
     ShadowMapArray maps(settings.resolution, 1);
-    const engine::Image term =
+    const raster::Image term =
         render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, slab, true, false}}, overview, narrow.view());
     const Cascade& c = set.cascades[0];
     const glm::mat4 narrow_view = narrow.view();
@@ -300,8 +302,8 @@ TEST_P(ShadowGl, OutsideTheMapReadsLit) {
 // A static scene; only the camera the cascades follow moves, by a fraction of the finest
 // texel per frame, so any change in the picture is the shadow swimming (the view stays put).
 double changed_fraction(ShadowGl& test, bool stable, std::vector<Object> objects, const engine::Camera& view,
-                        engine::Image* last_frame,
-                        const std::function<engine::Image(const CascadeSet&, ShadowMapArray&,
+                        raster::Image* last_frame,
+                        const std::function<raster::Image(const CascadeSet&, ShadowMapArray&,
                                                           const std::vector<Object>&, const engine::Camera&,
                                                           const glm::mat4&)>& render) {
     CascadeSettings settings;
@@ -312,7 +314,7 @@ double changed_fraction(ShadowGl& test, bool stable, std::vector<Object> objects
     const glm::vec3 light(-0.4f, -1.0f, -0.3f);
     ShadowMapArray maps(settings.resolution, settings.count);
     const float texel = compute_cascades(settings, cascade_camera(view, aspect), light, scene).cascades[0].texel_world_size;
-    engine::Image previous;
+    raster::Image previous;
     double worst = 0;
     for (int frame = 0; frame < 8; ++frame) {
         engine::Camera moving = view;
@@ -320,7 +322,7 @@ double changed_fraction(ShadowGl& test, bool stable, std::vector<Object> objects
         moving.position += step;
         moving.target += step;
         const CascadeSet set = compute_cascades(settings, cascade_camera(moving, aspect), light, scene);
-        const engine::Image image = render(set, maps, objects, view, moving.view());
+        const raster::Image image = render(set, maps, objects, view, moving.view());
         if (frame > 0) {
             std::size_t changed = 0;
             for (int y = 0; y < height; ++y)
@@ -349,7 +351,7 @@ TEST_P(ShadowGl, StableCascadesDoNotSwimUnderSubTexelCameraMoves) {
                     const engine::Camera& camera, const glm::mat4& cascade_view) {
         return render(set, maps, o, camera, cascade_view);
     };
-    engine::Image frame;
+    raster::Image frame;
     for (const bool wide : {true, false}) {  // the default kernel last: its frame is saved
         wide_kernel_ = wide;
         const double stable = changed_fraction(*this, true, objects, view, &frame, draw);
@@ -404,7 +406,7 @@ TEST_P(ShadowGl, SingleMapShadowLandsWhereTheLightProjectionSays) {
         glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
         glUniform1i(program.uniform("uShadowTermMode"), 0);
         plane_.draw();
-        const engine::Image term = target_.read();
+        const raster::Image term = target_.read();
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
 
         auto texel = [&](glm::vec3 p) {
@@ -481,7 +483,7 @@ TEST_P(ShadowGl, SkinnedCasterShadowFollowsItsPalette) {
             glUniform4fv(depth_.skinned_mesh.uniform("uPalette"), 3, &palette[0][0]);
             skinned.draw();
         });
-        const engine::Image term = receive(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view());
+        const raster::Image term = receive(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view());
         const glm::ivec2 under = pixel_of({shift, 0, 0}), beside = pixel_of({shift == 0 ? 4.0f : 0.0f, 0, 0});
         EXPECT_LT(visibility(term, under.x, under.y), 0.05f) << "shift " << shift;
         EXPECT_GT(visibility(term, beside.x, beside.y), 0.95f) << "shift " << shift;
@@ -578,7 +580,7 @@ TEST_P(ShadowGl, FootprintClearsLeaveTheLayersAFullClearWould) {
         fill(tracked, set, boxes);
         ShadowMapArray fresh(settings.resolution, settings.count);
         fill(fresh, set, boxes);
-        const engine::Image a = view.render(tracked, settings.resolution), b = view.render(fresh, settings.resolution);
+        const raster::Image a = view.render(tracked, settings.resolution), b = view.render(fresh, settings.resolution);
         ASSERT_EQ(a.rgba.size(), b.rgba.size());
         std::size_t differ = 0;
         for (std::size_t k = 0; k < a.rgba.size(); ++k) differ += a.rgba[k] != b.rgba[k];

@@ -174,7 +174,7 @@ TEST(CascadeReport, DiagramDrawsEveryCascadeInItsColour) {
     camera.near_plane = 0.5f;
     camera.far_plane = 60;
     camera.aspect = 1.7777778f;
-    const sinew::engine::Image image = cascade_diagram(set, camera, 400, 400);
+    const sinew::raster::Image image = cascade_diagram(set, camera, 400, 400);
     for (int i = 0; i < set.count; ++i) {
         int found = 0;
         // The light boxes are drawn at 3/4 of the cascade colour (split planes at full colour).

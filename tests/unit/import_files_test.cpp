@@ -4,12 +4,13 @@
 #include <sinew/animation/bounds.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/model_pose.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/sampling.hpp>
-#include <sinew/animation/model_pose.hpp>
 #include <sinew/import/load.hpp>
 
+#include <epoxy/gl.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>

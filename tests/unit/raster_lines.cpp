@@ -1,4 +1,5 @@
-#include <sinew/engine/raster.hpp>
+#include <sinew/engine/image.hpp>
+#include <sinew/raster/raster.hpp>
 
 #include <gtest/gtest.h>
 
@@ -13,13 +14,13 @@
 
 namespace {
 
-using sinew::engine::Color;
-using sinew::engine::Image;
+using sinew::raster::Color;
+using sinew::raster::Image;
 using Pixels = std::vector<std::pair<int, int>>;
 
 Pixels line_pixels(glm::ivec2 a, glm::ivec2 b) {
     Pixels out;
-    sinew::engine::for_each_line_pixel(a, b, [&](int x, int y) { out.emplace_back(x, y); });
+    sinew::raster::for_each_line_pixel(a, b, [&](int x, int y) { out.emplace_back(x, y); });
     return out;
 }
 
@@ -93,17 +94,17 @@ TEST(RasterLines, FixedVersionDrawsTheLinesTheHandbookAttemptBreaks) {
 
     Image image(100, 100);
     const Color red{255, 0, 0, 255};
-    sinew::engine::draw_line(image, {20, 13}, {40, 80}, red);
+    sinew::raster::draw_line(image, {20, 13}, {40, 80}, red);
     int steep_rows = 0;
     for (int y = 13; y <= 80; ++y) {
         int lit = 0;
-        for (int x = 0; x < 100; ++x) lit += sinew::engine::get_pixel(image, x, y) == red;
+        for (int x = 0; x < 100; ++x) lit += sinew::raster::get_pixel(image, x, y) == red;
         steep_rows += lit == 1;
     }
     EXPECT_EQ(steep_rows, 68);
     Image reversed(100, 100);
-    sinew::engine::draw_line(reversed, {80, 40}, {13, 20}, red);
-    for (auto [x, y] : handbook_first_line()) EXPECT_EQ(sinew::engine::get_pixel(reversed, x, y), red);
+    sinew::raster::draw_line(reversed, {80, 40}, {13, 20}, red);
+    for (auto [x, y] : handbook_first_line()) EXPECT_EQ(sinew::raster::get_pixel(reversed, x, y), red);
 }
 
 TEST(RasterLines, GaplessInAllOctants) {
@@ -162,13 +163,13 @@ TEST(RasterLines, ClippedGivesTheSamePixelsInside) {
         for (auto p : line_pixels(a, b))
             if (p.first >= 0 && p.second >= 0 && p.first < size.x && p.second < size.y) inside.push_back(p);
         Pixels clipped;
-        sinew::engine::for_each_line_pixel(a, b, size, [&](int x, int y) { clipped.emplace_back(x, y); });
+        sinew::raster::for_each_line_pixel(a, b, size, [&](int x, int y) { clipped.emplace_back(x, y); });
         EXPECT_EQ(as_set(clipped), as_set(inside));
         EXPECT_EQ(clipped.size(), inside.size());
     }
     Image image(8, 8);
-    sinew::engine::draw_line(image, {-1000000, 3}, {1000000, 3}, {255, 255, 255, 255});
-    for (int x = 0; x < 8; ++x) EXPECT_EQ(sinew::engine::get_pixel(image, x, 3).r, 255);
+    sinew::raster::draw_line(image, {-1000000, 3}, {1000000, 3}, {255, 255, 255, 255});
+    for (int x = 0; x < 8; ++x) EXPECT_EQ(sinew::raster::get_pixel(image, x, 3).r, 255);
 }
 
 TEST(RasterLines, EndsAtTheIntLimits) {
@@ -177,11 +178,11 @@ TEST(RasterLines, EndsAtTheIntLimits) {
     ASSERT_EQ(tail.size(), 6u);
     EXPECT_EQ(tail.back(), std::pair(max, 3));
     Image image(16, 16);
-    sinew::engine::draw_line(image, {min, min}, {max, max}, {255, 255, 255, 255});
-    sinew::engine::draw_line(image, {min, max}, {max, min}, {255, 255, 255, 255});
+    sinew::raster::draw_line(image, {min, min}, {max, max}, {255, 255, 255, 255});
+    sinew::raster::draw_line(image, {min, max}, {max, min}, {255, 255, 255, 255});
     int lit = 0;
     for (int y = 0; y < 16; ++y)
-        for (int x = 0; x < 16; ++x) lit += sinew::engine::get_pixel(image, x, y).r == 255;
+        for (int x = 0; x < 16; ++x) lit += sinew::raster::get_pixel(image, x, y).r == 255;
     EXPECT_EQ(lit, 16);  // the main diagonal; the other one passes the image's corner
 }
 
@@ -197,10 +198,10 @@ TEST(RasterLines, WritesTheHandbookLinesMagnified) {
     auto block = [&](int panel, int x, int y, Color c) {
         for (int j = 0; j < scale - 1; ++j)
             for (int i = 0; i < scale - 1; ++i)
-                sinew::engine::set_pixel(image, (panel * 100 + x) * scale + i, y * scale + j, c);
+                sinew::raster::set_pixel(image, (panel * 100 + x) * scale + i, y * scale + j, c);
     };
     for (int y = 0; y < image.height; ++y)
-        for (int x = 0; x < image.width; ++x) sinew::engine::set_pixel(image, x, y, {20, 20, 30, 255});
+        for (int x = 0; x < image.width; ++x) sinew::raster::set_pixel(image, x, y, {20, 20, 30, 255});
     const Color white{255, 255, 255, 255}, red{255, 60, 60, 255}, green{60, 255, 60, 255};
     for (auto [x, y] : handbook_x_loop(13, 20, 80, 40)) block(0, x, y, white);
     for (auto [x, y] : handbook_x_loop(20, 13, 40, 80)) block(0, x, y, red);
@@ -209,7 +210,7 @@ TEST(RasterLines, WritesTheHandbookLinesMagnified) {
     for (auto [x, y] : line_pixels({20, 13}, {40, 80})) block(1, x, y, red);
     // The reversed line lands on the first exactly; shown shifted down 10 rows.
     for (auto [x, y] : line_pixels({80, 50}, {13, 30})) block(1, x, y, green);
-    sinew::engine::draw_line(image, {100 * scale, 0}, {100 * scale, image.height - 1}, {90, 90, 90, 255});
+    sinew::raster::draw_line(image, {100 * scale, 0}, {100 * scale, image.height - 1}, {90, 90, 90, 255});
     std::filesystem::create_directories(SINEW_TEST_OUT);
     sinew::engine::save_image(image, std::filesystem::path(SINEW_TEST_OUT) / "raster_handbook_lines.png");
 }

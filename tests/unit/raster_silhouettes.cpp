@@ -1,12 +1,14 @@
+#include <sinew/tooling/silhouette.hpp>
 // compare_silhouettes: counts by hand on two small images.
-#include <sinew/engine/raster.hpp>
+#include <sinew/raster/raster.hpp>
 #include <sinew/animation/error.hpp>
 
 #include <gtest/gtest.h>
 
 namespace {
 
-using namespace sinew::engine;
+using namespace sinew::raster;
+using namespace sinew::tooling;
 
 bool lit(Color c) { return c.r > 127; }
 

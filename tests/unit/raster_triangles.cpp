@@ -1,9 +1,9 @@
-#include <sinew/engine/raster.hpp>
 #include <sinew/animation/error.hpp>
-
-#include <gtest/gtest.h>
+#include <sinew/engine/image.hpp>
+#include <sinew/raster/raster.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -13,7 +13,7 @@
 
 namespace {
 
-using namespace sinew::engine;
+using namespace sinew::raster;
 
 struct TestMesh {
     std::vector<glm::vec3> positions, normals;
@@ -471,7 +471,7 @@ TEST(RasterTriangles, WritesShadedTorusImages) {
         const RasterStats stats = render_mesh(target, ring.view(), view_projection, model, options);
         EXPECT_GT(stats.pixels, 10000u);
         const char* name[] = {"flat", "gouraud", "wireframe", "mask"};
-        save_image(target.color, std::filesystem::path(SINEW_TEST_OUT) / ("raster_torus_" + std::string(name[int(mode)]) + ".png"));
+        sinew::engine::save_image(target.color, std::filesystem::path(SINEW_TEST_OUT) / ("raster_torus_" + std::string(name[int(mode)]) + ".png"));
     }
 }
 

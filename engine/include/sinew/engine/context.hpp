@@ -1,7 +1,8 @@
 #pragma once
-// A GL context behind one interface: headless EGL (no window, no display) or a GLFW window.
-// Both give OpenGL 3.3 core or OpenGL ES 3.0, chosen at run time. The context does not own a
-// loop: the caller draws, calls swap_buffers() and poll_events() when and if it likes.
+// A GL context behind one interface: the game's own (adopt_current_context), or one that
+// sinew::platform made (headless EGL, a GLFW window). OpenGL 3.3 core or OpenGL ES 3.0, chosen
+// at run time. The context does not own a loop: the caller draws, calls swap_buffers() and
+// poll_events() when and if it likes. The engine itself creates no context and no window.
 #include <functional>
 #include <memory>
 #include <string>
@@ -23,7 +24,9 @@ struct ContextDesc {
     int width = 256;   // window size; headless contexts have no default framebuffer
     int height = 256;
     std::string title = "sinew";
-    bool debug = true;  // KHR_debug output into log; counted as errors when severe
+    // KHR_debug output into log, errors counted. On by default for the contexts
+    // sinew::platform makes (sinew owns them); off by default when adopting a game's context.
+    bool debug = true;
     LogSink log;         // defaults to stderr
     bool visible = true;
 };
@@ -58,7 +61,8 @@ public:
 
 protected:
     Context(Api api, LogSink log);
-    void install_debug_output();
+    // Installs the KHR_debug callback where present; false without KHR_debug.
+    bool install_debug_output();
 
 private:
     Api api_;
@@ -66,14 +70,19 @@ private:
     int errors_ = 0;
 };
 
-// Headless: EGL on Mesa's surfaceless platform, else an EGL device, else the default display
-// with a pbuffer. Throws sinew::Error with one line naming what is missing.
-std::unique_ptr<Context> create_headless_context(const ContextDesc& desc);
-// A GLFW window (needs a display). Throws sinew::Error when none can be opened.
-std::unique_ptr<Context> create_window_context(const ContextDesc& desc);
+// What adopt_current_context may change in the game's context: nothing unless asked.
+struct AdoptDesc {
+    Api api = Api::gl33;
+    // Install sinew's KHR_debug callback (GL errors logged and counted). The game's own
+    // callback, its user pointer and the GL_DEBUG_OUTPUT / _SYNCHRONOUS switches are saved and
+    // put back when the Context is destroyed.
+    bool debug_output = false;
+    LogSink log;  // defaults to stderr
+};
+
 // The game's own context, current on this thread: sinew creates nothing and owns nothing, it
-// only learns the API, logs, and installs debug output when desc.debug is set. The caller keeps
-// the context current while sinew draws and destroys it after sinew's objects.
-std::unique_ptr<Context> adopt_current_context(const ContextDesc& desc);
+// only learns the API and logs. The caller keeps the context current while sinew draws and
+// destroys it after sinew's objects (the Context first).
+std::unique_ptr<Context> adopt_current_context(const AdoptDesc& desc = {});
 
 }  // namespace sinew::engine

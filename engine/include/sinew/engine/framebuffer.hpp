@@ -15,8 +15,8 @@ public:
     Image read() const;  // the color attachment, rows top to bottom, alpha set opaque
     int width() const { return width_; }
     int height() const { return height_; }
-    GLuint color_texture() const { return color_.get(); }
-    GLuint framebuffer() const { return framebuffer_.get(); }
+    std::uint32_t color_texture() const { return color_.get(); }
+    std::uint32_t framebuffer() const { return framebuffer_.get(); }
 
 private:
     FramebufferHandle framebuffer_;

@@ -1,17 +1,30 @@
 #pragma once
 // Move-only RAII handles for GL objects. Each owns one name and deletes it on destruction;
 // they must be destroyed while their context is current (the caller's context owns them).
-#include <epoxy/gl.h>
-
+//
+// Public headers include no GL loader: GL names are std::uint32_t (GLuint), locations
+// std::int32_t (GLint), enums std::uint32_t (GLenum), so a game that loads GL with glad, GLEW
+// or libepoxy includes sinew's headers beside its own. libepoxy stays inside sinew's sources.
+#include <cstdint>
 #include <utility>
 
 namespace sinew::engine {
 
-template <void (*Delete)(GLuint)>
+namespace gl_delete {
+void buffer(std::uint32_t name);
+void vertex_array(std::uint32_t name);
+void texture(std::uint32_t name);
+void framebuffer(std::uint32_t name);
+void renderbuffer(std::uint32_t name);
+void program(std::uint32_t name);
+void shader(std::uint32_t name);
+}  // namespace gl_delete
+
+template <void (*Delete)(std::uint32_t)>
 class GlHandle {
 public:
     GlHandle() = default;
-    explicit GlHandle(GLuint name) : name_(name) {}
+    explicit GlHandle(std::uint32_t name) : name_(name) {}
     GlHandle(GlHandle&& other) noexcept : name_(std::exchange(other.name_, 0)) {}
     GlHandle& operator=(GlHandle&& other) noexcept {
         if (this != &other) {
@@ -24,7 +37,7 @@ public:
     GlHandle& operator=(const GlHandle&) = delete;
     ~GlHandle() { reset(); }
 
-    GLuint get() const { return name_; }
+    std::uint32_t get() const { return name_; }
     explicit operator bool() const { return name_ != 0; }
     void reset() {
         if (name_) Delete(name_);
@@ -32,18 +45,8 @@ public:
     }
 
 private:
-    GLuint name_ = 0;
+    std::uint32_t name_ = 0;
 };
-
-namespace gl_delete {
-inline void buffer(GLuint n) { glDeleteBuffers(1, &n); }
-inline void vertex_array(GLuint n) { glDeleteVertexArrays(1, &n); }
-inline void texture(GLuint n) { glDeleteTextures(1, &n); }
-inline void framebuffer(GLuint n) { glDeleteFramebuffers(1, &n); }
-inline void renderbuffer(GLuint n) { glDeleteRenderbuffers(1, &n); }
-inline void program(GLuint n) { glDeleteProgram(n); }
-inline void shader(GLuint n) { glDeleteShader(n); }
-}  // namespace gl_delete
 
 using BufferHandle = GlHandle<gl_delete::buffer>;
 using VertexArrayHandle = GlHandle<gl_delete::vertex_array>;

@@ -10,9 +10,9 @@
 namespace sinew::engine {
 
 struct VertexAttribute {
-    GLuint location;
-    GLint components;
-    GLenum type;         // GL_FLOAT, GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, ...
+    std::uint32_t location;
+    std::int32_t components;
+    std::uint32_t type;         // GL_FLOAT, GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, ...
     std::size_t offset;  // bytes from the start of the vertex
     bool integer = false;     // glVertexAttribIPointer (joint indices)
     bool normalized = false;  // for integer data read as float
@@ -20,25 +20,25 @@ struct VertexAttribute {
 
 // Standard locations shared by every shader in shaders/.
 namespace attribute {
-constexpr GLuint position = 0, normal = 1, uv = 2, joints = 3, weights = 4, color = 5;
+constexpr std::uint32_t position = 0, normal = 1, uv = 2, joints = 3, weights = 4, color = 5;
 }
 
 class Mesh {
 public:
     Mesh() = default;
-    Mesh(std::span<const std::byte> vertices, GLsizei stride, std::span<const VertexAttribute> attributes,
-         std::span<const std::uint32_t> indices, GLenum primitive = GL_TRIANGLES);
+    Mesh(std::span<const std::byte> vertices, std::int32_t stride, std::span<const VertexAttribute> attributes,
+         std::span<const std::uint32_t> indices, std::uint32_t primitive = 0x0004 /* GL_TRIANGLES */);
 
     void draw() const;
-    GLsizei index_count() const { return index_count_; }
-    GLuint vertex_array() const { return vao_.get(); }
+    std::int32_t index_count() const { return index_count_; }
+    std::uint32_t vertex_array() const { return vao_.get(); }
 
 private:
     VertexArrayHandle vao_;
     BufferHandle vertices_;
     BufferHandle indices_;
-    GLsizei index_count_ = 0;
-    GLenum primitive_ = GL_TRIANGLES;
+    std::int32_t index_count_ = 0;
+    std::uint32_t primitive_ = 0x0004;
 };
 
 // Position, normal, UV at the standard locations.

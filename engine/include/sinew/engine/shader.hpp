@@ -47,10 +47,11 @@ public:
     Program() = default;
     Program(ProgramHandle handle, std::string name) : handle_(std::move(handle)), name_(std::move(name)) {}
 
-    GLuint id() const { return handle_.get(); }
+    std::uint32_t id() const { return handle_.get(); }
     explicit operator bool() const { return bool(handle_); }
-    void use() const { glUseProgram(handle_.get()); }
-    GLint uniform(const char* name) const { return glGetUniformLocation(handle_.get(), name); }
+    void use() const;
+    // glGetUniformLocation: look locations up once, at creation, not per frame.
+    std::int32_t uniform(const char* name) const;
     const std::string& name() const { return name_; }
 
 private:

@@ -4,14 +4,21 @@
 #include <sinew/engine/gl.hpp>
 #include <sinew/engine/image.hpp>
 
+#include <cstdint>
 #include <filesystem>
 
 namespace sinew::engine {
 
+// GL's own values, so a game may equally pass GL_CLAMP_TO_EDGE and the like from its loader.
+namespace texture_param {
+constexpr std::uint32_t repeat = 0x2901, clamp_to_edge = 0x812F, mirrored_repeat = 0x8370;
+constexpr std::uint32_t nearest = 0x2600, linear = 0x2601, linear_mipmap_linear = 0x2703;
+}  // namespace texture_param
+
 struct TextureDesc {
-    GLenum wrap = GL_REPEAT;  // GL_REPEAT, GL_CLAMP_TO_EDGE, GL_MIRRORED_REPEAT
-    GLenum min_filter = GL_LINEAR_MIPMAP_LINEAR;
-    GLenum mag_filter = GL_LINEAR;
+    std::uint32_t wrap = texture_param::repeat;  // repeat, clamp_to_edge, mirrored_repeat
+    std::uint32_t min_filter = texture_param::linear_mipmap_linear;
+    std::uint32_t mag_filter = texture_param::linear;
     bool mipmaps = true;
 };
 
@@ -21,7 +28,7 @@ public:
     Texture(const Image& image, const TextureDesc& desc = {});
 
     void bind(int unit) const;
-    GLuint id() const { return handle_.get(); }
+    std::uint32_t id() const { return handle_.get(); }
     int width() const { return width_; }
     int height() const { return height_; }
 

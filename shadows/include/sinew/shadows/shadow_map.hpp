@@ -13,11 +13,14 @@
 // without SINEW_SKINNED), sets uLightViewProj to layer.cascade().light_view_proj
 // (set_depth_uniforms) and draws.
 //
-// admit() culls (cascade_touches) and records the caster's footprint, the texels its
-// light-space box covers, so the next render clears only those (scissored glClear) rather than
-// the whole layer: on llvmpipe a full clear of four 2048^2 layers costs more than drawing the
-// demo's casters into them. Draw nothing that admit() did not let through, or its depth stays
-// in the layer; admit_all() marks the whole layer instead (the next render clears all of it).
+// admit() culls (cascade_touches). By default every render clears each layer whole, so
+// whatever the callback draws, nothing stale survives into the next frame. With
+// set_footprint_clears(true) admit() also records the caster's footprint, the texels its
+// light-space box covers, and the next render clears only those (scissored glClear): on
+// llvmpipe a full clear of four 2048^2 layers costs more than drawing the demo's casters. That
+// mode holds only while nothing is drawn that admit() did not let through (admit_all() marks a
+// whole layer); renderer::FrameRenderer turns it on and keeps that promise itself.
+#include <sinew/engine/camera.hpp>
 #include <sinew/engine/gl.hpp>
 #include <sinew/engine/shader.hpp>
 #include <sinew/shadows/cascades.hpp>
@@ -29,6 +32,9 @@
 #include <vector>
 
 namespace sinew::shadows {
+
+// The cascades' camera from an engine camera (perspective) and the frame's aspect ratio.
+CascadeCamera cascade_camera(const engine::Camera& camera, float aspect);
 
 // Bias a user can reason about, in shadow-map texels, scaled per cascade by its texel size.
 struct DepthBias {
@@ -50,17 +56,17 @@ float depth_units_for(float world, float depth_range);
 // function, scissor, face culling), saved at begin and restored at end. The pass starts with
 // scissor and culling off, culling set to back faces, counter-clockwise front.
 struct SavedDepthPassState {
-    GLint framebuffer = 0;
-    GLint viewport[4] = {0, 0, 0, 0};
-    GLboolean polygon_offset = GL_FALSE;
-    GLfloat offset_factor = 0, offset_units = 0;
-    GLboolean depth_test = GL_FALSE;
-    GLboolean depth_mask = GL_TRUE;
-    GLint depth_func = GL_LESS;
-    GLboolean scissor_test = GL_FALSE;
-    GLint scissor[4] = {0, 0, 0, 0};
-    GLboolean cull_face = GL_FALSE;
-    GLint cull_mode = GL_BACK, front_face = GL_CCW;
+    std::int32_t framebuffer = 0;
+    std::int32_t viewport[4] = {0, 0, 0, 0};
+    bool polygon_offset = false;
+    float offset_factor = 0, offset_units = 0;
+    bool depth_test = false;
+    bool depth_mask = true;
+    std::uint32_t depth_func = 0;
+    bool scissor_test = false;
+    std::int32_t scissor[4] = {0, 0, 0, 0};
+    bool cull_face = false;
+    std::uint32_t cull_mode = 0, front_face = 0;
 };
 
 // Texels [x0, x1) x [y0, y1) of a shadow map layer.
@@ -102,8 +108,8 @@ public:
     // Throws sinew::Error when the framebuffer is incomplete or the sizes are out of range.
     ShadowMapArray(int resolution, int layers);
 
-    GLuint texture() const { return texture_.get(); }
-    GLuint framebuffer() const { return framebuffer_.get(); }
+    std::uint32_t texture() const { return texture_.get(); }
+    std::uint32_t framebuffer() const { return framebuffer_.get(); }
     int resolution() const { return resolution_; }
     int layers() const { return layers_; }
     explicit operator bool() const { return bool(texture_); }
@@ -119,6 +125,10 @@ public:
         }
         end(saved);
     }
+
+    // Clear only what the last render's admit() calls recorded (see the top of this file).
+    void set_footprint_clears(bool on) { footprint_clears_ = on; }
+    bool footprint_clears() const { return footprint_clears_; }
 
     // What the last render drew into a layer, 0 <= layer < layers() (the footprints, merged):
     // what the next render clears there.
@@ -138,6 +148,7 @@ private:
     engine::FramebufferHandle framebuffer_;
     int resolution_ = 0, layers_ = 0;
     std::array<std::vector<TexelRect>, max_cascades> drawn_;
+    bool footprint_clears_ = false;
 };
 
 // A single light's matrices: view, projection (orthographic or perspective) and their product.
@@ -164,7 +175,7 @@ public:
     ShadowMap() = default;
     explicit ShadowMap(int resolution);  // throws sinew::Error when incomplete
 
-    GLuint texture() const { return texture_.get(); }
+    std::uint32_t texture() const { return texture_.get(); }
     int resolution() const { return resolution_; }
     explicit operator bool() const { return bool(texture_); }
 

@@ -13,7 +13,7 @@ public:
 
     // layers() cells of cell_size pixels in a row (count <= 0: all layers). Leaves the map's
     // sampling state (compare mode, filters) as it found it and restores the framebuffer.
-    engine::Image render(const ShadowMapArray& maps, int cell_size, int count = 0) const;
+    raster::Image render(const ShadowMapArray& maps, int cell_size, int count = 0) const;
 
 private:
     engine::Program program_;

@@ -46,8 +46,8 @@ public:
     void apply(const CascadeSet& set, const ShadowMapArray& maps, int texture_unit, const ShadowSampling& sampling) const;
 
 private:
-    GLuint program_ = 0;
-    GLint map_ = -1, light_space_ = -1, scales_ = -1, offsets_ = -1, range_ = -1, blend_starts_ = -1, blend_widths_ = -1, normal_offsets_ = -1, texel_ = -1,
+    std::uint32_t program_ = 0;
+    std::int32_t map_ = -1, light_space_ = -1, scales_ = -1, offsets_ = -1, range_ = -1, blend_starts_ = -1, blend_widths_ = -1, normal_offsets_ = -1, texel_ = -1,
           light_ = -1, colors_ = -1;
 };
 

@@ -1,4 +1,4 @@
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 
 #include <glm/gtc/constants.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -8,7 +8,9 @@
 #include <cmath>
 #include <functional>
 
-namespace sinew::animation {
+namespace sinew::demo {
+
+using namespace animation;
 
 namespace {
 
@@ -234,7 +236,7 @@ void wave(float p, std::array<glm::quat, joint_count>& r, glm::vec3& hips_offset
 
 }  // namespace
 
-Model make_demo_character() {
+Model make_character() {
     std::vector<std::string> names;
     std::vector<std::int32_t> parents;
     std::vector<Transform> rest;
@@ -299,7 +301,7 @@ Model make_demo_character() {
     return model;
 }
 
-std::vector<float> demo_upper_body_mask(const Skeleton& skeleton) {
+std::vector<float> upper_body_mask(const Skeleton& skeleton) {
     std::vector<float> mask(skeleton.size(), 0.0f);
     for (const char* name : {"spine", "chest", "neck", "head", "l_shoulder", "l_upper_arm", "l_forearm", "l_hand",
                              "r_shoulder", "r_upper_arm", "r_forearm", "r_hand"}) {
@@ -309,4 +311,4 @@ std::vector<float> demo_upper_body_mask(const Skeleton& skeleton) {
     return mask;
 }
 
-}  // namespace sinew::animation
+}  // namespace sinew::demo

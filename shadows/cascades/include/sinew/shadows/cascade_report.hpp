@@ -1,6 +1,6 @@
 #pragma once
 // What the cascades are, for people and programs: text, JSON and a top-down diagram. GL-free.
-#include <sinew/engine/image.hpp>
+#include <sinew/raster/image.hpp>
 #include <sinew/shadows/cascades.hpp>
 
 #include <string>
@@ -16,6 +16,6 @@ std::string cascades_text(const CascadeSet& set);
 
 // Top-down (world XZ, -Z up the image, +X right): the camera frustum in white, each split plane
 // and each cascade's light box (its 12 edges projected onto XZ) in the cascade's colour.
-engine::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera, int width, int height);
+raster::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera, int width, int height);
 
 }  // namespace sinew::shadows

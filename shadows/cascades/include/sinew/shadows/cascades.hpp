@@ -1,5 +1,7 @@
 #pragma once
-// Cascaded (parallel-split) shadow map fitting: GL-free, allocation-free, no throwing per frame.
+// Cascaded (parallel-split) shadow map fitting: GL-free (sinew::cascades links no GL, EGL,
+// window or image library, so a game on Vulkan or Direct3D can use it), allocation-free, no
+// throwing per frame.
 //
 // camera + light direction + scene bounds --compute_cascades--> CascadeSet (splits, and per
 // cascade its light view, orthographic projection, texel size, culling box).
@@ -9,7 +11,6 @@
 // space: the light looks down its -Z, so larger z is nearer the light. Projections are GL clip
 // space (depth -1..1).
 #include <sinew/animation/bounds.hpp>
-#include <sinew/engine/camera.hpp>
 
 #include <glm/glm.hpp>
 
@@ -34,9 +35,6 @@ struct CascadeCamera {
     // Empty when usable: near > 0, far > near, fov in (0, 180), aspect > 0.
     std::string validate() const;
 };
-
-// From an engine camera (perspective) and the frame's aspect ratio.
-CascadeCamera cascade_camera(const engine::Camera& camera, float aspect);
 
 struct CascadeSettings {
     int count = 4;          // 1..max_cascades

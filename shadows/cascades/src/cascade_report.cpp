@@ -1,4 +1,4 @@
-#include <sinew/engine/raster.hpp>
+#include <sinew/raster/raster.hpp>
 #include <sinew/shadows/cascade_colors.hpp>
 #include <sinew/shadows/cascade_report.hpp>
 
@@ -34,7 +34,7 @@ std::array<glm::vec3, 8> box_corners_world(const Cascade& c) {
     return corners;
 }
 
-engine::Color to_color(glm::vec3 c, float scale = 1.0f) {
+raster::Color to_color(glm::vec3 c, float scale = 1.0f) {
     auto channel = [&](float v) { return std::uint8_t(std::clamp(v * scale, 0.0f, 1.0f) * 255.0f + 0.5f); };
     return {channel(c.r), channel(c.g), channel(c.b), 255};
 }
@@ -86,8 +86,8 @@ std::string cascades_text(const CascadeSet& set) {
     return out;
 }
 
-engine::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera, int width, int height) {
-    engine::Image image(width, height);
+raster::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera, int width, int height) {
+    raster::Image image(width, height);
     for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
         image.rgba[i] = 24, image.rgba[i + 1] = 24, image.rgba[i + 2] = 28, image.rgba[i + 3] = 255;
     }
@@ -112,12 +112,12 @@ engine::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera
         return glm::ivec2(int(std::floor(offset.x + (p.x - lo.x) * scale)), int(std::floor(offset.y + (p.z - lo.y) * scale)));
     };
     const glm::ivec2 size(width, height);
-    auto line = [&](glm::vec3 a, glm::vec3 b, engine::Color color) {
-        engine::for_each_line_pixel(to_pixel(a), to_pixel(b), size,
-                                    [&](int x, int y) { engine::set_pixel(image, x, y, color); });
+    auto line = [&](glm::vec3 a, glm::vec3 b, raster::Color color) {
+        raster::for_each_line_pixel(to_pixel(a), to_pixel(b), size,
+                                    [&](int x, int y) { raster::set_pixel(image, x, y, color); });
     };
     // Edges of a box whose corner index bits are x, y, z.
-    auto box_edges = [&](const std::array<glm::vec3, 8>& c, engine::Color color) {
+    auto box_edges = [&](const std::array<glm::vec3, 8>& c, raster::Color color) {
         for (int i = 0; i < 8; ++i)
             for (int bit = 1; bit < 8; bit <<= 1)
                 if (!(i & bit)) line(c[std::size_t(i)], c[std::size_t(i | bit)], color);
@@ -129,7 +129,7 @@ engine::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera
     // Split planes: the 4 corners at each split depth (projected to XZ, a segment or a quad).
     for (int i = 0; i <= set.count; ++i) {
         const auto c = frustum_slice_corners(camera, set.splits[std::size_t(i)], set.splits[std::size_t(i)]);
-        const engine::Color color = i == 0 || i == set.count ? engine::Color{230, 230, 230, 255}
+        const raster::Color color = i == 0 || i == set.count ? raster::Color{230, 230, 230, 255}
                                                             : to_color(cascade_colors[std::size_t(i - 1)]);
         for (int k = 0; k < 4; ++k) line(c[std::size_t(k)], c[std::size_t((k + 1) % 4)], color);
     }

@@ -1,10 +1,10 @@
-#include <sinew/engine/raster.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/raster/raster.hpp>
 
 #include <cstring>
 #include <string>
 
-namespace sinew::engine {
+namespace sinew::raster {
 
 using detail::ProjectedVertex;
 using detail::WindowVertex;
@@ -475,25 +475,4 @@ void draw_triangle(RasterTarget& target, const std::array<ClipVertex, 3>& vertic
     }
 }
 
-double SilhouetteOverlap::iou() const {
-    const std::size_t either = both + only_first + only_second;
-    return either == 0 ? 1.0 : double(both) / double(either);
-}
-
-SilhouetteOverlap compare_silhouettes(const Image& first, const Image& second,
-                                      const std::function<bool(Color)>& inside) {
-    if (first.width != second.width || first.height != second.height)
-        throw Error("compare_silhouettes(): " + std::to_string(first.width) + "x" + std::to_string(first.height) +
-                    " against " + std::to_string(second.width) + "x" + std::to_string(second.height));
-    SilhouetteOverlap overlap;
-    for (int y = 0; y < first.height; ++y)
-        for (int x = 0; x < first.width; ++x) {
-            const bool a = inside(get_pixel(first, x, y)), b = inside(get_pixel(second, x, y));
-            overlap.both += a && b;
-            overlap.only_first += a && !b;
-            overlap.only_second += b && !a;
-        }
-    return overlap;
-}
-
-}  // namespace sinew::engine
+}  // namespace sinew::raster

@@ -1,15 +1,19 @@
 // A GLFW window with a GL 3.3 core or GLES 3.0 context. GLFW itself keeps process-wide state;
 // this context initialises it when created and terminates it when destroyed, so one window
 // context at a time is supported.
-#include <sinew/engine/context.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/platform/context.hpp>
 
 #include <epoxy/gl.h>
 #include <GLFW/glfw3.h>
 
 #include <string>
 
-namespace sinew::engine {
+namespace sinew::platform {
+
+using engine::Api;
+using engine::Context;
+using engine::ContextDesc;
 
 namespace {
 
@@ -76,4 +80,4 @@ std::unique_ptr<Context> create_window_context(const ContextDesc& desc) {
     return std::make_unique<GlfwContext>(desc);
 }
 
-}  // namespace sinew::engine
+}  // namespace sinew::platform

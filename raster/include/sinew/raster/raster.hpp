@@ -17,7 +17,7 @@
 //   Degenerate (zero-area after snapping) triangles draw nothing.
 // - Attributes are interpolated perspective-correctly (attribute / w and 1 / w are linear in
 //   window space).
-#include <sinew/engine/image.hpp>
+#include <sinew/raster/image.hpp>
 
 #include <glm/glm.hpp>
 
@@ -31,7 +31,7 @@
 #include <utility>
 #include <vector>
 
-namespace sinew::engine {
+namespace sinew::raster {
 
 struct Color {
     std::uint8_t r = 0, g = 0, b = 0, a = 255;
@@ -157,17 +157,6 @@ void draw_triangle(RasterTarget& target, const std::array<ClipVertex, 3>& vertic
                    const std::function<Color(const Fragment&)>& fragment, const TriangleOptions& options = {});
 
 // ---- Silhouettes ---------------------------------------------------------------------------
-// How far two same-sized images agree on where something was drawn (inside(colour) says
-// where): the software rasterizer's second opinion on a GPU frame. Throws sinew::Error when
-// the sizes differ.
-struct SilhouetteOverlap {
-    std::size_t both = 0, only_first = 0, only_second = 0;
-    // Intersection over union; 1 when both silhouettes are empty.
-    double iou() const;
-};
-SilhouetteOverlap compare_silhouettes(const Image& first, const Image& second,
-                                      const std::function<bool(Color)>& inside);
-
 // ---- Implementation of the templates -----------------------------------------------------
 namespace detail {
 
@@ -369,4 +358,4 @@ void for_each_sweep_pixel(glm::ivec2 t0, glm::ivec2 t1, glm::ivec2 t2, glm::ivec
     detail::sweep_spans(t0, t1, t2, size, span);
 }
 
-}  // namespace sinew::engine
+}  // namespace sinew::raster

@@ -3,8 +3,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <span>
 
@@ -151,16 +151,6 @@ bool slice_box_bounds(const std::array<glm::vec3, 8>& corners, const Aabb& box, 
 }
 
 }  // namespace
-
-CascadeCamera cascade_camera(const engine::Camera& camera, float aspect) {
-    CascadeCamera c;
-    c.view = camera.view();
-    c.fov_y_degrees = camera.fov_y_degrees;
-    c.aspect = aspect;
-    c.near_plane = camera.near_plane;
-    c.far_plane = camera.far_plane;
-    return c;
-}
 
 std::string CascadeCamera::validate() const {
     if (!(near_plane > 0.0f)) return "cascades: near " + number(near_plane) + " must be greater than 0";

@@ -1,7 +1,7 @@
 // Headless EGL: no window and no display server. Mesa's surfaceless platform first (what
 // llvmpipe in a container offers), then an EGL device, then the default display + pbuffer.
-#include <sinew/engine/context.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/platform/context.hpp>
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
@@ -10,7 +10,11 @@
 #include <string>
 #include <vector>
 
-namespace sinew::engine {
+namespace sinew::platform {
+
+using engine::Api;
+using engine::Context;
+using engine::ContextDesc;
 
 namespace {
 
@@ -150,4 +154,4 @@ std::unique_ptr<Context> create_headless_context(const ContextDesc& desc) {
     return std::make_unique<EglContext>(desc);
 }
 
-}  // namespace sinew::engine
+}  // namespace sinew::platform

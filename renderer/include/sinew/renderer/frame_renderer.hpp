@@ -1,0 +1,195 @@
+#pragma once
+// The frame a game draws: skinned characters and static meshes under one light, with cascaded
+// shadows. The game gives the camera, the light, the shadow settings and this frame's draw list;
+// the renderer culls every caster per cascade, fills the shadow layers (skinned and static
+// casters, back faces culled for closed meshes, only what the last frame drew cleared), then
+// draws the lit pass with the shadow lookups and the optional views (cascade tint, skeleton
+// overlay, the shadow-map layers as an image).
+//
+//   renderer::FrameRenderer frame(*context, shaders, {.cascades = 4});
+//   ...every frame, into the bound framebuffer:
+//   const renderer::Character hero{&gpu_model, &palettes, world};
+//   const renderer::StaticMesh ground{&plane, {.color = {0.8f, 0.8f, 0.8f, 1}}, glm::mat4(1), box};
+//   frame.render({camera, light, width, height, {&hero, 1}, {&ground, 1}});
+//
+// Programs are compiled once per variant (defines) and their uniform locations looked up once;
+// render() sets them through typed setters and allocates nothing once every variant it needs
+// has been met (the first frames). Errors at creation throw sinew::Error; render() never throws.
+//
+// Games with their own shaders keep the lower path: include shadow_vertex.glsl / shadow.glsl
+// with shadows::shadow_defines(), and bind the last frame's cascades to their program with
+// shadows::ShadowUniforms(program).apply(frame.cascades(), *frame.shadow_maps(), unit, sampling).
+#include <sinew/animation/bounds.hpp>
+#include <sinew/engine/camera.hpp>
+#include <sinew/engine/context.hpp>
+#include <sinew/engine/mesh.hpp>
+#include <sinew/engine/shader.hpp>
+#include <sinew/engine/skinned_model.hpp>
+#include <sinew/engine/texture.hpp>
+#include <sinew/raster/image.hpp>
+#include <sinew/shadows/cascades.hpp>
+#include <sinew/shadows/shadow_map.hpp>
+#include <sinew/shadows/shadow_map_view.hpp>
+#include <sinew/shadows/shadow_uniforms.hpp>
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace sinew::renderer {
+
+// The handbook's Phong terms (phong.glsl): ambient + diffuse * N.L + specular * (R.V)^shininess.
+struct Phong {
+    float ambient = 0.25f;
+    float diffuse = 0.8f;
+    float specular = 0.0f;
+    float shininess = 40.0f;
+};
+
+// A static mesh's surface: color times the texture (when given) at the mesh's UVs, lit by Phong.
+struct Material {
+    glm::vec4 color{1.0f};
+    const engine::Texture* texture = nullptr;  // the game keeps it alive while it is drawn
+    Phong phong{};
+    glm::vec3 emissive{0.0f};
+};
+
+// One draw of a static mesh (position, normal, UV at the standard locations: engine::upload).
+struct StaticMesh {
+    const engine::Mesh* mesh = nullptr;
+    Material material{};
+    glm::mat4 world{1.0f};
+    // World-space box of the mesh as placed: culls it per cascade and bounds the texels its
+    // shadow covers. An empty box (the default) makes a caster count as covering every layer.
+    animation::Aabb bounds{};
+    bool casts = true;
+    bool receives = true;
+    // Encloses a volume with counter-clockwise front faces: its depth draws cull back faces
+    // (the nearest surface seen from the light is always a front face), halving the raster work.
+    bool closed = false;
+};
+
+// One draw of a skinned character: its GPU model, this frame's palettes (engine::compute_palettes)
+// and where it stands. Its box for culling comes from the palettes each frame.
+struct Character {
+    const engine::SkinnedModel* model = nullptr;
+    const engine::ModelPalettes* palettes = nullptr;
+    glm::mat4 world{1.0f};
+    bool casts = true;
+    bool receives = true;
+    Phong phong{0.25f, 0.8f, 0.25f, 40.0f};
+    // Model-space joint matrices (the animator's models()) for the skeleton overlay; empty: none.
+    std::span<const glm::mat4> joint_models{};
+};
+
+struct Light {
+    glm::vec3 position{4.0f, 8.0f, 6.0f};  // world: the lit pass's point light (far away: the sun)
+    glm::vec3 direction{0.0f, -1.0f, 0.0f};  // world, from the light into the scene: the shadows'
+};
+
+struct ShadowSettings {
+    int cascades = 4;  // 0: no shadows, 1..shadows::max_cascades
+    float lambda = 0.75f;
+    int resolution = 2048;
+    bool stable = true;
+    float blend_band = 0.1f;
+    shadows::DepthBias bias{};  // slope, constant and normal offset, in texels
+    int pcf_radius = 0;         // 0..shadows::max_pcf_radius, compiled into the lit programs
+    // Empty when usable, else one line saying what is wrong.
+    std::string validate() const;
+    shadows::CascadeSettings cascade_settings() const;
+};
+
+struct View {
+    bool cascade_tint = false;  // each pixel tinted by the cascade it reads (with shadows)
+    bool skeleton = false;      // joints as lines over the frame (characters with joint_models)
+    bool wireframe = false;     // characters as lines (desktop GL only: GLES has no polygon mode)
+    glm::vec4 clear_color{0.55f, 0.65f, 0.78f, 1.0f};
+};
+
+struct Frame {
+    engine::Camera camera{};
+    Light light{};
+    int width = 1, height = 1;  // the bound framebuffer's size: the aspect ratio
+    std::span<const Character> characters{};
+    std::span<const StaticMesh> meshes{};
+    // World box of everything that casts or receives: the cascades reach toward the light to
+    // hold every caster and cut their slices to it. Empty: this frame's draws' boxes.
+    animation::Aabb scene_bounds{};
+};
+
+struct CascadeStats {
+    int draws = 0;
+    std::size_t triangles = 0;
+};
+
+class FrameRenderer {
+public:
+    // Throws sinew::Error when the settings are invalid, a program does not build or the shadow
+    // maps cannot be made.
+    FrameRenderer(engine::Context& context, const engine::ShaderLibrary& shaders, const ShadowSettings& shadows = {},
+                  const View& view = {});
+    ~FrameRenderer();
+    FrameRenderer(const FrameRenderer&) = delete;
+    FrameRenderer& operator=(const FrameRenderer&) = delete;
+
+    // New settings: maps reallocated when the count or resolution changes, lit programs rebuilt
+    // when the count or the PCF radius does. Throws sinew::Error when invalid (nothing changes).
+    void configure(const ShadowSettings& shadows);
+    void set_view(const View& view);  // a new cascade tint rebuilds the lit programs
+    const ShadowSettings& shadow_settings() const { return settings_; }
+    const View& view() const { return view_; }
+
+    // Depth passes into the cascades, then clear and the lit pass into the bound framebuffer.
+    // The GL state it touches (depth test, culling, polygon mode, blending off) is its own: it
+    // leaves depth test on and culling off, as most games draw next.
+    void render(const Frame& frame);
+
+    // Of the last render.
+    bool has_shadows() const { return maps_ != nullptr; }
+    const shadows::CascadeSet& cascades() const { return set_; }
+    const shadows::ShadowMapArray* shadow_maps() const { return maps_.get(); }
+    std::span<const CascadeStats> cascade_stats() const { return {stats_.data(), std::size_t(set_.count)}; }
+    // The depth layers side by side, cell_size pixels each (--show shadowmaps). Throws without
+    // shadows.
+    raster::Image shadow_maps_image(int cell_size) const;
+    // How many programs it has compiled so far (each variant once).
+    int programs_built() const { return programs_built_; }
+
+private:
+    struct Lit;
+    struct Depth;
+    Lit& lit_program(int max_joints, bool shadowed);
+    Depth& depth_program(int max_joints);
+    void depth_pass(const Frame& frame);
+    void lit_pass(const Frame& frame);
+    void draw_skeletons(const Frame& frame, const glm::mat4& view_projection);
+    std::string lit_defines(bool shadowed) const;
+
+    engine::Context* context_;
+    const engine::ShaderLibrary* shaders_;
+    ShadowSettings settings_;
+    View view_;
+    std::unique_ptr<shadows::ShadowMapArray> maps_;
+    mutable std::unique_ptr<shadows::ShadowMapView> map_view_;
+    std::vector<std::unique_ptr<Lit>> lit_;
+    std::vector<std::unique_ptr<Depth>> depth_;
+    shadows::CascadeSet set_{};
+    std::array<CascadeStats, shadows::max_cascades> stats_{};
+    std::vector<animation::Aabb> character_boxes_;  // this frame's, per character
+    // The skeleton overlay's lines.
+    engine::Program line_program_;
+    std::int32_t line_view_projection_ = -1, line_color_ = -1;
+    engine::VertexArrayHandle line_vao_;
+    engine::BufferHandle line_buffer_;
+    std::size_t line_capacity_ = 0;
+    std::vector<glm::vec3> line_points_;
+    int programs_built_ = 0;
+};
+
+}  // namespace sinew::renderer

@@ -1,0 +1,359 @@
+#include <sinew/animation/error.hpp>
+#include <sinew/renderer/frame_renderer.hpp>
+
+#include <epoxy/gl.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+
+namespace sinew::renderer {
+
+std::string ShadowSettings::validate() const {
+    if (cascades == 0) return {};
+    if (const auto problem = cascade_settings().validate(); !problem.empty()) return problem;
+    if (pcf_radius < 0 || pcf_radius > shadows::max_pcf_radius)
+        return "shadows: PCF radius " + std::to_string(pcf_radius) + " is outside 0.." +
+               std::to_string(shadows::max_pcf_radius);
+    if (cascades < 0 || cascades > shadows::max_cascades)
+        return "shadows: " + std::to_string(cascades) + " cascades is outside 0.." + std::to_string(shadows::max_cascades);
+    return {};
+}
+
+shadows::CascadeSettings ShadowSettings::cascade_settings() const {
+    shadows::CascadeSettings s;
+    s.count = cascades;
+    s.lambda = lambda;
+    s.resolution = resolution;
+    s.stable = stable;
+    s.blend_band = blend_band;
+    return s;
+}
+
+// A lit program (lit.vert or skinned.vert, then lit.frag) and its locations, looked up once.
+struct FrameRenderer::Lit {
+    int max_joints = 0;  // 0: static meshes
+    bool shadowed = false;
+    engine::Program program;
+    std::int32_t model = -1, model_view = -1, view = -1, projection = -1, normal = -1, light = -1, color = -1,
+                 emissive = -1, ambient = -1, diffuse = -1, specular = -1, shininess = -1, use_texture = -1,
+                 texture = -1, palette = -1;
+    shadows::ShadowUniforms shadow;
+
+    void locate() {
+        const engine::Program& p = program;
+        model = p.uniform("uModel");
+        model_view = p.uniform("uModelView");
+        view = p.uniform("uView");
+        projection = p.uniform("uProjection");
+        normal = p.uniform("uNormalMat");
+        light = p.uniform("uLightPosViewSpace");
+        color = p.uniform("uColor");
+        emissive = p.uniform("uEmissive");
+        ambient = p.uniform("uAmbient");
+        diffuse = p.uniform("uDiffuse");
+        specular = p.uniform("uSpecular");
+        shininess = p.uniform("uShininess");
+        use_texture = p.uniform("uUseTexture");
+        texture = p.uniform("uTexture");
+        palette = p.uniform("uPalette");
+        if (shadowed) shadow = shadows::ShadowUniforms(p);
+    }
+    void set_phong(const Phong& phong, const glm::vec3& emission) const {
+        glUniform1f(ambient, phong.ambient);
+        glUniform1f(diffuse, phong.diffuse);
+        glUniform1f(specular, phong.specular);
+        glUniform1f(shininess, phong.shininess);
+        glUniform3fv(emissive, 1, glm::value_ptr(emission));
+    }
+};
+
+// shadow_depth.vert/.frag, static (max_joints 0) or skinned for a palette size.
+struct FrameRenderer::Depth {
+    int max_joints = 0;
+    engine::Program program;
+    std::int32_t light_view_proj = -1, model = -1, palette = -1;
+};
+
+namespace {
+
+constexpr int shadow_unit = 1;  // the material texture is on unit 0
+
+std::string joints_define(int max_joints) {
+    return max_joints > 0 ? "#define SINEW_MAX_JOINTS " + std::to_string(max_joints) + "\n#define SINEW_SKINNED 1\n"
+                          : std::string();
+}
+
+// Front faces counter-clockwise, flipped by a mirroring world matrix.
+void cull_back_faces(const glm::mat4& world, bool closed) {
+    if (!closed) {
+        glDisable(GL_CULL_FACE);
+        return;
+    }
+    glEnable(GL_CULL_FACE);
+    glCullFace(glm::determinant(glm::mat3(world)) < 0.0f ? GL_FRONT : GL_BACK);
+}
+
+animation::Aabb world_box(const animation::Aabb& box, const glm::mat4& world) {
+    animation::Aabb out;
+    if (box.empty()) return out;
+    for (const glm::vec3& p : box.corners()) out.add(glm::vec3(world * glm::vec4(p, 1.0f)));
+    return out;
+}
+
+// admit() with a box, or the whole layer for a caster without one.
+bool admit(shadows::CascadeLayer& layer, const animation::Aabb& box) {
+    if (!box.empty()) return layer.admit(box);
+    layer.admit_all();
+    return true;
+}
+
+}  // namespace
+
+FrameRenderer::FrameRenderer(engine::Context& context, const engine::ShaderLibrary& shaders,
+                             const ShadowSettings& shadow_settings, const View& view)
+    : context_(&context), shaders_(&shaders), view_(view) {
+    configure(shadow_settings);
+    line_program_ = engine::build_program(shaders, context.api(), {"line.vert", "color.frag"});
+    line_view_projection_ = line_program_.uniform("uViewProjection");
+    line_color_ = line_program_.uniform("uColor");
+    line_vao_ = engine::make_vertex_array();
+    line_buffer_ = engine::make_buffer();
+    glBindVertexArray(line_vao_.get());
+    glBindBuffer(GL_ARRAY_BUFFER, line_buffer_.get());
+    glEnableVertexAttribArray(engine::attribute::position);
+    glVertexAttribPointer(engine::attribute::position, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+FrameRenderer::~FrameRenderer() = default;
+
+void FrameRenderer::configure(const ShadowSettings& next) {
+    if (const auto problem = next.validate(); !problem.empty()) throw Error(problem);
+    const bool rebuild = next.cascades != settings_.cascades || next.pcf_radius != settings_.pcf_radius;
+    if (next.cascades == 0) {
+        maps_.reset();
+    } else if (!maps_ || next.cascades != maps_->layers() || next.resolution != maps_->resolution()) {
+        maps_ = std::make_unique<shadows::ShadowMapArray>(next.resolution, next.cascades);
+        // Every caster goes through admit() below, so the layers need clearing only where the
+        // last frame drew.
+        maps_->set_footprint_clears(true);
+    }
+    settings_ = next;
+    if (next.cascades == 0) set_ = {};
+    if (rebuild) lit_.clear();
+}
+
+void FrameRenderer::set_view(const View& next) {
+    if (next.cascade_tint != view_.cascade_tint) lit_.clear();
+    view_ = next;
+}
+
+std::string FrameRenderer::lit_defines(bool shadowed) const {
+    if (!shadowed || settings_.cascades == 0) return {};
+    return shadows::shadow_defines(settings_.pcf_radius, settings_.cascades) +
+           (view_.cascade_tint ? "#define SINEW_SHOW_CASCADES 1\n" : "");
+}
+
+FrameRenderer::Lit& FrameRenderer::lit_program(int max_joints, bool shadowed) {
+    shadowed = shadowed && maps_ != nullptr;
+    for (auto& lit : lit_)
+        if (lit->max_joints == max_joints && lit->shadowed == shadowed) return *lit;
+    auto lit = std::make_unique<Lit>();
+    lit->max_joints = max_joints;
+    lit->shadowed = shadowed;
+    const std::string defines =
+        (max_joints > 0 ? "#define SINEW_MAX_JOINTS " + std::to_string(max_joints) + "\n" : std::string()) +
+        lit_defines(shadowed);
+    lit->program = engine::build_program(*shaders_, context_->api(),
+                                         {max_joints > 0 ? "skinned.vert" : "lit.vert", "lit.frag", defines});
+    lit->locate();
+    ++programs_built_;
+    lit_.push_back(std::move(lit));
+    return *lit_.back();
+}
+
+FrameRenderer::Depth& FrameRenderer::depth_program(int max_joints) {
+    for (auto& depth : depth_)
+        if (depth->max_joints == max_joints) return *depth;
+    auto depth = std::make_unique<Depth>();
+    depth->max_joints = max_joints;
+    depth->program = engine::build_program(*shaders_, context_->api(),
+                                           {"shadow_depth.vert", "shadow_depth.frag", joints_define(max_joints)});
+    depth->light_view_proj = depth->program.uniform("uLightViewProj");
+    depth->model = depth->program.uniform("uModel");
+    depth->palette = depth->program.uniform("uPalette");
+    ++programs_built_;
+    depth_.push_back(std::move(depth));
+    return *depth_.back();
+}
+
+void FrameRenderer::render(const Frame& frame) {
+    const float aspect = float(std::max(1, frame.width)) / float(std::max(1, frame.height));
+    // This frame's character boxes, from the palettes (conservative for linear blend skinning).
+    character_boxes_.resize(frame.characters.size());
+    for (std::size_t c = 0; c < frame.characters.size(); ++c) {
+        const Character& character = frame.characters[c];
+        animation::Aabb box;
+        const auto parts = character.model->parts();
+        for (std::size_t i = 0; i < parts.size(); ++i)
+            box.add(animation::skinned_bounds(parts[i].slot_bounds, character.palettes->meshes[i]));
+        character_boxes_[c] = world_box(box, character.world);
+    }
+    if (maps_) {
+        animation::Aabb bounds = frame.scene_bounds;
+        if (bounds.empty()) {
+            for (const auto& box : character_boxes_) bounds.add(box);
+            for (const auto& mesh : frame.meshes) bounds.add(mesh.bounds);
+        }
+        const shadows::CascadeCamera camera = shadows::cascade_camera(frame.camera, aspect);
+        set_ = shadows::compute_cascades(settings_.cascade_settings(), camera, frame.light.direction, bounds);
+        depth_pass(frame);
+    }
+    lit_pass(frame);
+}
+
+void FrameRenderer::depth_pass(const Frame& frame) {
+    Depth& static_depth = depth_program(0);
+    for (const Character& c : frame.characters) depth_program(c.model->max_joints());
+    maps_->render(set_, settings_.bias, [&](shadows::CascadeLayer& layer) {
+        const glm::mat4& light_view_proj = layer.cascade().light_view_proj;
+        CascadeStats& stats = stats_[std::size_t(layer.index())];
+        stats = {};
+        static_depth.program.use();
+        glUniformMatrix4fv(static_depth.light_view_proj, 1, GL_FALSE, glm::value_ptr(light_view_proj));
+        for (const StaticMesh& m : frame.meshes) {
+            if (!m.casts || !admit(layer, m.bounds)) continue;
+            cull_back_faces(m.world, m.closed);
+            glUniformMatrix4fv(static_depth.model, 1, GL_FALSE, glm::value_ptr(m.world));
+            m.mesh->draw();
+            ++stats.draws;
+            stats.triangles += std::size_t(m.mesh->index_count() / 3);
+        }
+        for (std::size_t c = 0; c < frame.characters.size(); ++c) {
+            const Character& character = frame.characters[c];
+            if (!character.casts || !admit(layer, character_boxes_[c])) continue;
+            Depth& depth = depth_program(character.model->max_joints());
+            depth.program.use();
+            glUniformMatrix4fv(depth.light_view_proj, 1, GL_FALSE, glm::value_ptr(light_view_proj));
+            glUniformMatrix4fv(depth.model, 1, GL_FALSE, glm::value_ptr(character.world));
+            const auto parts = character.model->parts();
+            for (std::size_t i = 0; i < parts.size(); ++i) {
+                const auto& palette = character.palettes->meshes[i];
+                if (palette.empty()) continue;
+                cull_back_faces(character.world, parts[i].closed);
+                engine::upload_palette(depth.palette, palette);
+                parts[i].mesh.draw();
+                ++stats.draws;
+                stats.triangles += std::size_t(parts[i].mesh.index_count() / 3);
+            }
+        }
+    });
+}
+
+void FrameRenderer::lit_pass(const Frame& frame) {
+    const float aspect = float(std::max(1, frame.width)) / float(std::max(1, frame.height));
+    const glm::mat4 view = frame.camera.view(), projection = frame.camera.projection(aspect);
+    const glm::vec3 light_view = glm::vec3(view * glm::vec4(frame.light.position, 1.0f));
+    const shadows::ShadowSampling sampling{settings_.bias.normal_offset_texels};
+    glClearColor(view_.clear_color.r, view_.clear_color.g, view_.clear_color.b, view_.clear_color.a);
+    glDepthMask(GL_TRUE);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_BLEND);
+    // Imported meshes are not always closed or consistently wound: draw both sides.
+    glDisable(GL_CULL_FACE);
+    const bool wireframe = view_.wireframe && !context_->is_gles();
+
+    // Nearest first, as a game would sort: the characters, then the static meshes in the order
+    // given, so early depth rejection spares the ground the pixels in front of it.
+    for (const Character& character : frame.characters) {
+        Lit& lit = lit_program(character.model->max_joints(), character.receives);
+        lit.program.use();
+        if (lit.shadowed) lit.shadow.apply(set_, *maps_, shadow_unit, sampling);
+        glUniformMatrix4fv(lit.model, 1, GL_FALSE, glm::value_ptr(character.world));
+        glUniformMatrix4fv(lit.view, 1, GL_FALSE, glm::value_ptr(view));
+        glUniformMatrix4fv(lit.projection, 1, GL_FALSE, glm::value_ptr(projection));
+        glUniform3fv(lit.light, 1, glm::value_ptr(light_view));
+        lit.set_phong(character.phong, glm::vec3(0.0f));
+        glUniform1i(lit.texture, 0);
+        if (wireframe) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+        const auto parts = character.model->parts();
+        for (std::size_t i = 0; i < parts.size(); ++i) {
+            const auto& part = parts[i];
+            glUniform4fv(lit.color, 1, glm::value_ptr(part.base_color));
+            glUniform1i(lit.use_texture, part.texture ? 1 : 0);
+            if (part.texture) part.texture->bind(0);
+            engine::upload_palette(lit.palette, character.palettes->meshes[i]);
+            part.mesh.draw();
+        }
+        if (wireframe) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    }
+
+    const Lit* current = nullptr;
+    for (const StaticMesh& m : frame.meshes) {
+        Lit& lit = lit_program(0, m.receives);
+        if (&lit != current) {
+            current = &lit;
+            lit.program.use();
+            if (lit.shadowed) lit.shadow.apply(set_, *maps_, shadow_unit, sampling);
+            glUniformMatrix4fv(lit.projection, 1, GL_FALSE, glm::value_ptr(projection));
+            glUniform3fv(lit.light, 1, glm::value_ptr(light_view));
+            glUniform1i(lit.texture, 0);
+        }
+        const glm::mat4 model_view = view * m.world;
+        const glm::mat4 normal = glm::transpose(glm::inverse(model_view));
+        glUniformMatrix4fv(lit.model, 1, GL_FALSE, glm::value_ptr(m.world));
+        glUniformMatrix4fv(lit.model_view, 1, GL_FALSE, glm::value_ptr(model_view));
+        glUniformMatrix4fv(lit.normal, 1, GL_FALSE, glm::value_ptr(normal));
+        glUniform4fv(lit.color, 1, glm::value_ptr(m.material.color));
+        lit.set_phong(m.material.phong, m.material.emissive);
+        glUniform1i(lit.use_texture, m.material.texture ? 1 : 0);
+        if (m.material.texture) m.material.texture->bind(0);
+        m.mesh->draw();
+    }
+
+    if (view_.skeleton) draw_skeletons(frame, projection * view);
+}
+
+void FrameRenderer::draw_skeletons(const Frame& frame, const glm::mat4& view_projection) {
+    line_points_.clear();
+    for (const Character& character : frame.characters) {
+        const auto& skeleton = character.model->model().skeleton;
+        if (character.joint_models.size() < skeleton.size()) continue;
+        for (std::size_t j = 0; j < skeleton.size(); ++j) {
+            const auto parent = skeleton.parent(j);
+            if (parent < 0) continue;
+            line_points_.push_back(glm::vec3(character.world * character.joint_models[std::size_t(parent)][3]));
+            line_points_.push_back(glm::vec3(character.world * character.joint_models[j][3]));
+        }
+    }
+    if (line_points_.empty()) return;
+    glBindBuffer(GL_ARRAY_BUFFER, line_buffer_.get());
+    const auto bytes = GLsizeiptr(line_points_.size() * sizeof(glm::vec3));
+    if (line_points_.size() > line_capacity_) {
+        line_capacity_ = line_points_.capacity();
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(line_capacity_ * sizeof(glm::vec3)), nullptr, GL_STREAM_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, line_points_.data());
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    line_program_.use();
+    const glm::vec4 color{1.0f, 0.9f, 0.2f, 1.0f};
+    glUniformMatrix4fv(line_view_projection_, 1, GL_FALSE, glm::value_ptr(view_projection));
+    glUniform4fv(line_color_, 1, glm::value_ptr(color));
+    // Over the frame, whatever is in front.
+    glDisable(GL_DEPTH_TEST);
+    glBindVertexArray(line_vao_.get());
+    glDrawArrays(GL_LINES, 0, GLsizei(line_points_.size()));
+    glBindVertexArray(0);
+    glEnable(GL_DEPTH_TEST);
+}
+
+raster::Image FrameRenderer::shadow_maps_image(int cell_size) const {
+    if (!maps_) throw Error("shadow maps: the renderer has no shadows (cascades 0)");
+    if (!map_view_) map_view_ = std::make_unique<shadows::ShadowMapView>(*shaders_, context_->api());
+    return map_view_->render(*maps_, cell_size, set_.count);
+}
+
+}  // namespace sinew::renderer

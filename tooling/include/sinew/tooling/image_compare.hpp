@@ -1,0 +1,44 @@
+#pragma once
+// Image comparison for tests and tools (`sinew compare`, `sinew validate`, the golden tests):
+// OpenImageIO's ImageBufAlgo::compare, idiff's verdict, difference images and contact sheets.
+// Not part of the runtime: only the sinew command and the tests link sinew_tooling.
+#include <sinew/raster/image.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace sinew::tooling {
+
+using raster::Image;
+
+// ImageBufAlgo::compare on values in [0, 1]; a pixel fails when any channel differs by more
+// than fail_threshold.
+struct ImageComparison {
+    double max_error = 0;
+    double mean_error = 0;
+    double psnr = 0;
+    std::size_t failing_pixels = 0;
+    std::size_t pixels = 0;
+    int max_x = 0, max_y = 0;
+};
+ImageComparison compare_images(const Image& actual, const Image& expected, double fail_threshold);
+
+// idiff's verdict: at most fail_percent of the pixels fail, and none is off by more than
+// hard_fail.
+struct CompareThresholds {
+    double fail = 1.0 / 255.0;
+    double fail_percent = 0.0;
+    double hard_fail = 1.0;
+};
+ImageComparison compare_images(const Image& actual, const Image& expected, const CompareThresholds& thresholds);
+bool passes(const ImageComparison& comparison, const CompareThresholds& thresholds);
+double failing_percent(const ImageComparison& comparison);
+
+// Images in a grid, each scaled to fit a cell of cell_width (height kept in proportion to the
+// first image), on a dark background with a gap between cells.
+Image contact_sheet(const std::vector<Image>& images, int columns, int cell_width);
+
+// Per-pixel absolute difference, scaled so small errors are visible.
+Image difference_image(const Image& a, const Image& b, float scale = 8.0f);
+
+}  // namespace sinew::tooling

@@ -1,0 +1,27 @@
+#pragma once
+// The GPU's skinned positions of one mesh in model space (before the world matrix), captured
+// from skinned.vert by transform feedback: what the tests compare with the CPU reference. Test
+// tooling: the runtime never compiles this program.
+#include <sinew/engine/shader.hpp>
+#include <sinew/engine/skinned_model.hpp>
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace sinew::tooling {
+
+class SkinningCapture {
+public:
+    SkinningCapture(const engine::ShaderLibrary& shaders, engine::Api api, const engine::SkinnedModel& model);
+
+    // Needs a complete draw framebuffer bound (headless contexts have no default one).
+    std::vector<glm::vec3> positions(const engine::ModelPalettes& palettes, std::size_t mesh) const;
+
+private:
+    const engine::SkinnedModel* model_;
+    engine::Program program_;
+};
+
+}  // namespace sinew::tooling
