@@ -3,7 +3,8 @@ include(GoogleTest)
 
 set(SINEW_ASSIMP_MODELS /usr/share/assimp/models CACHE PATH "assimp-testmodels folder")
 
-# One GoogleTest binary per module, from the files named <module>_*.cpp in tests/unit/.
+# One GoogleTest binary per module, from the files named <module>_*.cpp in tests/unit/. The
+# renderer module holds the tests that need a GL context of the engine, the renderer and adoption.
 function(sinew_unit_test module)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}_*.cpp)
   if(NOT sources)
@@ -22,7 +23,7 @@ sinew_unit_test(animation sinew::animation sinew::demo)
 sinew_unit_test(import sinew::import)
 sinew_unit_test(raster sinew::raster sinew_tooling)
 sinew_unit_test(cascades sinew::shadows sinew::platform PkgConfig::epoxy)
-sinew_unit_test(engine sinew::engine sinew::platform sinew_tooling PkgConfig::epoxy)
+sinew_unit_test(engine sinew::engine sinew_tooling)
 sinew_unit_test(renderer sinew::renderer sinew::platform sinew::demo PkgConfig::epoxy)
 sinew_unit_test(cli sinew_cli)
 
