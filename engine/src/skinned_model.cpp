@@ -5,7 +5,6 @@
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
 
-#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -117,10 +116,13 @@ SkinnedModel::SkinnedModel(Context& context, const animation::Model& model) : mo
     }
 }
 
-void SkinnedModel::draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world,
-                             bool cull_closed) const {
-    const GLint palette = program.uniform("uPalette");
-    glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, glm::value_ptr(world));
+SkinningUniforms::SkinningUniforms(const Program& program)
+    : palette(program.uniform("uPalette")), model(program.uniform("uModel")) {}
+
+int SkinnedModel::draw_with(const SkinningUniforms& uniforms, const ModelPalettes& palettes, const glm::mat4& world,
+                            bool cull_closed) const {
+    glUniformMatrix4fv(uniforms.model, 1, GL_FALSE, glm::value_ptr(world));
+    int drawn = 0;
     // No glGet here: it would stall a threaded driver once per draw. The caller owns the state
     // (shadows' depth pass saves and restores it once).
     if (cull_closed) {
@@ -135,13 +137,15 @@ void SkinnedModel::draw_with(const Program& program, const ModelPalettes& palett
             else
                 glDisable(GL_CULL_FACE);
         }
-        upload_palette(palette, palettes.meshes[i]);
+        upload_palette(uniforms.palette, palettes.meshes[i]);
         meshes_[i].mesh.draw();
+        ++drawn;
     }
     if (cull_closed) {
         glDisable(GL_CULL_FACE);
         glCullFace(GL_BACK);
     }
+    return drawn;
 }
 
 }  // namespace sinew::engine

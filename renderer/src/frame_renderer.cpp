@@ -9,14 +9,13 @@
 namespace sinew::renderer {
 
 std::string ShadowSettings::validate() const {
+    if (cascades < 0 || cascades > shadows::max_cascades)
+        return "shadows: " + std::to_string(cascades) + " cascades is outside 0.." + std::to_string(shadows::max_cascades);
     if (cascades == 0) return {};
-    if (const auto problem = cascade_settings().validate(); !problem.empty()) return problem;
     if (pcf_radius < 0 || pcf_radius > shadows::max_pcf_radius)
         return "shadows: PCF radius " + std::to_string(pcf_radius) + " is outside 0.." +
                std::to_string(shadows::max_pcf_radius);
-    if (cascades < 0 || cascades > shadows::max_cascades)
-        return "shadows: " + std::to_string(cascades) + " cascades is outside 0.." + std::to_string(shadows::max_cascades);
-    return {};
+    return cascade_settings().validate();
 }
 
 shadows::CascadeSettings ShadowSettings::cascade_settings() const {
@@ -71,7 +70,8 @@ struct FrameRenderer::Lit {
 struct FrameRenderer::Depth {
     int max_joints = 0;
     engine::Program program;
-    std::int32_t light_view_proj = -1, model = -1, palette = -1;
+    std::int32_t light_view_proj = -1;
+    engine::SkinningUniforms skinning;  // uModel and, when skinned, uPalette
 };
 
 namespace {
@@ -181,8 +181,7 @@ FrameRenderer::Depth& FrameRenderer::depth_program(int max_joints) {
     depth->program = engine::build_program(*shaders_, context_->api(),
                                            {"shadow_depth.vert", "shadow_depth.frag", joints_define(max_joints)});
     depth->light_view_proj = depth->program.uniform("uLightViewProj");
-    depth->model = depth->program.uniform("uModel");
-    depth->palette = depth->program.uniform("uPalette");
+    depth->skinning = engine::SkinningUniforms(depth->program);
     ++programs_built_;
     depth_.push_back(std::move(depth));
     return *depth_.back();
@@ -225,7 +224,7 @@ void FrameRenderer::depth_pass(const Frame& frame) {
         for (const StaticMesh& m : frame.meshes) {
             if (!m.casts || !admit(layer, m.bounds)) continue;
             cull_back_faces(m.world, m.closed);
-            glUniformMatrix4fv(static_depth.model, 1, GL_FALSE, glm::value_ptr(m.world));
+            glUniformMatrix4fv(static_depth.skinning.model, 1, GL_FALSE, glm::value_ptr(m.world));
             m.mesh->draw();
             ++stats.draws;
             stats.triangles += std::size_t(m.mesh->index_count() / 3);
@@ -236,17 +235,8 @@ void FrameRenderer::depth_pass(const Frame& frame) {
             Depth& depth = depth_program(character.model->max_joints());
             depth.program.use();
             glUniformMatrix4fv(depth.light_view_proj, 1, GL_FALSE, glm::value_ptr(light_view_proj));
-            glUniformMatrix4fv(depth.model, 1, GL_FALSE, glm::value_ptr(character.world));
-            const auto parts = character.model->parts();
-            for (std::size_t i = 0; i < parts.size(); ++i) {
-                const auto& palette = character.palettes->meshes[i];
-                if (palette.empty()) continue;
-                cull_back_faces(character.world, parts[i].closed);
-                engine::upload_palette(depth.palette, palette);
-                parts[i].mesh.draw();
-                ++stats.draws;
-                stats.triangles += std::size_t(parts[i].mesh.index_count() / 3);
-            }
+            stats.draws += character.model->draw_with(depth.skinning, *character.palettes, character.world, true);
+            for (const auto& part : character.model->parts()) stats.triangles += std::size_t(part.mesh.index_count() / 3);
         }
     });
 }

@@ -331,10 +331,13 @@ DepthPrograms build_depth_programs(const engine::ShaderLibrary& library, engine:
     return p;
 }
 
-void set_depth_uniforms(const engine::Program& program, const glm::mat4& light_view_proj, const glm::mat4& model) {
-    program.use();
-    glUniformMatrix4fv(program.uniform("uLightViewProj"), 1, GL_FALSE, &light_view_proj[0][0]);
-    glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
+DepthUniforms::DepthUniforms(const engine::Program& program)
+    : program_(program.id()), light_view_proj_(program.uniform("uLightViewProj")), model_(program.uniform("uModel")) {}
+
+void DepthUniforms::set(const glm::mat4& light_view_proj, const glm::mat4& model) const {
+    glUseProgram(program_);
+    glUniformMatrix4fv(light_view_proj_, 1, GL_FALSE, &light_view_proj[0][0]);
+    glUniformMatrix4fv(model_, 1, GL_FALSE, &model[0][0]);
 }
 
 }  // namespace sinew::shadows

@@ -85,14 +85,19 @@ void ShadowUniforms::apply(const CascadeSet& set, const ShadowMapArray& maps, in
     glUniform3fv(colors_, max_cascades, &cascade_colors[0][0]);
 }
 
-void set_shadow_uniforms(const engine::Program& program, const CascadeSet& set, const ShadowMapArray& maps,
-                         int texture_unit, const ShadowSampling& sampling) {
-    ShadowUniforms(program).apply(set, maps, texture_unit, sampling);
-}
+SingleShadowUniforms::SingleShadowUniforms(const engine::Program& p)
+    : program_(p.id()),
+      map_(p.uniform("uShadowMapSingle")),
+      matrix_(p.uniform("uShadowMatrixSingle")),
+      normal_offset_(p.uniform("uShadowSingleNormalOffset")),
+      texel_(p.uniform("uShadowSingleTexelSize")),
+      perspective_(p.uniform("uShadowSinglePerspective")),
+      position_(p.uniform("uShadowSingleLightPosition")),
+      direction_(p.uniform("uShadowSingleLightDirection")) {}
 
-void set_single_shadow_uniforms(const engine::Program& p, const LightMatrices& light, const ShadowMap& map,
-                                int texture_unit, const ShadowSampling& sampling) {
-    p.use();
+void SingleShadowUniforms::apply(const LightMatrices& light, const ShadowMap& map, int texture_unit,
+                                 const ShadowSampling& sampling) const {
+    glUseProgram(program_);
     glActiveTexture(GLenum(GL_TEXTURE0 + texture_unit));
     glBindTexture(GL_TEXTURE_2D, map.texture());
     glActiveTexture(GL_TEXTURE0);
@@ -100,13 +105,13 @@ void set_single_shadow_uniforms(const engine::Program& p, const LightMatrices& l
     // Directional: a constant offset; spot: texels grow with the distance from the light.
     const glm::vec2 offset = light.perspective ? glm::vec2(0.0f, sampling.normal_offset_texels * light.texel_per_distance)
                                                : glm::vec2(sampling.normal_offset_texels * light.texel_world_size, 0.0f);
-    glUniform1i(p.uniform("uShadowMapSingle"), texture_unit);
-    glUniformMatrix4fv(p.uniform("uShadowMatrixSingle"), 1, GL_FALSE, &matrix[0][0]);
-    glUniform2fv(p.uniform("uShadowSingleNormalOffset"), 1, &offset[0]);
-    glUniform1f(p.uniform("uShadowSingleTexelSize"), map.resolution() > 0 ? 1.0f / float(map.resolution()) : 0.0f);
-    glUniform1i(p.uniform("uShadowSinglePerspective"), light.perspective ? 1 : 0);
-    glUniform3fv(p.uniform("uShadowSingleLightPosition"), 1, &light.position[0]);
-    glUniform3fv(p.uniform("uShadowSingleLightDirection"), 1, &light.direction[0]);
+    glUniform1i(map_, texture_unit);
+    glUniformMatrix4fv(matrix_, 1, GL_FALSE, &matrix[0][0]);
+    glUniform2fv(normal_offset_, 1, &offset[0]);
+    glUniform1f(texel_, map.resolution() > 0 ? 1.0f / float(map.resolution()) : 0.0f);
+    glUniform1i(perspective_, light.perspective ? 1 : 0);
+    glUniform3fv(position_, 1, &light.position[0]);
+    glUniform3fv(direction_, 1, &light.direction[0]);
 }
 
 }  // namespace sinew::shadows

@@ -114,7 +114,7 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
         glUniformMatrix4fv(flat.uniform("uView"), 1, GL_FALSE, glm::value_ptr(view));
         glUniformMatrix4fv(flat.uniform("uProjection"), 1, GL_FALSE, glm::value_ptr(projection));
         glUniform4f(flat.uniform("uColor"), 1.0f, 1.0f, 1.0f, 1.0f);
-        gpu.draw_with(flat, palettes, glm::mat4(1.0f));
+        gpu.draw_with(engine::SkinningUniforms(flat), palettes, glm::mat4(1.0f));
         const raster::Image gpu_image = target.read();
         context->check_errors(std::string("silhouette ") + label);
 
@@ -123,7 +123,7 @@ TEST_P(Silhouette, GpuFrameMatchesSoftwareRasterizer) {
         ASSERT_TRUE(gpu.closed(0));
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glCullFace(GL_FRONT);
-        gpu.draw_with(flat, palettes, glm::mat4(1.0f), true);
+        gpu.draw_with(engine::SkinningUniforms(flat), palettes, glm::mat4(1.0f), true);
         const raster::Image culled = target.read();
         GLint cull_mode = 0;
         glGetIntegerv(GL_CULL_FACE_MODE, &cull_mode);

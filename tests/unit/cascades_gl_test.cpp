@@ -74,7 +74,7 @@ protected:
             layer.admit_all();  // the objects have no boxes: every caster goes into every layer
             for (const Object& o : objects) {
                 if (!o.caster) continue;
-                set_depth_uniforms(depth_.static_mesh, layer.cascade().light_view_proj, o.model);
+                DepthUniforms(depth_.static_mesh).set(layer.cascade().light_view_proj, o.model);
                 o.mesh->draw();
             }
         });
@@ -93,7 +93,7 @@ protected:
         ShadowSampling sampling;
         sampling.normal_offset_texels = bias.normal_offset_texels;
         const engine::Program& term = wide_kernel_ ? term_3x3_ : term_;
-        set_shadow_uniforms(term, set, maps, 1, sampling);
+        ShadowUniforms(term).apply(set, maps, 1, sampling);
         const glm::mat4 view = view_camera.view(), projection = view_camera.projection(aspect);
         glUniformMatrix4fv(term.uniform("uView"), 1, GL_FALSE, &view[0][0]);
         glUniformMatrix4fv(term.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
@@ -390,16 +390,16 @@ TEST_P(ShadowGl, SingleMapShadowLandsWhereTheLightProjectionSays) {
     };
     for (const LightMatrices& light : lights) {
         map.render(light, DepthBias{}, [&](const LightMatrices& l) {
-            set_depth_uniforms(depth_.static_mesh, l.view_proj, box);
+            DepthUniforms(depth_.static_mesh).set(l.view_proj, box);
             cube_.draw();
-            set_depth_uniforms(depth_.static_mesh, l.view_proj, glm::mat4(1));
+            DepthUniforms(depth_.static_mesh).set(l.view_proj, glm::mat4(1));
             plane_.draw();
         });
         target_.bind();
         glClearColor(0, 0, 0, 1);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glEnable(GL_DEPTH_TEST);
-        set_single_shadow_uniforms(program, light, map, 2);
+        SingleShadowUniforms(program).apply(light, map, 2);
         const glm::mat4 view = camera.view(), projection = camera.projection(aspect), model(1.0f);
         glUniformMatrix4fv(program.uniform("uView"), 1, GL_FALSE, &view[0][0]);
         glUniformMatrix4fv(program.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
@@ -466,6 +466,7 @@ TEST_P(ShadowGl, SkinnedCasterShadowFollowsItsPalette) {
     const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0},
                                             Aabb{{-20, -0.1f, -20}, {20, 4.0f, 20}});
     ShadowMapArray maps(settings.resolution, 1);
+    maps.set_footprint_clears(true);  // the footprint of the last shift is all this render clears
     auto pixel_of = [&](glm::vec3 p) {
         const glm::vec4 clip = camera.view_projection(aspect) * glm::vec4(p, 1);
         const glm::vec2 ndc = glm::vec2(clip) / clip.w;
@@ -479,7 +480,7 @@ TEST_P(ShadowGl, SkinnedCasterShadowFollowsItsPalette) {
         const Aabb box{{shift - 1.0f, 1.5f, -1.0f}, {shift + 1.0f, 3.5f, 1.0f}};
         maps.render(set, DepthBias{}, [&](CascadeLayer& layer) {
             ASSERT_TRUE(layer.admit(box));
-            set_depth_uniforms(depth_.skinned_mesh, layer.cascade().light_view_proj, glm::mat4(1));
+            DepthUniforms(depth_.skinned_mesh).set(layer.cascade().light_view_proj, glm::mat4(1));
             glUniform4fv(depth_.skinned_mesh.uniform("uPalette"), 3, &palette[0][0]);
             skinned.draw();
         });
@@ -552,6 +553,7 @@ TEST_P(ShadowGl, FootprintClearsLeaveTheLayersAFullClearWould) {
     settings.count = 3;
     settings.resolution = 512;
     ShadowMapArray tracked(settings.resolution, settings.count);
+    tracked.set_footprint_clears(true);
     const ShadowMapView view(library_, GetParam());
     const Aabb scene{{-30, -0.1f, -40}, {30, 6.0f, 10}};
     auto fill = [&](ShadowMapArray& maps, const CascadeSet& set, const std::vector<Aabb>& boxes) {
@@ -559,7 +561,7 @@ TEST_P(ShadowGl, FootprintClearsLeaveTheLayersAFullClearWould) {
             for (const Aabb& b : boxes) {
                 if (!layer.admit(b)) continue;
                 const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1), (b.min + b.max) * 0.5f), b.max - b.min);
-                set_depth_uniforms(depth_.static_mesh, layer.cascade().light_view_proj, model);
+                DepthUniforms(depth_.static_mesh).set(layer.cascade().light_view_proj, model);
                 cube_.draw();  // make_cube(0.5): the unit box, scaled to b
             }
         });

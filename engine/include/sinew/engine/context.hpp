@@ -24,8 +24,8 @@ struct ContextDesc {
     int width = 256;   // window size; headless contexts have no default framebuffer
     int height = 256;
     std::string title = "sinew";
-    // KHR_debug output into log, errors counted. On by default for the contexts
-    // sinew::platform makes (sinew owns them); off by default when adopting a game's context.
+    // KHR_debug output into log, errors counted: the contexts sinew::platform makes are sinew's
+    // own (adopting a game's context takes an AdoptDesc, where it is off unless asked).
     bool debug = true;
     LogSink log;         // defaults to stderr
     bool visible = true;

@@ -51,6 +51,13 @@ ModelPalettes make_palettes(const animation::Model& model);
 // From model-space joint matrices (LocalToModelJob's output). No allocation.
 void compute_palettes(const animation::Model& model, std::span<const glm::mat4> joint_models, ModelPalettes& out);
 
+// The uniforms draw_with sets in a program that includes skinning.glsl, looked up once.
+struct SkinningUniforms {
+    SkinningUniforms() = default;
+    explicit SkinningUniforms(const Program& program);  // uPalette, uModel
+    std::int32_t palette = -1, model = -1;
+};
+
 // A model's GPU data: its meshes, textures and materials. It compiles no program: the frame
 // renderer (renderer::FrameRenderer) draws it lit and into the shadow cascades, and a game with
 // its own shaders draws it through draw_with().
@@ -74,12 +81,13 @@ public:
     std::span<const Part> parts() const { return meshes_; }
     const animation::Model& model() const { return *model_; }
 
-    // Draws every mesh with `program` (which includes skinning.glsl) after uploading each mesh's
-    // palette to uPalette and setting uModel: for games with their own shaders. With
-    // cull_closed, the back faces of closed meshes are culled (front faces counter-clockwise,
-    // flipped when `world` mirrors), then face culling is left off (GL_BACK, GL_CCW).
-    void draw_with(const Program& program, const ModelPalettes& palettes, const glm::mat4& world,
-                   bool cull_closed = false) const;
+    // Draws every mesh with the bound program (which includes skinning.glsl), setting uModel
+    // and uploading each mesh's palette to uPalette: the depth passes, and games with their own
+    // shaders. With cull_closed, the back faces of closed meshes are culled (front faces
+    // counter-clockwise, flipped when `world` mirrors), then face culling is left off (GL_BACK,
+    // GL_CCW). Returns the meshes drawn (those with a palette).
+    int draw_with(const SkinningUniforms& uniforms, const ModelPalettes& palettes, const glm::mat4& world,
+                  bool cull_closed = false) const;
     // Does mesh i enclose a volume (animation::encloses_volume)?
     bool closed(std::size_t mesh) const { return meshes_[mesh].closed; }
     std::size_t mesh_count() const { return meshes_.size(); }

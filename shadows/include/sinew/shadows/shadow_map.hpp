@@ -11,7 +11,7 @@
 // cascade with that layer bound and ready; for each caster the caller asks layer.admit(box),
 // and for those admitted binds a depth program (DepthPrograms: shadow_depth.vert with and
 // without SINEW_SKINNED), sets uLightViewProj to layer.cascade().light_view_proj
-// (set_depth_uniforms) and draws.
+// (DepthUniforms) and draws.
 //
 // admit() culls (cascade_touches). By default every render clears each layer whole, so
 // whatever the callback draws, nothing stale survives into the next frame. With
@@ -202,7 +202,17 @@ struct DepthPrograms {
 };
 DepthPrograms build_depth_programs(const engine::ShaderLibrary& library, engine::Api api);
 
-// Uses the program and sets uLightViewProj and uModel.
-void set_depth_uniforms(const engine::Program& program, const glm::mat4& light_view_proj, const glm::mat4& model);
+// A depth program's uLightViewProj and uModel, looked up once.
+class DepthUniforms {
+public:
+    DepthUniforms() = default;
+    explicit DepthUniforms(const engine::Program& program);
+    // Uses the program and sets both.
+    void set(const glm::mat4& light_view_proj, const glm::mat4& model) const;
+
+private:
+    std::uint32_t program_ = 0;
+    std::int32_t light_view_proj_ = -1, model_ = -1;
+};
 
 }  // namespace sinew::shadows

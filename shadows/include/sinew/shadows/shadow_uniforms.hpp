@@ -51,13 +51,20 @@ private:
           light_ = -1, colors_ = -1;
 };
 
-// The one-call form: looks the locations up each time.
-void set_shadow_uniforms(const engine::Program& program, const CascadeSet& set, const ShadowMapArray& maps,
-                         int texture_unit, const ShadowSampling& sampling = {});
+// shaders/shadow_single.glsl's uniforms in one program, looked up once, for one directional or
+// spot light's map.
+class SingleShadowUniforms {
+public:
+    SingleShadowUniforms() = default;
+    explicit SingleShadowUniforms(const engine::Program& program);
 
-// shaders/shadow_single.glsl's uniforms for one directional or spot light's map (uses the
-// program, binds the map to texture_unit).
-void set_single_shadow_uniforms(const engine::Program& program, const LightMatrices& light, const ShadowMap& map,
-                                int texture_unit, const ShadowSampling& sampling = {});
+    // Uses the program, binds the map to texture_unit and sets every shadow_single.glsl uniform.
+    void apply(const LightMatrices& light, const ShadowMap& map, int texture_unit, const ShadowSampling& sampling = {}) const;
+
+private:
+    std::uint32_t program_ = 0;
+    std::int32_t map_ = -1, matrix_ = -1, normal_offset_ = -1, texel_ = -1, perspective_ = -1, position_ = -1,
+                 direction_ = -1;
+};
 
 }  // namespace sinew::shadows

@@ -1,5 +1,5 @@
 #pragma once
-// The cascade tints: the C++ diagram draws with them and set_shadow_uniforms passes the same
+// The cascade tints: the C++ diagram draws with them and ShadowUniforms passes the same
 // list to shadow.glsl (uShadowCascadeColors), so both views agree.
 #include <sinew/shadows/cascades.hpp>
 
