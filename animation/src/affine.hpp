@@ -2,6 +2,10 @@
 // Affine helpers shared by the jobs (private to the library).
 #include <sinew/animation/transform.hpp>
 
+#include <glm/gtc/quaternion.hpp>
+
+#include <cmath>
+
 namespace sinew::animation::detail {
 
 // T * R * S without building three matrices.
@@ -27,5 +31,31 @@ inline glm::mat4 affine_multiply(const glm::mat4& a, const glm::mat4& b) {
     r[3] = a[0] * b[3].x + a[1] * b[3].y + a[2] * b[3].z + a[3];
     return r;
 }
+
+// The rotation of an affine matrix: its columns normalised (a mirror folded into x), as a
+// unit quaternion. Exact for rotation times scale; shear is lost.
+inline glm::quat rotation_of(const glm::mat4& m) {
+    glm::mat3 r(m);
+    for (int c = 0; c < 3; ++c) {
+        const float len = std::sqrt(glm::dot(r[c], r[c]));
+        if (len > 1e-20f) r[c] /= len;
+    }
+    if (glm::determinant(r) < 0.0f) r[0] = -r[0];
+    return glm::normalize(glm::quat_cast(r));
+}
+
+// The shortest turn taking unit vector a to unit vector b; half a turn about some axis
+// perpendicular to a when they are opposite.
+inline glm::quat from_to(const glm::vec3& a, const glm::vec3& b) {
+    const float c = glm::dot(a, b);
+    if (c < -0.999999f) {
+        glm::vec3 axis = glm::cross(std::abs(a.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0), a);
+        return glm::quat(0.0f, glm::normalize(axis));
+    }
+    const glm::vec3 axis = glm::cross(a, b);
+    return glm::normalize(glm::quat(1.0f + c, axis.x, axis.y, axis.z));
+}
+
+inline bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace sinew::animation::detail

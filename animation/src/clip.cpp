@@ -142,3 +142,20 @@ std::size_t Clip::key_bytes() const {
 }
 
 }  // namespace sinew::animation
+
+namespace sinew::animation {
+
+void Clip::add_float_track(FloatTrack track) {
+    if (track.name().empty()) throw Error("Clip '" + name_ + "': a float track needs a name");
+    if (find_float_track(track.name()))
+        throw Error("Clip '" + name_ + "': there is already a float track named '" + track.name() + "'");
+    float_tracks_.push_back(std::move(track));
+}
+
+const FloatTrack* Clip::find_float_track(std::string_view name) const {
+    for (const FloatTrack& t : float_tracks_)
+        if (t.name() == name) return &t;
+    return nullptr;
+}
+
+}  // namespace sinew::animation

@@ -291,6 +291,13 @@ Model make_character() {
     model.source = "demo character";
     model.skeleton = Skeleton(std::move(names), std::move(parents), std::move(rest), std::move(inverse_bind));
     model.clips.push_back(bake("walk", 1.0f, walk));
+    // Footsteps: a foot's contact track is 1 from its touchdown (the ankle's lowest point, at
+    // 0.047 s for the left foot and 0.547 s for the right, authored as 0.05 and 0.55) until the
+    // other foot's. The rising edges are the footstep events.
+    model.clips.back().add_float_track(
+        FloatTrack("left_foot_contact", {0.0f, 0.05f, 0.55f}, {0.0f, 1.0f, 0.0f}, Interpolation::step));
+    model.clips.back().add_float_track(
+        FloatTrack("right_foot_contact", {0.0f, 0.05f, 0.55f}, {1.0f, 0.0f, 1.0f}, Interpolation::step));
     model.clips.push_back(bake("idle", 2.0f, idle));
     model.clips.push_back(bake("wave", 1.5f, wave));
     model.meshes.push_back(std::move(mesh));
@@ -309,6 +316,13 @@ std::vector<float> upper_body_mask(const Skeleton& skeleton) {
         if (j >= 0) mask[std::size_t(j)] = 1.0f;
     }
     return mask;
+}
+
+MotionTrack make_walk_motion() {
+    // The walk is in place: while a foot is in contact (0.05 s to 0.55 s) its ankle moves back
+    // by 0.3487 along -Z, so the body moves forward by twice that per loop, evenly.
+    constexpr float stride = 2.0f * 0.3487f;
+    return MotionTrack("walk", 1.0f, {0.0f, 1.0f}, {glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, stride)}, {0.0f, 0.0f});
 }
 
 }  // namespace sinew::demo

@@ -8,21 +8,18 @@
 // linear key costs 12 (vec3) or 16 (quat) bytes of value plus 4 bytes of time, or 4/3 bytes of
 // time when T, R and S share their times: 14.67 bytes per key on average in that case, 17.33
 // otherwise. Cubic keys store in-tangent, value, out-tangent (3x the value bytes).
+#include <sinew/animation/float_track.hpp>
+#include <sinew/animation/interpolation.hpp>
 #include <sinew/animation/transform.hpp>
 
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sinew::animation {
-
-enum class Interpolation : std::uint8_t {
-    step,    // value of the last key at or before t
-    linear,  // lerp for vectors, shortest-path slerp for rotations
-    cubic,   // glTF CUBICSPLINE: Hermite with per-key in/out tangents (values are per second)
-};
 
 enum class Channel : std::uint8_t { translation = 0, rotation = 1, scale = 2 };
 
@@ -72,6 +69,13 @@ public:
     std::size_t key_bytes() const;
     std::size_t header_bytes() const { return tracks_.size() * sizeof(TrackHeader); }
 
+    // Float tracks (events, curves), in the order added. add_float_track throws sinew::Error
+    // naming the clip when the name is empty or already taken (the track checks its keys).
+    void add_float_track(FloatTrack track);
+    std::span<const FloatTrack> float_tracks() const { return float_tracks_; }
+    // The track with that name, or nullptr.
+    const FloatTrack* find_float_track(std::string_view name) const;
+
     // Raw access for the sampler: tracks are joint-major, 3 per joint (T, R, S).
     std::span<const TrackHeader> tracks() const { return tracks_; }
     std::span<const float> times() const { return times_; }
@@ -92,6 +96,7 @@ private:
     std::vector<glm::vec3> translations_;
     std::vector<glm::quat> rotations_;
     std::vector<glm::vec3> scales_;
+    std::vector<FloatTrack> float_tracks_;
 };
 
 }  // namespace sinew::animation
