@@ -82,7 +82,7 @@ bool AimIKJob::run() const {
         }
         *reached = hit;
     }
-    glm::quat local = glm::normalize(glm::inverse(r) * turn * r);
+    glm::quat local = distance > tiny ? glm::normalize(glm::inverse(r) * turn * r) : glm::quat(1, 0, 0, 0);
     if (weight <= 0.0f)
         local = glm::quat(1, 0, 0, 0);
     else if (weight < 1.0f)
