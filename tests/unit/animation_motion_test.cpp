@@ -123,6 +123,8 @@ TEST(TwoBoneIK, ReachableTargetsAreReachedAndBonesKeepTheirLength) {
             const glm::vec3 line = glm::normalize(target - p.position(leg.start));
             const glm::vec3 knee = p.position(leg.middle) - p.position(leg.start);
             EXPECT_GT(glm::dot(knee - line * glm::dot(knee, line), glm::vec3(0, 0, 1)), 0.0f);
+            // And about its hinge the way a knee bends, not folded backwards and rolled round.
+            EXPECT_LT(hinge_side(p, leg.start, leg.middle, leg.end, {1, 0, 0}), 0.0f);
         }
     }
 }

@@ -59,6 +59,14 @@ inline glm::vec3 bend_axis(const Posed& p, std::int32_t start, std::int32_t midd
     return glm::inverse(model_rotation(p.models[std::size_t(middle)])) * glm::normalize(n);
 }
 
+// Which way the chain bends about the middle joint's hinge: negative when a positive turn about
+// the hinge made the bend (the side the two-bone job must keep), positive when folded backwards.
+inline float hinge_side(const Posed& p, std::int32_t start, std::int32_t middle, std::int32_t end, glm::vec3 axis) {
+    const glm::vec3 s = p.position(start), m = p.position(middle), e = p.position(end);
+    const glm::vec3 n = model_rotation(p.models[std::size_t(middle)]) * glm::normalize(axis);
+    return glm::dot(glm::cross(s - m, e - m), n) / (glm::length(s - m) * glm::length(e - m));
+}
+
 struct TwoBoneResult {
     bool reached = false;
     glm::quat start_correction, middle_correction;
