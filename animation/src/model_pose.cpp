@@ -24,7 +24,13 @@ std::vector<PosedMesh> pose_model(const Model& model, int clip, float seconds, S
     std::vector<glm::mat4> models(skeleton.size());
     LocalToModelJob hierarchy{&skeleton, locals, models};
     if (!hierarchy.run()) throw Error("pose: local-to-model failed");
+    return pose_model(model, models, method);
+}
 
+std::vector<PosedMesh> pose_model(const Model& model, std::span<const glm::mat4> models, SkinningMethod method) {
+    if (models.size() != model.skeleton.size())
+        throw Error("pose: " + std::to_string(models.size()) + " model matrices for " +
+                    std::to_string(model.skeleton.size()) + " joints");
     std::vector<PosedMesh> out(model.meshes.size());
     std::vector<glm::mat4> palette;
     std::vector<DualQuat> dqs;

@@ -1,6 +1,9 @@
-// sinew info MODEL: what the importer makes of a file (joints, clips, meshes, materials).
+// sinew info (MODEL | --demo): what the importer makes of a file (joints, clips with their
+// float tracks and events, meshes, materials).
 #include "commands.hpp"
 
+#include <sinew/animation/demo_character.hpp>
+#include <sinew/animation/track_triggering.hpp>
 #include <sinew/import/load.hpp>
 
 #include <cstdio>
@@ -9,16 +12,19 @@
 namespace sinew::viewer {
 
 int info_command(cli::Args& args) {
+    const bool demo = args.flag("--demo");
     const auto max_palette = args.value("--max-palette");
     auto path = args.positional();
     args.finish();
-    if (!path) throw Error("needs a model file: sinew info MODEL");
+    if (demo && path) throw Error("give a MODEL file or --demo, not both");
+    if (!demo && !path) throw Error("needs a model file or --demo: sinew info (MODEL | --demo)");
+    if (demo && max_palette) throw Error("--max-palette: only for a MODEL file");
     import::Options options;
     if (max_palette) options.max_palette_joints = std::size_t(cli::parse_int("--max-palette", *max_palette, 2, 65535));
-    const animation::Model model = import::load(*path, options);
+    const animation::Model model = demo ? animation::make_demo_character() : import::load(*path, options);
     const animation::Skeleton& skeleton = model.skeleton;
 
-    std::printf("model %s\n", path->c_str());
+    std::printf("model %s\n", demo ? "demo character" : path->c_str());
     std::printf("joints %zu\n", skeleton.size());
     const std::vector<int> depth = skeleton.depths();
     for (std::size_t j = 0; j < skeleton.size(); ++j)
@@ -34,6 +40,22 @@ int info_command(cli::Args& args) {
                     c.name().c_str(), double(c.duration()), animated, c.key_count(animation::Channel::translation),
                     c.key_count(animation::Channel::rotation), c.key_count(animation::Channel::scale),
                     c.key_bytes() + c.header_bytes());
+        // Events: each float track's edges through 0.5 over one loop, as the triggering job
+        // reports them to a game playing the clip forward.
+        for (const animation::FloatTrack& track : c.float_tracks()) {
+            std::printf("    float track '%s': %zu %s keys, events", track.name().c_str(), track.size(),
+                        track.interpolation() == animation::Interpolation::step ? "step" : "linear");
+            animation::TrackEdge edges[64];
+            std::size_t count = 0;
+            bool truncated = false;
+            animation::TrackTriggeringJob{&track, c.duration(), animation::Wrap::loop, 0.0f, c.duration(), 0.5f, edges,
+                                          &count, &truncated}
+                .run();
+            if (count == 0) std::printf(" none");
+            for (std::size_t e = 0; e < count; ++e)
+                std::printf("%s %s %.6g s", e ? "," : "", edges[e].rising ? "rising" : "falling", double(edges[e].time));
+            std::printf("%s\n", truncated ? ", and more" : "");
+        }
     }
 
     std::printf("meshes %zu\n", model.meshes.size());

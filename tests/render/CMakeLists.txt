@@ -27,3 +27,15 @@ add_test(NAME validate_goldens
   COMMAND sinew validate ${PROJECT_SOURCE_DIR}/tests/golden/validate/spec.json
           --golden ${PROJECT_SOURCE_DIR}/tests/golden/validate --report ${CMAKE_BINARY_DIR}/test-out/validate)
 set_tests_properties(validate_goldens PROPERTIES LABELS render TIMEOUT 300)
+
+# `sinew pose --joints/--root-motion/--ik` and `sinew info`'s events (issue 14), against the
+# runtime in-process; only needs the command, not the samples.
+find_package(nlohmann_json REQUIRED)
+add_executable(motion_command_tests motion_command_tests.cpp process.cpp)
+target_link_libraries(motion_command_tests PRIVATE sinew::import nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(motion_command_tests sinew)
+target_compile_definitions(motion_command_tests PRIVATE
+  SINEW_BIN_DIR="$<TARGET_FILE_DIR:sinew>"
+  SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
+  SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
+gtest_discover_tests(motion_command_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "render;motion" TIMEOUT 300)

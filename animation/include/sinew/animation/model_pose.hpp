@@ -4,6 +4,7 @@
 #include <sinew/animation/sampling.hpp>
 #include <sinew/animation/skinning.hpp>
 
+#include <span>
 #include <vector>
 
 namespace sinew::animation {
@@ -18,5 +19,10 @@ struct PosedMesh {
 // Throws sinew::Error for a clip index out of range.
 std::vector<PosedMesh> pose_model(const Model& model, int clip, float seconds,
                                   SkinningMethod method = SkinningMethod::linear, Wrap wrap = Wrap::loop);
+
+// The meshes skinned with given model matrices (one per skeleton joint), e.g. after IK.
+// Throws sinew::Error when the count is wrong.
+std::vector<PosedMesh> pose_model(const Model& model, std::span<const glm::mat4> models,
+                                  SkinningMethod method = SkinningMethod::linear);
 
 }  // namespace sinew::animation
