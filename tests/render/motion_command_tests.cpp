@@ -141,10 +141,11 @@ TEST(PoseIK, TheEndJointLandsOnTheTargetAndTheBonesKeepTheirLengths) {
         std::vector<std::string> args;
         std::string joint, middle, start;
         glm::vec3 offset;  // the target, from where the joint is without IK
+        std::vector<std::string> ik_extra = {};
     };
     for (const Case& c : {Case{{"--demo", "--clip", "walk", "--time", "0.2"}, "l_foot", "l_shin", "l_thigh", {0.05f, 0.15f, 0.1f}},
-                          Case{{"--demo", "--clip", "idle", "--time", "0.5", "--pole", "0,0,1"}, "r_hand", "r_forearm", "r_upper_arm",
-                               {-0.1f, 0.2f, 0.15f}},
+                          Case{{"--demo", "--clip", "idle", "--time", "0.5"}, "r_hand", "r_forearm", "r_upper_arm",
+                               {-0.1f, 0.2f, 0.15f}, {"--pole", "0,0,1"}},
                           Case{{bcn, "--time", "1.0"}, "B_Ankle_Left", "B_Knee_Left", "B_Hip_Left", {0, 0, 0}}}) {
         const auto before = pose_joints(c.args, "ik_before");
         ASSERT_FALSE(before.empty());
@@ -165,6 +166,7 @@ TEST(PoseIK, TheEndJointLandsOnTheTargetAndTheBonesKeepTheirLengths) {
         ik << c.joint << "=" << target.x << "," << target.y << "," << target.z;
         std::vector<std::string> args = c.args;
         args.insert(args.end(), {"--ik", ik.str()});
+        args.insert(args.end(), c.ik_extra.begin(), c.ik_extra.end());
         std::string said;
         const auto after = pose_joints(args, "ik_after", &said);
         ASSERT_EQ(after.size(), before.size());
