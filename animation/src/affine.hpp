@@ -56,6 +56,14 @@ inline glm::quat from_to(const glm::vec3& a, const glm::vec3& b) {
     return glm::normalize(glm::quat(1.0f + c, axis.x, axis.y, axis.z));
 }
 
+// Inverse of an affine matrix: the 3x3's inverse, and the translation brought back through it.
+inline glm::mat4 affine_inverse(const glm::mat4& m) {
+    const glm::mat3 inv = glm::inverse(glm::mat3(m));
+    glm::mat4 r(inv);
+    r[3] = glm::vec4(-(inv * glm::vec3(m[3])), 1.0f);
+    return r;
+}
+
 inline bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace sinew::animation::detail

@@ -70,7 +70,7 @@ bool AimIKJob::run() const {
                                            glm::dot(up_across, pole_across) / (lu * lp));
             turn = glm::angleAxis(angle, line) * turn;
         }
-        turn = glm::angleAxis(twist, line) * turn;
+        if (twist != 0.0f) turn = glm::angleAxis(twist, line) * turn;
     }
     if (reached) {
         bool hit = false;
@@ -116,7 +116,7 @@ bool AimChainJob::run() const {
         const glm::mat4& last = models[tip];
         // The last joint's eyes, axes and up seen from this joint.
         const glm::quat to_local = glm::inverse(detail::rotation_of(joint)) * detail::rotation_of(last);
-        const glm::vec3 eyes = glm::vec3(glm::inverse(joint) * (last * glm::vec4(offset, 1.0f)));
+        const glm::vec3 eyes = glm::vec3(detail::affine_inverse(joint) * (last * glm::vec4(offset, 1.0f)));
         glm::quat correction;
         bool reached_here = false;
         AimIKJob aim{joint, target, to_local * forward, eyes, to_local * up, pole, i + 1 == joints.size() ? twist : 0.0f,

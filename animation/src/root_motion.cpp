@@ -179,7 +179,18 @@ bool RootMotionJob::validate() const { return track && output && std::isfinite(f
 
 bool RootMotionJob::run() const {
     if (!validate()) return false;
-    *output = compose(inverse(track->at(from, wrap)), track->at(to, wrap));
+    const double d = track->duration();
+    if (wrap == Wrap::clamp || !(d > 0.0)) {
+        *output = compose(inverse(track->at(from, wrap)), track->at(to, wrap));
+        return true;
+    }
+    // at(t) = cycle^k * sample(t - k d): between two times only the loops between them count,
+    // so a game's playback time can grow without the delta losing precision or speed.
+    const double k_from = std::floor(from / d), k_to = std::floor(to / d);
+    const Motion a = track->sample(float(std::clamp(from - k_from * d, 0.0, d)));
+    const Motion b = track->sample(float(std::clamp(to - k_to * d, 0.0, d)));
+    const auto loops = std::int64_t(k_to - k_from);
+    *output = loops == 0 ? compose(inverse(a), b) : compose(compose(inverse(a), power(track->cycle(), loops)), b);
     return true;
 }
 

@@ -111,7 +111,8 @@ bool TwoBoneIKJob::run() const {
         const glm::vec3 line = to_target / distance;
         if (reach_length > tiny) start_turn = detail::from_to(reach / reach_length, line);
         const glm::vec3 knee = start_turn * (m - s);
-        start_turn = glm::angleAxis(twist, line) * turn_about(line, knee, pole, tiny) * start_turn;
+        start_turn = turn_about(line, knee, pole, tiny) * start_turn;
+        if (twist != 0.0f) start_turn = glm::angleAxis(twist, line) * start_turn;
     }
 
     if (reached) {

@@ -193,8 +193,10 @@ void BM_TrackTriggering_OneFrame(benchmark::State& state) {
     float t = 0.0f;
     const std::size_t before = allocations.load();
     for (auto _ : state) {
-        TrackTriggeringJob{&contact, walk.duration(), Wrap::loop, t, t + frame, 0.5f, edges, &count}.run();
-        t += frame;
+        // A game keeps its playback time in the loop; the window still crosses the wrap.
+        const float next = t + frame;
+        TrackTriggeringJob{&contact, walk.duration(), Wrap::loop, t, next, 0.5f, edges, &count}.run();
+        t = next >= walk.duration() ? next - walk.duration() : next;
         total += count;
         benchmark::DoNotOptimize(edges);
     }
@@ -209,7 +211,7 @@ void BM_RootMotion_OneFrame(benchmark::State& state) {
     const std::size_t before = allocations.load();
     for (auto _ : state) {
         RootMotionJob{&c.motion, t, t + frame, Wrap::loop, &delta}.run();
-        t += frame;
+        t += frame;  // unwrapped: the job only counts the loops between the two times
         benchmark::DoNotOptimize(delta);
     }
     finish(state, before);

@@ -618,6 +618,10 @@ TEST(RootMotion, DeltasBetweenTwoTimesInBothDirections) {
     EXPECT_NEAR(sum.yaw, whole.yaw, 1e-5f);
     // Over the wrap, the delta is what the clip does in those 0.2 s: no jump.
     EXPECT_NEAR(glm::length(forward.translation), 0.2f * 1.3f, 0.02f);
+    // Far into play, only the loops between the two times count: no precision lost.
+    const Motion late = delta(100000.25, 100000.45), early = delta(0.25, 0.45);
+    expect_near(late.translation, early.translation, 1e-5f);
+    EXPECT_NEAR(late.yaw, early.yaw, 1e-6f);
     // Clamped playback stops at the end.
     Motion clamped;
     ASSERT_TRUE((RootMotionJob{&track, 0.5, 3.0, Wrap::clamp, &clamped}.run()));
