@@ -19,7 +19,7 @@ constexpr Command commands[] = {
     {"compare", sinew::viewer::compare_command,
      "compare A.png B.png [--fail T] [--fail-percent P] [--hard-fail H] [--diff OUT.png]"},
     {"contact-sheet", sinew::viewer::contact_sheet_command, "contact-sheet OUT.png IMAGE... [--columns N] [--cell WIDTH]"},
-    {"info", sinew::viewer::info_command, "info MODEL [--max-palette N]"},
+    {"info", sinew::viewer::info_command, "info (MODEL [--max-palette N] | --demo)"},
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
      "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
@@ -28,7 +28,8 @@ constexpr Command commands[] = {
      "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--frames N [--screenshot OUT.png]]"},
     {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},
     {"pose", sinew::viewer::pose_command,
-     "pose MODEL --obj OUT.obj [--clip INDEX|NAME] [--time SECONDS] [--skinning linear|dq]"},
+     "pose (MODEL | --demo) (--obj OUT.obj | --joints OUT.json)... [--clip INDEX|NAME] [--time SECONDS]\n"
+     "        [--skinning linear|dq] [--root-motion [--root-joint NAME]] [--ik JOINT=x,y,z [--pole x,y,z]]"},
 };
 
 void print_usage(std::FILE* to) {
