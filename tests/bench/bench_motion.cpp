@@ -2,7 +2,7 @@
 // run: the demo character (22 joints, one mesh) sampling "walk" and "idle", blending them,
 // local-to-model and its palette. Then, per call: two-bone IK on a leg (the job alone, and with
 // applying the corrections and re-running local-to-model below the hip), aim IK on the head,
-// an aim down spine, chest, neck and head, the triggering job over one frame of the walk's
+// an aim down spine, chest, neck and head, foot placement (pelvis and both legs), the triggering job over one frame of the walk's
 // contact track, and the root-motion delta over one frame. Time advances 1/60 s per call.
 // Run: bench_motion --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Each job's median is printed as a fraction of the chain's at the end; allocations in the
@@ -10,6 +10,7 @@
 #include <sinew/animation/aim_ik.hpp>
 #include <sinew/animation/blending.hpp>
 #include <sinew/animation/demo_character.hpp>
+#include <sinew/animation/foot_placement.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
@@ -184,6 +185,27 @@ void BM_AimChain_SpineToHead(benchmark::State& state) {
     finish(state, before);
 }
 
+// Both feet over different ground (a step under one), the pelvis moved, both legs solved. Each
+// call also copies the sampled pose back and re-runs the full local-to-model (22 joints), to
+// start from the same pose: subtract BM_Chain's local-to-model share to compare.
+void BM_FootPlacement_TwoLegs(benchmark::State& state) {
+    Character& c = character();
+    c.chain();
+    const Pose sampled = c.blended;
+    const Skeleton& sk = c.model.skeleton;
+    const LegChain legs[] = {{c.thigh, c.shin, c.foot, {1, 0, 0}, 0.15f},
+                             {sk.find("r_thigh"), sk.find("r_shin"), sk.find("r_foot"), {1, 0, 0}, 0.0f}};
+    const std::size_t before = allocations.load();
+    for (auto _ : state) {
+        c.blended = sampled;  // a copy of 22 transforms, no allocation: the sizes match
+        LocalToModelJob{&sk, c.blended, c.models}.run();
+        FootPlacementJob{&sk, sk.find("hips"), legs, 0.0f, {0, 0, 1}, 1.0f, c.blended, c.models}.run();
+        benchmark::DoNotOptimize(c.models.data());
+        benchmark::ClobberMemory();
+    }
+    finish(state, before);
+}
+
 void BM_TrackTriggering_OneFrame(benchmark::State& state) {
     Character& c = character();
     const Clip& walk = c.model.clips[0];
@@ -222,6 +244,7 @@ BENCHMARK(BM_TwoBoneIK_Job);
 BENCHMARK(BM_TwoBoneIK_ApplyAndUpdate);
 BENCHMARK(BM_AimIK_Job);
 BENCHMARK(BM_AimChain_SpineToHead);
+BENCHMARK(BM_FootPlacement_TwoLegs);
 BENCHMARK(BM_TrackTriggering_OneFrame);
 BENCHMARK(BM_RootMotion_OneFrame);
 

@@ -6,6 +6,7 @@
 #include <sinew/animation/blending.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/animation/float_track.hpp>
+#include <sinew/animation/foot_placement.hpp>
 #include <sinew/animation/root_motion.hpp>
 #include <sinew/animation/track_triggering.hpp>
 
@@ -843,4 +844,59 @@ TEST(TrackTriggering, TheDemoFootstepsFallOnEachFootsLowestPoint) {
         }
         EXPECT_EQ(steps, 1) << foot;
     }
+}
+
+// ---- foot placement on the demo's walk
+
+namespace {
+
+std::vector<LegChain> demo_legs(float left_ground, float right_ground) {
+    return {LegChain{joint("l_thigh"), joint("l_shin"), joint("l_foot"), {1, 0, 0}, left_ground},
+            LegChain{joint("r_thigh"), joint("r_shin"), joint("r_foot"), {1, 0, 0}, right_ground}};
+}
+
+}  // namespace
+
+TEST(FootPlacement, EachFootFollowsItsGroundAndThePelvisLetsBothReach) {
+    for (float t : {0.05f, 0.3f, 0.55f, 0.8f}) {
+        const Posed walk = pose(demo(), 0, t);
+        for (auto [left, right] : {std::pair{0.15f, 0.0f}, std::pair{0.0f, -0.1f}, std::pair{0.2f, 0.2f}, std::pair{0.0f, 0.0f}}) {
+            Posed p = walk;
+            const auto legs = demo_legs(left, right);
+            float offset = 99.0f;
+            bool reached = false;
+            FootPlacementJob job{&demo().skeleton, joint("hips"), legs, 0.0f, {0, 0, 1}, 1.0f, p.locals, p.models, &offset,
+                                 &reached};
+            ASSERT_TRUE(job.run()) << job.problem();
+            EXPECT_TRUE(reached) << t << " " << left << " " << right;
+            EXPECT_FLOAT_EQ(offset, std::min(left, right));
+            EXPECT_NEAR(p.position(joint("hips")).y, walk.position(joint("hips")).y + std::min(left, right), 1e-6f);
+            // Each ankle where the walk had it, moved by its own ground.
+            expect_near(p.position(joint("l_foot")), walk.position(joint("l_foot")) + glm::vec3(0, left, 0), 1e-4f);
+            expect_near(p.position(joint("r_foot")), walk.position(joint("r_foot")) + glm::vec3(0, right, 0), 1e-4f);
+            // The models are the locals' (the pelvis's whole subtree updated).
+            Posed check = p;
+            check.update();
+            for (std::size_t j = 0; j < p.models.size(); ++j)
+                for (int c = 0; c < 4; ++c) EXPECT_NEAR(glm::length(p.models[j][c] - check.models[j][c]), 0.0f, 1e-5f) << j;
+        }
+    }
+}
+
+TEST(FootPlacement, WeightZeroLeavesTheWalkAndBadInputIsRefused) {
+    const Posed walk = pose(demo(), 0, 0.3f);
+    Posed p = walk;
+    const auto legs = demo_legs(0.3f, -0.2f);
+    FootPlacementJob job{&demo().skeleton, joint("hips"), legs, 0.0f, {0, 0, 1}, 0.0f, p.locals, p.models};
+    ASSERT_TRUE(job.run());
+    for (std::size_t j = 0; j < p.models.size(); ++j)
+        for (int c = 0; c < 4; ++c) EXPECT_NEAR(glm::length(p.models[j][c] - walk.models[j][c]), 0.0f, 1e-6f) << j;
+    FootPlacementJob bad = job;
+    bad.pelvis = joint("chest");
+    EXPECT_NE(std::string(bad.problem()).find("not an ancestor of a hip"), std::string::npos);
+    auto nan_legs = demo_legs(not_a_number, 0.0f);
+    bad = job;
+    bad.legs = nan_legs;
+    EXPECT_NE(std::string(bad.problem()).find("ground height"), std::string::npos);
+    EXPECT_FALSE(bad.run());
 }
