@@ -2,7 +2,7 @@
 // float tracks and events, meshes, materials).
 #include "commands.hpp"
 
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/animation/track_triggering.hpp>
 #include <sinew/import/load.hpp>
 
@@ -21,7 +21,7 @@ int info_command(cli::Args& args) {
     if (demo && max_palette) throw Error("--max-palette: only for a MODEL file");
     import::Options options;
     if (max_palette) options.max_palette_joints = std::size_t(cli::parse_int("--max-palette", *max_palette, 2, 65535));
-    const animation::Model model = demo ? animation::make_demo_character() : import::load(*path, options);
+    const animation::Model model = demo ? sinew::demo::make_character() : import::load(*path, options);
     const animation::Skeleton& skeleton = model.skeleton;
 
     std::printf("model %s\n", demo ? "demo character" : path->c_str());

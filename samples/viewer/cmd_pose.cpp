@@ -3,7 +3,7 @@
 // The pose at a time in world space: skinned positions as OBJ, every joint as JSON.
 #include "commands.hpp"
 
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/animation/pose.hpp>
@@ -135,7 +135,7 @@ int pose_command(cli::Args& args) {
     const std::optional<glm::vec3> pole =
         pole_text ? std::optional<glm::vec3>(parse_vector("--pole", *pole_text)) : std::nullopt;
 
-    animation::Model model = demo ? animation::make_demo_character() : import::load(*path);
+    animation::Model model = demo ? sinew::demo::make_character() : import::load(*path);
     const animation::Skeleton& skeleton = model.skeleton;
     const int clip = choose_clip(model, clip_text);
 
@@ -147,7 +147,7 @@ int pose_command(cli::Args& args) {
         animation::Clip& c = model.clips[std::size_t(clip)];
         animation::MotionTrack track;
         if (demo && c.name() == "walk" && !root_joint) {
-            track = animation::make_demo_walk_motion();
+            track = sinew::demo::make_walk_motion();
             motion_note = "the demo walk's motion";
         } else {
             std::int32_t j = root_joint ? skeleton.find(*root_joint) : moving_root(model, c);

@@ -9,7 +9,7 @@
 // timed loops are counted through the replaced operator new and reported as allocs_per_iter.
 #include <sinew/animation/aim_ik.hpp>
 #include <sinew/animation/blending.hpp>
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/animation/foot_placement.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/palette.hpp>
@@ -56,8 +56,8 @@ namespace {
 constexpr float frame = 1.0f / 60.0f;
 
 struct Character {
-    Model model = make_demo_character();
-    MotionTrack motion = make_demo_walk_motion();
+    Model model = sinew::demo::make_character();
+    MotionTrack motion = sinew::demo::make_walk_motion();
     SamplingContext walk_context{model.clips[0]}, idle_context{model.clips[1]};
     Pose walk{model.skeleton}, idle{model.skeleton}, blended{model.skeleton};
     std::vector<glm::mat4> models = std::vector<glm::mat4>(model.skeleton.size());

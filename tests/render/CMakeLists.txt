@@ -32,7 +32,7 @@ set_tests_properties(validate_goldens PROPERTIES LABELS render TIMEOUT 300)
 # runtime in-process; only needs the command, not the samples.
 find_package(nlohmann_json REQUIRED)
 add_executable(motion_command_tests motion_command_tests.cpp process.cpp)
-target_link_libraries(motion_command_tests PRIVATE sinew::import nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(motion_command_tests PRIVATE sinew::import sinew::demo nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(motion_command_tests sinew)
 target_compile_definitions(motion_command_tests PRIVATE
   SINEW_BIN_DIR="$<TARGET_FILE_DIR:sinew>"

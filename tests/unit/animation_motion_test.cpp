@@ -2,7 +2,7 @@
 // and aim IK, root motion, float tracks and their events.
 #include "motion_helpers.hpp"
 
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/animation/blending.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/animation/float_track.hpp>
@@ -25,7 +25,7 @@ namespace {
 constexpr float not_a_number = std::numeric_limits<float>::quiet_NaN();
 
 const Model& demo() {
-    static const Model model = make_demo_character();
+    static const Model model = sinew::demo::make_character();
     return model;
 }
 
@@ -665,7 +665,7 @@ TEST(RootMotion, BadInputNamesTheProblem) {
 }
 
 TEST(RootMotion, TheDemoWalkMovesAsFarAsItsPlantedFeetSlide) {
-    const MotionTrack motion = make_demo_walk_motion();
+    const MotionTrack motion = sinew::demo::make_walk_motion();
     // While in contact (between the footstep events), each ankle slides back along -Z.
     const Clip& walk = demo().clips[0];
     const FloatTrack* left = walk.find_float_track("left_foot_contact");
