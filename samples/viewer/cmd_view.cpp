@@ -116,7 +116,8 @@ int view_command(cli::Args& args) {
         imgui.emplace(context->window(), false);
     else
         context->log("view: no panel on GLES 3.0 (Debian's Dear ImGui backend is desktop GL); keys: space play/pause, "
-                     "C next clip, F cross-fade to the next clip, K skeleton, arrows orbit, +/- zoom");
+                     "C next clip, F cross-fade to the next clip, K skeleton, P foot placement, L look-at (--motion), arrows orbit, "
+                     "+/- zoom");
 
     // The orbit starts where the automatic framing put the camera.
     engine::OrbitCamera orbit;
@@ -134,6 +135,7 @@ int view_command(cli::Args& args) {
     int clip = scene.clip(), fade_target = model.clips.size() > 1 ? 1 : clip, layer_clip = -1;
     float time = 0.0f, speed = 1.0f, fade_duration = 0.5f, layer_weight = 1.0f;
     bool playing = true, skeleton = options.skeleton, wireframe = false, upper_body_mask = true;
+    bool foot_placement = true, look_at = true;  // with --motion
     float fade_elapsed = -1.0f, fade_target_time = 0.0f;
     std::vector<float> full_mask(model.skeleton.size(), 1.0f);
     const std::vector<float> upper_mask =
@@ -178,6 +180,11 @@ int view_command(cli::Args& args) {
             ImGui::SliderFloat("layer weight", &layer_weight, 0.0f, 1.0f);
             if (options.model.empty()) ImGui::Checkbox("layer on the upper body only", &upper_body_mask);
             ImGui::Separator();
+            if (scene.motion()) {
+                ImGui::Checkbox("foot placement", &foot_placement);
+                ImGui::SameLine();
+                ImGui::Checkbox("look-at", &look_at);
+            }
             ImGui::Checkbox("skeleton", &skeleton);
             if (!context->is_gles()) {
                 ImGui::SameLine();
@@ -225,6 +232,8 @@ int view_command(cli::Args& args) {
             keys.update(context->window());
             if (keys.pressed(GLFW_KEY_SPACE)) playing = !playing;
             if (keys.pressed(GLFW_KEY_K)) skeleton = !skeleton;
+            if (keys.pressed(GLFW_KEY_P)) foot_placement = !foot_placement;
+            if (keys.pressed(GLFW_KEY_L)) look_at = !look_at;
             const int clip_count = int(model.clips.size());
             if (keys.pressed(GLFW_KEY_C) && clip_count > 0) {
                 clip = (clip + 1) % clip_count;
@@ -277,6 +286,7 @@ int view_command(cli::Args& args) {
         camera.target = orbit.target;
         scene.set_camera(camera);
         scene.set_skeleton_visible(skeleton);
+        scene.set_motion_parts(foot_placement, look_at);
         scene.set_wireframe(wireframe);
         scene.set_show_cascades(show_mode == 1);
         scene.draw(input, w, h);

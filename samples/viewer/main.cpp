@@ -23,9 +23,9 @@ constexpr Command commands[] = {
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
      "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
-     "        [--show lit|cascades|shadowmaps] --out DIR"},
+     "        [--show lit|cascades|shadowmaps] [--motion] --out DIR"},
     {"view", sinew::viewer::view_command,
-     "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--frames N [--screenshot OUT.png]]"},
+     "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--motion] [--frames N [--screenshot OUT.png]]"},
     {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},
     {"pose", sinew::viewer::pose_command,
      "pose (MODEL | --demo) (--obj OUT.obj | --joints OUT.json)... [--clip INDEX|NAME] [--time SECONDS]\n"

@@ -1,6 +1,7 @@
 #include "scene.hpp"
 
 #include <sinew/animation/bounds.hpp>
+#include <sinew/animation/aim_ik.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/demo/character.hpp>
 #include <sinew/engine/geometry.hpp>
@@ -8,6 +9,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
 
 
 namespace sinew::viewer {
@@ -34,6 +38,8 @@ SceneOptions parse_scene_options(cli::Args& args) {
         else throw Error("--show: '" + *v + "' is not lit, cascades or shadowmaps");
         if (o.show != SceneOptions::Show::lit && o.cascades == 0) o.cascades = 4;
     }
+    o.motion = args.flag("--motion");
+    if (o.motion && !demo) throw Error("--motion: only with --demo (its walk carries the motion)");
     if (!demo) {
         auto model = args.positional();
         if (!model) throw Error("needs a MODEL file or --demo");
@@ -122,6 +128,47 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
             statics_.push_back(box);
         }
     }
+    if (options.motion) {
+        motion_ = true;
+        walk_motion_ = demo::make_walk_motion();
+        // The walk starts behind the step, crosses it and goes on: six seconds of path.
+        start_ = glm::vec3(0.0f, 0.0f, -1.7f);
+        const float travel = 6.0f * walk_motion_.cycle().translation.z;
+        renderer::StaticMesh step;
+        step.mesh = &box_;
+        step.material.color = {0.62f, 0.66f, 0.74f, 1.0f};
+        const glm::vec3 step_center(0.0f, 0.07f, 0.25f), step_size(1.6f, 0.14f, 0.9f);
+        step.world = glm::scale(glm::translate(glm::mat4(1.0f), step_center), step_size);
+        step.bounds.min = step_center - step_size * 0.5f;
+        step.bounds.max = step_center + step_size * 0.5f;
+        step.closed = true;
+        statics_.push_back(step);
+        // The look target: a small bright box, moved every frame.
+        renderer::StaticMesh marker;
+        marker.mesh = &box_;
+        marker.material.color = {0.95f, 0.35f, 0.2f, 1.0f};
+        marker.material.emissive = {0.4f, 0.1f, 0.05f};
+        marker.casts = false;
+        marker_ = statics_.size();
+        statics_.push_back(marker);
+        const animation::Skeleton& sk = model_.skeleton;
+        pelvis_ = sk.find("hips");
+        for (const char* side : {"l_", "r_"}) {
+            const std::string s(side);
+            legs_.push_back({sk.find((s + "thigh").c_str()), sk.find((s + "shin").c_str()), sk.find((s + "foot").c_str()),
+                             {1.0f, 0.0f, 0.0f}, 0.0f});
+            toes_.push_back(sk.find((s + "toe").c_str()));
+        }
+        look_chain_ = {sk.find("spine"), sk.find("chest"), sk.find("neck"), sk.find("head")};
+        look_weights_ = {0.15f, 0.2f, 0.35f, 1.0f};
+        locals_.resize(sk.size());
+        models_.resize(sk.size());
+        // The ground and the shadowed scene reach along the whole path.
+        animation::Aabb path = animation::Aabb{bounds_.min + start_, bounds_.max + start_};
+        path.add(animation::Aabb{bounds_.min + start_ + glm::vec3(0, 0, travel), bounds_.max + start_ + glm::vec3(0, 0, travel)});
+        path.add(glm::vec3(0.0f, 2.2f, start_.z + travel + 2.5f));
+        scene_bounds_.add(path);
+    }
     renderer::StaticMesh ground;
     ground.mesh = &ground_;
     ground.material.texture = &ground_texture_;
@@ -138,6 +185,54 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
         // The shadowed range: the camera's, but not past where the scene ends.
         camera_.far_plane = std::min(camera_.far_plane, glm::length(camera_.position - center) + radius * 45.0f);
     }
+    base_camera_ = camera_;
+}
+
+// The height of what is under a world point: the ground (y = 0 under the demo) or the top of a
+// closed box low enough to step on.
+float Scene::ground_height(glm::vec3 p) const {
+    float height = 0.0f;
+    for (std::size_t i = 0; i < statics_.size(); ++i) {
+        const auto& m = statics_[i];
+        if (!m.closed || i == marker_ || m.bounds.empty()) continue;
+        const auto& b = m.bounds;
+        if (p.x >= b.min.x && p.x <= b.max.x && p.z >= b.min.z && p.z <= b.max.z && b.max.y <= 0.4f)
+            height = std::max(height, b.max.y);
+    }
+    return height;
+}
+
+void Scene::apply_motion(float seconds) {
+    const animation::Skeleton& sk = model_.skeleton;
+    const bool walking = clip_ >= 0 && model_.clips[std::size_t(clip_)].name() == "walk";
+    const animation::Motion moved = walking ? walk_motion_.at(seconds) : animation::Motion{};
+    world_ = glm::translate(glm::mat4(1.0f), start_) * animation::to_matrix(moved);
+    const auto locals = animator_.locals();
+    const auto models = animator_.models();
+    std::copy(locals.begin(), locals.end(), locals_.begin());
+    std::copy(models.begin(), models.end(), models_.begin());
+    // Each foot on what is under its ankle or its toe, whichever is higher.
+    for (std::size_t i = 0; i < legs_.size(); ++i) {
+        const glm::vec3 ankle(world_ * models_[std::size_t(legs_[i].ankle)][3]);
+        const glm::vec3 toe(world_ * models_[std::size_t(toes_[i])][3]);
+        legs_[i].ground = std::max(ground_height(ankle), ground_height(toe));
+    }
+    if (foot_placement_) animation::FootPlacementJob{&sk, pelvis_, legs_, 0.0f, {0, 0, 1}, 1.0f, locals_, models_}.run();
+    // The target wanders in front of the character, left and right, up and down.
+    const glm::vec3 position(world_[3]);
+    look_target_ = position + glm::vec3(1.4f * std::sin(0.9f * seconds), 1.45f + 0.35f * std::sin(1.7f * seconds + 1.0f), 2.2f);
+    const glm::vec3 target_model(glm::inverse(world_) * glm::vec4(look_target_, 1.0f));
+    if (look_at_)
+        animation::AimChainJob{&sk, look_chain_, look_weights_, target_model, {0, 0, 1}, {0, 0.08f, 0.1f}, {0, 1, 0},
+                               {0, 1, 0}, 0.0f, locals_, models_}
+            .run();
+    auto& marker = statics_[marker_];
+    const glm::vec3 size(0.12f);
+    marker.world = glm::scale(glm::translate(glm::mat4(1.0f), look_target_), size);
+    marker.bounds = {look_target_ - size * 0.5f, look_target_ + size * 0.5f};
+    // The camera keeps its framing, following the character.
+    camera_.position = base_camera_.position + position;
+    camera_.target = base_camera_.target + position;
 }
 
 glm::vec2 Scene::project(const glm::vec3& world, int width, int height) const {
@@ -177,8 +272,9 @@ void Scene::configure_shadows(const renderer::ShadowSettings& settings) {
 
 void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
     animator_.update(input);
-    engine::compute_palettes(model_, animator_.models(), palettes_);
-    const renderer::Character character{&skinned_, &palettes_, glm::mat4(1.0f), true, true, {}, animator_.models()};
+    if (motion_) apply_motion(input.base.time);
+    engine::compute_palettes(model_, joint_models(), palettes_);
+    const renderer::Character character{&skinned_, &palettes_, world_, true, true, {}, joint_models()};
     renderer::Frame frame;
     frame.camera = camera_;
     frame.light = {light_position_, glm::normalize(bounds_.center() - light_position_)};

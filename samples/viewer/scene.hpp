@@ -7,6 +7,8 @@
 
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/bounds.hpp>
+#include <sinew/animation/foot_placement.hpp>
+#include <sinew/animation/root_motion.hpp>
 #include <sinew/animation/model.hpp>
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
@@ -38,13 +40,16 @@ struct SceneOptions {
     bool casters = false;
     int pcf_radius = 0;  // compiled into the lit programs (shadows::shadow_defines)
     enum class Show { lit, cascades, shadowmaps } show = Show::lit;
+    // The demo walks across the ground with its root motion (over a step, feet placed on what
+    // is under them, head and spine turned to a moving target), the camera following.
+    bool motion = false;
 };
 
 using Bounds = samples::Bounds;
 
 // Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`,
 // `--cascades M --lambda L --shadow-size R --pcf R --show lit|cascades|shadowmaps --unstable
-// --casters`.
+// --casters`, `--motion` (demo only).
 SceneOptions parse_scene_options(cli::Args& args);
 
 // The sample's content drawn through the library's frame renderer: the model and its animator,
@@ -57,7 +62,8 @@ public:
     void draw(float seconds, int width, int height);  // into the bound framebuffer
     // The same with a full animator input (cross-fades, layers), for the interactive viewer.
     void draw(const animation::AnimatorInput& input, int width, int height);
-    void set_camera(const engine::Camera& camera) { camera_ = camera; }
+    // With --motion the camera follows the character: `camera` is then taken relative to it.
+    void set_camera(const engine::Camera& camera) { camera_ = base_camera_ = camera; }
     void set_skeleton_visible(bool visible);
     // Lines instead of filled triangles for the model (desktop GL only: GLES has no polygon mode).
     void set_wireframe(bool wireframe);
@@ -69,8 +75,20 @@ public:
     const animation::Model& model() const { return model_; }
     const Bounds& bounds() const { return bounds_; }
     int clip() const { return clip_; }
-    // The pose of the last draw: model-space joint matrices.
-    std::span<const glm::mat4> joint_models() const { return animator_.models(); }
+    // The pose of the last draw: model-space joint matrices (after foot placement and look-at
+    // with --motion).
+    std::span<const glm::mat4> joint_models() const {
+        return motion_ ? std::span<const glm::mat4>(models_) : animator_.models();
+    }
+    // With --motion: whether the feet are placed and the head and spine turned (both on).
+    void set_motion_parts(bool foot_placement, bool look_at) {
+        foot_placement_ = foot_placement;
+        look_at_ = look_at;
+    }
+    bool motion() const { return motion_; }
+    // Where the character stands (world from model space) and what it looks at, last draw.
+    const glm::mat4& character_world() const { return world_; }
+    glm::vec3 look_target() const { return look_target_; }
 
     renderer::FrameRenderer& renderer() { return renderer_; }
     const renderer::FrameRenderer& renderer() const { return renderer_; }
@@ -97,6 +115,25 @@ private:
     shadows::Aabb scene_bounds_;                 // casters and receivers
     renderer::FrameRenderer renderer_;
     bool model_visible_ = true;
+
+    // --motion: root motion, foot placement and look-at on top of the animator's pose.
+    void apply_motion(float seconds);
+    float ground_height(glm::vec3 world) const;
+    bool motion_ = false;
+    bool foot_placement_ = true, look_at_ = true;
+    animation::MotionTrack walk_motion_;
+    glm::vec3 start_{0.0f};
+    engine::Camera base_camera_;
+    glm::mat4 world_{1.0f};
+    glm::vec3 look_target_{0.0f};
+    std::size_t marker_ = 0;  // the look target's box in statics_
+    std::vector<animation::Transform> locals_;
+    std::vector<glm::mat4> models_;
+    std::vector<animation::LegChain> legs_;
+    std::vector<std::int32_t> toes_;
+    std::vector<std::int32_t> look_chain_;
+    std::vector<float> look_weights_;
+    std::int32_t pelvis_ = -1;
 };
 
 using samples::find_clip;

@@ -3,7 +3,7 @@
 // input (one line, exit 2, nothing written).
 #include "process.hpp"
 
-#include <sinew/animation/demo_character.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/sampling.hpp>
@@ -88,7 +88,7 @@ void expect_one_line_error(const sinew::test::RunResult& r, const std::string& p
 }  // namespace
 
 TEST(PoseJoints, DemoAndAFileInWorldSpaceAsTheRuntimePosesThem) {
-    const auto demo = sinew::animation::make_demo_character();
+    const auto demo = sinew::demo::make_character();
     const auto file = sinew::import::load(bcn);
     struct Case {
         std::vector<std::string> args;
@@ -119,7 +119,7 @@ TEST(PoseRootMotion, ThreeSecondsOfTheWalkAreThreeStridesFromZero) {
     const auto in_place = pose_joints({"--demo", "--clip", "walk", "--time", "3"}, "rm3_in_place");
     ASSERT_EQ(at0.size(), 22u);
     ASSERT_EQ(at3.size(), 22u);
-    const float stride = sinew::animation::make_demo_walk_motion().cycle().translation.z;
+    const float stride = sinew::demo::make_walk_motion().cycle().translation.z;
     EXPECT_GT(stride, 0.5f);
     for (std::size_t j = 0; j < at0.size(); ++j) {
         const glm::vec3 d = at3[j].position - at0[j].position;
@@ -214,4 +214,17 @@ TEST(InfoEvents, TheDemoWalkListsItsFootsteps) {
         << r.output;
     const auto file = run_program(bin("sinew"), {"info", bcn});
     EXPECT_EQ(file.output.find("float track"), std::string::npos) << "a file without float tracks lists none";
+}
+
+TEST(RenderMotion, TheDemoWalksOverTheStepHeadlessAndMotionNeedsTheDemo) {
+    const fs::path out = out_folder("render");
+    const auto r = run_program(bin("sinew"), {"render", "--demo", "--motion", "--clip", "walk", "--frames", "2", "--fps", "2",
+                                              "--size", "160x120", "--cascades", "2", "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(out / "frame_0000.png")) << r.output;
+    EXPECT_TRUE(fs::exists(out / "frame_0001.png")) << r.output;
+    const fs::path bad = out_folder("render_bad");
+    expect_one_line_error(run_program(bin("sinew"), {"render", bcn, "--motion", "--out", bad.string()}),
+                          "^sinew render: --motion: only with --demo");
+    EXPECT_TRUE(fs::is_empty(bad));
 }
