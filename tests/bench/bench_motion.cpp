@@ -222,8 +222,8 @@ void BM_TrackTriggering_OneFrame(benchmark::State& state) {
         total += count;
         benchmark::DoNotOptimize(edges);
     }
+    finish(state, before);  // before adding a counter: the map's node is an allocation
     state.counters["edges_per_second_of_play"] = double(total) / (double(state.iterations()) * double(frame));
-    finish(state, before);
 }
 
 void BM_RootMotion_OneFrame(benchmark::State& state) {
