@@ -1,18 +1,18 @@
 # cmake --install puts the libraries, their headers, the shaders and a relocatable package
 # config under the prefix; find_package(sinew 0.1 COMPONENTS ...) then gives sinew::animation,
-# sinew::import, sinew::engine and sinew::shadows.
+# sinew::import, sinew::engine, sinew::shadows and sinew::lightmap.
 include(CMakePackageConfigHelpers)
 
 set(SINEW_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/sinew)
 set(SINEW_INSTALL_SHADERDIR ${CMAKE_INSTALL_DATADIR}/sinew/shaders)
 
 install(TARGETS sinew_animation sinew_import sinew_raster sinew_cascades sinew_demo sinew_engine sinew_platform
-  sinew_shadows sinew_renderer EXPORT sinewTargets
+  sinew_shadows sinew_renderer sinew_lightmap EXPORT sinewTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 foreach(dir animation/include animation/assimp/include raster/include shadows/cascades/include demo/include
-    engine/include platform/include shadows/include renderer/include)
+    engine/include platform/include shadows/include renderer/include shadows/lightmap/include)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir})
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()

@@ -1,0 +1,160 @@
+#include <sinew/lightmap/atlas.hpp>
+
+#include <sinew/animation/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+namespace sinew::lightmap {
+
+glm::vec3 Chart::point(float s, float t) const {
+    const float u = plane_min.x + s / float(width) * plane_size.x;
+    const float v = plane_min.y + t / float(height) * plane_size.y;
+    return normal * plane_offset + axis_u * u + axis_v * v;
+}
+
+glm::vec2 Chart::texel_coordinates(glm::vec3 p) const {
+    return {(glm::dot(p, axis_u) - plane_min.x) / plane_size.x * float(width),
+            (glm::dot(p, axis_v) - plane_min.y) / plane_size.y * float(height)};
+}
+
+namespace {
+
+// In-plane axes following the world axes the plane is closest to, so axis-aligned faces get
+// tight rectangles.
+void plane_axes(glm::vec3 n, glm::vec3& u, glm::vec3& v) {
+    const glm::vec3 a = glm::abs(n);
+    glm::vec3 reference(0.0f);
+    if (a.x <= a.y && a.x <= a.z) reference.x = 1.0f;
+    else if (a.y <= a.z) reference.y = 1.0f;
+    else reference.z = 1.0f;
+    u = glm::normalize(reference - n * glm::dot(reference, n));
+    v = glm::cross(n, u);
+}
+
+int texels_along(float extent, float density) {
+    // A hair below the product, so 1.0 unit at 8 texels is 8 texels and not 9 from rounding.
+    return std::max(1, int(std::ceil(double(extent) * double(density) - 1e-4)));
+}
+
+}  // namespace
+
+Atlas build_atlas(const Scene& scene, const AtlasSettings& settings) {
+    if (!std::isfinite(settings.texels_per_unit) || !(settings.texels_per_unit > 0.0f))
+        throw Error("lightmap: texel density '" + std::to_string(settings.texels_per_unit) +
+                    "' is not a finite positive number of texels per unit");
+    if (settings.gutter < 2) throw Error("lightmap: a gutter of " + std::to_string(settings.gutter) + " texels is under the 2 bilinear filtering needs");
+    validate(scene);
+
+    Atlas atlas;
+    atlas.settings = settings;
+    atlas.triangle_chart.resize(scene.meshes.size());
+    atlas.corner_uvs.resize(scene.meshes.size());
+    for (std::uint32_t m = 0; m < scene.meshes.size(); ++m) {
+        const Mesh& mesh = scene.meshes[m];
+        if (!mesh.receives) continue;
+        const std::size_t first_chart = atlas.charts.size();
+        const std::size_t count = mesh.indices.size() / 3;
+        atlas.triangle_chart[m].resize(count);
+        glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-lo);
+        for (const auto& p : mesh.positions) {
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+        const float tolerance = 1e-5f * std::max(1.0f, glm::length(hi - lo));
+        for (std::uint32_t t = 0; t < count; ++t) {
+            const glm::vec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
+                            c = mesh.positions[mesh.indices[3 * t + 2]];
+            const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+            const float d = glm::dot(n, a);
+            std::size_t chart = first_chart;
+            for (; chart < atlas.charts.size(); ++chart)
+                if (glm::dot(atlas.charts[chart].normal, n) > 1.0f - 1e-5f &&
+                    std::fabs(atlas.charts[chart].plane_offset - d) <= tolerance)
+                    break;
+            if (chart == atlas.charts.size()) {
+                Chart fresh;
+                fresh.mesh = m;
+                fresh.normal = n;
+                fresh.plane_offset = d;
+                plane_axes(n, fresh.axis_u, fresh.axis_v);
+                atlas.charts.push_back(std::move(fresh));
+            }
+            atlas.charts[chart].triangles.push_back(t);
+            atlas.triangle_chart[m][t] = std::uint32_t(chart);
+        }
+        for (std::size_t chart = first_chart; chart < atlas.charts.size(); ++chart) {
+            Chart& c = atlas.charts[chart];
+            glm::vec2 cmin(std::numeric_limits<float>::infinity()), cmax(-cmin);
+            for (const std::uint32_t t : c.triangles)
+                for (int k = 0; k < 3; ++k) {
+                    const glm::vec3 p = mesh.positions[mesh.indices[3 * t + std::uint32_t(k)]];
+                    const glm::vec2 q(glm::dot(p, c.axis_u), glm::dot(p, c.axis_v));
+                    cmin = glm::min(cmin, q);
+                    cmax = glm::max(cmax, q);
+                }
+            c.plane_min = cmin;
+            c.plane_size = cmax - cmin;
+            c.width = texels_along(c.plane_size.x, settings.texels_per_unit);
+            c.height = texels_along(c.plane_size.y, settings.texels_per_unit);
+            if (c.width > settings.max_size || c.height > settings.max_size)
+                throw Error("lightmap: mesh '" + mesh.name + "' needs a chart of " + std::to_string(c.width) + "x" +
+                            std::to_string(c.height) + " texels, past the " + std::to_string(settings.max_size) +
+                            " limit; lower the texel density");
+        }
+    }
+
+    // Shelf packing, tallest first (ties by size, then by order, so the layout is fixed).
+    const int g = settings.gutter;
+    std::vector<std::size_t> order(atlas.charts.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        const Chart &ca = atlas.charts[a], &cb = atlas.charts[b];
+        if (ca.height != cb.height) return ca.height > cb.height;
+        return ca.width > cb.width;
+    });
+    double area = 0.0;
+    int widest = 0;
+    for (const auto& c : atlas.charts) {
+        area += double(c.width + 2 * g) * double(c.height + 2 * g);
+        widest = std::max(widest, c.width + 2 * g);
+    }
+    int width = std::max(widest, int(std::ceil(std::sqrt(area) * 1.15)));
+    width = (width + 3) / 4 * 4;
+    int x = 0, y = 0, shelf = 0;
+    for (const std::size_t i : order) {
+        Chart& c = atlas.charts[i];
+        const int w = c.width + 2 * g, h = c.height + 2 * g;
+        if (x + w > width) {
+            y += shelf;
+            x = 0;
+            shelf = 0;
+        }
+        c.x = x + g;
+        c.y = y + g;
+        x += w;
+        shelf = std::max(shelf, h);
+    }
+    atlas.width = width;
+    atlas.height = (y + shelf + 3) / 4 * 4;
+    if (atlas.width > settings.max_size || atlas.height > settings.max_size)
+        throw Error("lightmap: the atlas would be " + std::to_string(atlas.width) + "x" + std::to_string(atlas.height) +
+                    " texels, past the " + std::to_string(settings.max_size) + " limit; lower the texel density");
+
+    for (std::uint32_t m = 0; m < scene.meshes.size(); ++m) {
+        const Mesh& mesh = scene.meshes[m];
+        if (!mesh.receives) continue;
+        auto& uvs = atlas.corner_uvs[m];
+        uvs.resize(mesh.indices.size());
+        for (std::size_t k = 0; k < mesh.indices.size(); ++k) {
+            const Chart& c = atlas.charts[atlas.triangle_chart[m][k / 3]];
+            const glm::vec2 st = c.texel_coordinates(mesh.positions[mesh.indices[k]]);
+            uvs[k] = {(float(c.x) + st.x) / float(atlas.width), (float(c.y) + st.y) / float(atlas.height)};
+        }
+    }
+    return atlas;
+}
+
+}  // namespace sinew::lightmap

@@ -1,0 +1,244 @@
+#include <sinew/lightmap/bake.hpp>
+#include <sinew/lightmap/bvh.hpp>
+
+#include <sinew/animation/error.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+namespace sinew::lightmap {
+
+glm::vec3 Lightmap::sample(glm::vec2 uv) const {
+    const float fx = uv.x * float(width()) - 0.5f, fy = uv.y * float(height()) - 0.5f;
+    const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+    const float ax = fx - float(x0), ay = fy - float(y0);
+    const auto at = [&](int x, int y) {
+        return light[index(std::clamp(x, 0, width() - 1), std::clamp(y, 0, height() - 1))];
+    };
+    return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), ax), glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), ax), ay);
+}
+
+namespace {
+
+// Where a texel's sample lies: its centre on the face, or for a texel the face only touches,
+// the nearest point of the face (so the sample is on the surface, not off its edge).
+struct TexelSample {
+    glm::vec3 point{0.0f};
+    glm::vec3 normal{0.0f};
+};
+
+// The nearest point of a 2D triangle to p.
+glm::vec2 closest_on_triangle(glm::vec2 p, glm::vec2 a, glm::vec2 b, glm::vec2 c) {
+    const auto cross = [](glm::vec2 u, glm::vec2 v) { return u.x * v.y - u.y * v.x; };
+    const float area = cross(b - a, c - a);
+    const float w0 = cross(b - p, c - p) / area, w1 = cross(c - p, a - p) / area, w2 = cross(a - p, b - p) / area;
+    if (w0 >= 0.0f && w1 >= 0.0f && w2 >= 0.0f) return p;
+    const auto on_segment = [](glm::vec2 p, glm::vec2 a, glm::vec2 b) {
+        const glm::vec2 d = b - a;
+        const float t = std::clamp(glm::dot(p - a, d) / glm::dot(d, d), 0.0f, 1.0f);
+        return a + t * d;
+    };
+    glm::vec2 best = on_segment(p, a, b);
+    for (const glm::vec2 q : {on_segment(p, b, c), on_segment(p, c, a)})
+        if (glm::dot(q - p, q - p) < glm::dot(best - p, best - p)) best = q;
+    return best;
+}
+
+// A small counter-based generator (splitmix64), so a texel's AO pattern is a function of its
+// index alone.
+struct Random {
+    std::uint64_t state;
+    float next() {
+        std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        return float(z >> 40) * (1.0f / 16777216.0f);
+    }
+};
+
+}  // namespace
+
+Lightmap bake(const Scene& scene, const BakeSettings& settings) {
+    if (settings.threads < 0) throw Error("lightmap: thread count " + std::to_string(settings.threads) + " is negative");
+    if (settings.ao_samples < 0) throw Error("lightmap: AO sample count " + std::to_string(settings.ao_samples) + " is negative");
+    if (!(settings.ao_distance > 0.0f)) throw Error("lightmap: AO distance must be positive");
+    if (!std::isfinite(settings.ray_offset) || settings.ray_offset < 0.0f) throw Error("lightmap: ray offset must be finite and non-negative");
+    Lightmap map;
+    map.atlas = build_atlas(scene, settings.atlas);
+    const int W = map.atlas.width, H = map.atlas.height;
+    const std::size_t texels = std::size_t(W) * std::size_t(H);
+    map.light.assign(texels, glm::vec3(0.0f));
+    map.direct.assign(texels, glm::vec3(0.0f));
+    map.ao.assign(texels, 1.0f);
+    map.sun_visibility.assign(texels, 1.0f);
+    map.covered.assign(texels, 0);
+
+    std::vector<Triangle> triangles;
+    for (const auto& mesh : scene.meshes)
+        for (std::size_t t = 0; t < mesh.indices.size() / 3; ++t)
+            triangles.push_back({mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
+                                 mesh.positions[mesh.indices[3 * t + 2]]});
+    const Bvh bvh(triangles);
+
+    // Where each texel samples the surface: every chart triangle marks the texels whose centre
+    // lies within half a texel's diagonal of it (inside: distance 0).
+    std::vector<TexelSample> samples(texels);
+    {
+        std::vector<float> distance(texels, std::numeric_limits<float>::infinity());
+        constexpr float touch = 0.7072f;
+        for (const Chart& chart : map.atlas.charts) {
+            const Mesh& mesh = scene.meshes[chart.mesh];
+            for (const std::uint32_t t : chart.triangles) {
+                glm::vec2 c[3];
+                for (int k = 0; k < 3; ++k) c[k] = chart.texel_coordinates(mesh.positions[mesh.indices[3 * t + std::uint32_t(k)]]);
+                const glm::vec2 lo = glm::min(c[0], glm::min(c[1], c[2])), hi = glm::max(c[0], glm::max(c[1], c[2]));
+                const int i0 = std::max(0, int(std::floor(lo.x - 1.0f))), i1 = std::min(chart.width - 1, int(std::ceil(hi.x + 1.0f)));
+                const int j0 = std::max(0, int(std::floor(lo.y - 1.0f))), j1 = std::min(chart.height - 1, int(std::ceil(hi.y + 1.0f)));
+                for (int j = j0; j <= j1; ++j)
+                    for (int i = i0; i <= i1; ++i) {
+                        const glm::vec2 centre(float(i) + 0.5f, float(j) + 0.5f);
+                        const glm::vec2 q = closest_on_triangle(centre, c[0], c[1], c[2]);
+                        const float d = glm::length(q - centre);
+                        const std::size_t at = map.index(chart.x + i, chart.y + j);
+                        if (d > touch || d >= distance[at]) continue;
+                        distance[at] = d;
+                        samples[at] = {chart.point(q.x, q.y), chart.normal};
+                        map.covered[at] = 1;
+                    }
+            }
+        }
+    }
+
+    const int threads = settings.threads > 0 ? settings.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int strata = settings.ao_samples > 0 ? int(std::ceil(std::sqrt(double(settings.ao_samples)))) : 0;
+    std::atomic<int> next_row{0}, rows_done{0};
+    std::vector<std::uint64_t> shadow_rays(std::size_t(threads), 0), ao_rays(std::size_t(threads), 0), baked(std::size_t(threads), 0);
+
+    const auto bake_texel = [&](std::size_t at, int worker) {
+        const TexelSample& s = samples[at];
+        const glm::vec3 n = s.normal;
+        const glm::vec3 origin = s.point + n * settings.ray_offset;
+        glm::vec3 direct(0.0f);
+        for (std::size_t l = 0; l < scene.suns.size(); ++l) {
+            const glm::vec3 to_light = -glm::normalize(scene.suns[l].direction);
+            const float cosine = glm::dot(n, to_light);
+            bool lit = false;
+            if (cosine > 0.0f) {
+                ++shadow_rays[std::size_t(worker)];
+                lit = !bvh.occluded(origin, to_light, std::numeric_limits<float>::infinity());
+                if (lit) direct += scene.suns[l].irradiance * cosine;
+            }
+            if (l == 0) map.sun_visibility[at] = lit ? 1.0f : 0.0f;
+        }
+        for (const auto& light : scene.points) {
+            const glm::vec3 d = light.position - s.point;
+            const float r2 = glm::dot(d, d);
+            const float cosine = glm::dot(n, d) / std::sqrt(r2);
+            if (!(cosine > 0.0f)) continue;
+            ++shadow_rays[std::size_t(worker)];
+            // Direction unnormalised: t = 1 is the light.
+            if (!bvh.occluded(origin, light.position - origin, 1.0f - 1e-5f)) direct += light.intensity * (cosine / r2);
+        }
+        float ao = 1.0f;
+        if (strata > 0) {
+            const glm::vec3 helper = std::fabs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+            const glm::vec3 t = glm::normalize(glm::cross(helper, n)), b = glm::cross(n, t);
+            Random random{std::uint64_t(at) * 0x2545f4914f6cdd1dull + 1};
+            int open = 0;
+            for (int i = 0; i < strata; ++i)
+                for (int j = 0; j < strata; ++j) {
+                    // Cosine-weighted (Malley): a stratified point on the disc, lifted.
+                    const float u1 = (float(i) + random.next()) / float(strata);
+                    const float u2 = (float(j) + random.next()) / float(strata);
+                    const float r = std::sqrt(u1), phi = 6.2831853f * u2;
+                    const glm::vec3 dir = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * std::sqrt(std::max(0.0f, 1.0f - u1));
+                    if (!bvh.occluded(origin, dir, settings.ao_distance)) ++open;
+                }
+            ao_rays[std::size_t(worker)] += std::uint64_t(strata) * std::uint64_t(strata);
+            ao = float(open) / float(strata * strata);
+        }
+        map.direct[at] = direct;
+        map.ao[at] = ao;
+        map.light[at] = direct + settings.ambient * ao;
+        ++baked[std::size_t(worker)];
+    };
+    const auto work = [&](int worker) {
+        for (int row; (row = next_row.fetch_add(1)) < H;) {
+            for (int x = 0; x < W; ++x) {
+                const std::size_t at = map.index(x, row);
+                if (map.covered[at]) bake_texel(at, worker);
+            }
+            const int done = rows_done.fetch_add(1) + 1;
+            if (worker == 0 && settings.progress) settings.progress(float(done) / float(H));
+        }
+    };
+    const auto start = std::chrono::steady_clock::now();
+    {
+        std::vector<std::jthread> pool;
+        for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
+        work(0);
+    }
+    map.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (settings.progress) settings.progress(1.0f);
+    map.stats.threads = threads;
+    for (int i = 0; i < threads; ++i) {
+        map.stats.shadow_rays += shadow_rays[std::size_t(i)];
+        map.stats.ao_rays += ao_rays[std::size_t(i)];
+        map.stats.texels += baked[std::size_t(i)];
+    }
+
+    // Dilation, chart by chart within its rectangle and gutter: each pass gives every unset
+    // texel the mean of its set edge neighbours (corners: of its set diagonal ones), so the
+    // gutter beside an edge texel is that texel's exact copy and bilinear lookups on the edge
+    // read the face's own light.
+    std::vector<std::uint8_t> set(map.covered);
+    std::vector<std::uint8_t> next;
+    const int g = map.atlas.settings.gutter;
+    for (const Chart& chart : map.atlas.charts) {
+        const int x0 = chart.x - g, y0 = chart.y - g, x1 = chart.x + chart.width + g, y1 = chart.y + chart.height + g;
+        for (bool changed = true; changed;) {
+            changed = false;
+            next = set;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    const std::size_t at = map.index(x, y);
+                    if (set[at]) continue;
+                    for (const bool diagonal : {false, true}) {
+                        glm::vec3 light(0.0f), direct(0.0f);
+                        float ao = 0.0f, visibility = 0.0f;
+                        int n = 0;
+                        for (int dy = -1; dy <= 1; ++dy)
+                            for (int dx = -1; dx <= 1; ++dx) {
+                                if ((dx == 0 && dy == 0) || ((dx != 0 && dy != 0) != diagonal)) continue;
+                                const int nx = x + dx, ny = y + dy;
+                                if (nx < x0 || ny < y0 || nx >= x1 || ny >= y1) continue;
+                                const std::size_t from = map.index(nx, ny);
+                                if (!set[from]) continue;
+                                light += map.light[from];
+                                direct += map.direct[from];
+                                ao += map.ao[from];
+                                visibility += map.sun_visibility[from];
+                                ++n;
+                            }
+                        if (n == 0) continue;
+                        const float inv = 1.0f / float(n);
+                        map.light[at] = light * inv;
+                        map.direct[at] = direct * inv;
+                        map.ao[at] = ao * inv;
+                        map.sun_visibility[at] = visibility * inv;
+                        next[at] = 1;
+                        changed = true;
+                        break;
+                    }
+                }
+            set.swap(next);
+        }
+    }
+    return map;
+}
+
+}  // namespace sinew::lightmap
