@@ -34,3 +34,10 @@ find_package(nlohmann_json REQUIRED)
 target_include_directories(sinew PRIVATE /usr/include/imgui/backends)
 target_link_libraries(sinew PRIVATE sinew_scene sinew_tooling
   PkgConfig::imgui glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+
+# 09_lightmaps' scene (the baked static scene, the walking character, real-time cascades), also
+# drawn by the benchmarks.
+add_library(sinew_lightmap_scene STATIC 09_lightmaps/lightmapped_scene.cpp)
+target_link_libraries(sinew_lightmap_scene PUBLIC sinew_sample_support sinew::lightmap sinew::shadows)
+target_include_directories(sinew_lightmap_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/09_lightmaps)
+target_link_libraries(09_lightmaps PRIVATE sinew_lightmap_scene)

@@ -97,6 +97,12 @@ Atlas build_atlas(const Scene& scene, const AtlasSettings& settings) {
                 }
             c.plane_min = cmin;
             c.plane_size = cmax - cmin;
+            // Lying down: shelves pack wide charts better (the demo's long ground halves the atlas).
+            if (c.plane_size.y > c.plane_size.x) {
+                std::swap(c.axis_u, c.axis_v);
+                std::swap(c.plane_min.x, c.plane_min.y);
+                std::swap(c.plane_size.x, c.plane_size.y);
+            }
             c.width = texels_along(c.plane_size.x, settings.texels_per_unit);
             c.height = texels_along(c.plane_size.y, settings.texels_per_unit);
             if (c.width > settings.max_size || c.height > settings.max_size)

@@ -62,6 +62,30 @@ struct Random {
 
 }  // namespace
 
+BakeSettings demo_bake_settings() {
+    BakeSettings s;
+    s.atlas.texels_per_unit = 8.0f;
+    s.ao_samples = 64;
+    s.ao_distance = 4.0f;
+    s.ambient = glm::vec3(0.22f, 0.25f, 0.3f);
+    return s;
+}
+
+std::uint64_t bake_hash(const Scene& scene, const BakeSettings& settings) {
+    std::uint64_t h = scene_hash(scene);
+    const auto add = [&h](const void* data, std::size_t size) {
+        const auto* bytes = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+    };
+    add(&settings.atlas.texels_per_unit, sizeof(float));
+    add(&settings.atlas.gutter, sizeof(int));
+    add(&settings.ao_samples, sizeof(int));
+    add(&settings.ao_distance, sizeof(float));
+    add(&settings.ambient, sizeof(glm::vec3));
+    add(&settings.ray_offset, sizeof(float));
+    return h;
+}
+
 Lightmap bake(const Scene& scene, const BakeSettings& settings) {
     if (settings.threads < 0) throw Error("lightmap: thread count " + std::to_string(settings.threads) + " is negative");
     if (settings.ao_samples < 0) throw Error("lightmap: AO sample count " + std::to_string(settings.ao_samples) + " is negative");

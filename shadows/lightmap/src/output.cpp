@@ -25,6 +25,9 @@ std::vector<std::uint8_t> preview_rgba8(const Lightmap& map, float exposure) {
 
 namespace {
 
+// R, G, B light, ambient occlusion, the first sun's visibility.
+constexpr int channels = 5;
+
 std::string hash_text(std::uint64_t hash) {
     char text[24];
     std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
@@ -62,17 +65,20 @@ void write_lightmap(const Lightmap& map, const std::filesystem::path& folder, co
     }
     const auto exr = folder / (name + ".exr"), png = folder / (name + ".png");
 
-    OIIO::ImageSpec hdr(map.width(), map.height(), 4, OIIO::TypeDesc::FLOAT);
-    hdr.channelnames = {"R", "G", "B", "A"};
+    OIIO::ImageSpec hdr(map.width(), map.height(), channels, OIIO::TypeDesc::FLOAT);
+    hdr.channelnames = {"R", "G", "B", "AO", "SunVisibility"};
+    hdr.alpha_channel = -1;
     hdr.attribute("sinew:scene_hash", hash_text(scene_hash));
     hdr.attribute("compression", "zip");
     OIIO::ImageBuf hdr_buffer(hdr);
-    std::vector<float> pixels(map.light.size() * 4);
+    std::vector<float> pixels(map.light.size() * channels);
     for (std::size_t i = 0; i < map.light.size(); ++i) {
-        pixels[4 * i] = map.light[i].r;
-        pixels[4 * i + 1] = map.light[i].g;
-        pixels[4 * i + 2] = map.light[i].b;
-        pixels[4 * i + 3] = map.ao[i];
+        float* p = pixels.data() + channels * i;
+        p[0] = map.light[i].r;
+        p[1] = map.light[i].g;
+        p[2] = map.light[i].b;
+        p[3] = map.ao[i];
+        p[4] = map.sun_visibility[i];
     }
     hdr_buffer.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, pixels.data());
 
@@ -106,17 +112,20 @@ bool read_cached_lightmap(Lightmap& map, const std::filesystem::path& exr, std::
     auto input = OIIO::ImageInput::open(exr.string());
     if (!input) return false;
     const OIIO::ImageSpec& spec = input->spec();
-    if (spec.width != map.width() || spec.height != map.height() || spec.nchannels != 4 ||
+    if (spec.width != map.width() || spec.height != map.height() || spec.nchannels != channels ||
         spec.get_string_attribute("sinew:scene_hash") != hash_text(scene_hash))
         return false;
-    std::vector<float> pixels(std::size_t(spec.width) * std::size_t(spec.height) * 4);
-    if (!input->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, pixels.data())) return false;
-    const std::size_t n = pixels.size() / 4;
+    std::vector<float> pixels(std::size_t(spec.width) * std::size_t(spec.height) * channels);
+    if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data())) return false;
+    const std::size_t n = pixels.size() / channels;
     map.light.resize(n);
     map.ao.resize(n);
+    map.sun_visibility.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        map.light[i] = {pixels[4 * i], pixels[4 * i + 1], pixels[4 * i + 2]};
-        map.ao[i] = pixels[4 * i + 3];
+        const float* p = pixels.data() + channels * i;
+        map.light[i] = {p[0], p[1], p[2]};
+        map.ao[i] = p[3];
+        map.sun_visibility[i] = p[4];
     }
     return true;
 }

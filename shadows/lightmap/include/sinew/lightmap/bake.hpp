@@ -58,6 +58,14 @@ struct Lightmap {
     glm::vec3 sample(glm::vec2 uv) const;
 };
 
+// The demo's bake (demo_scene()): 8 texels a unit, 64 AO rays a texel out to 4 units, a bluish
+// sky ambient.
+BakeSettings demo_bake_settings();
+
+// scene_hash with every setting that changes the result (not threads, not progress): the key
+// of a cached map.
+std::uint64_t bake_hash(const Scene& scene, const BakeSettings& settings);
+
 // Throws sinew::Error on bad input (see validate and build_atlas).
 Lightmap bake(const Scene& scene, const BakeSettings& settings);
 

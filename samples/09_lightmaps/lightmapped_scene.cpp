@@ -1,0 +1,287 @@
+#include "lightmapped_scene.hpp"
+
+#include "../common/framing.hpp"
+
+#include <sinew/animation/demo_character.hpp>
+#include <sinew/animation/error.hpp>
+#include <sinew/animation/palette.hpp>
+#include <sinew/lightmap/output.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+
+namespace sinew::samples {
+
+namespace {
+
+engine::Image checker(int size, int cells) {
+    engine::Image image(size, size);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const bool dark = ((x * cells / size) + (y * cells / size)) % 2 == 0;
+            auto* p = image.pixel(x, y);
+            p[0] = dark ? 190 : 235;
+            p[1] = dark ? 196 : 238;
+            p[2] = dark ? 184 : 226;
+            p[3] = 255;
+        }
+    return image;
+}
+
+engine::Image to_image(int width, int height, std::vector<std::uint8_t> rgba) {
+    engine::Image image;
+    image.width = width;
+    image.height = height;
+    image.rgba = std::move(rgba);
+    return image;
+}
+
+// The atlas must not be mipmapped (levels would mix neighbouring charts) and clamps at its edge.
+const engine::TextureDesc atlas_texture{GL_CLAMP_TO_EDGE, GL_LINEAR, GL_LINEAR, false};
+
+struct LightmappedVertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+    glm::vec2 lightmap_uv;
+};
+
+constexpr GLuint lightmap_uv_location = 6;
+
+// The time it takes the character to walk its line once, and the line.
+constexpr float walk_speed = 1.1f, walk_from = 3.0f, walk_to = -3.5f;
+
+}  // namespace
+
+LightmappedScene::LightmappedScene(engine::Context& context, const engine::ShaderLibrary& shaders,
+                                   const LightmapSceneOptions& options)
+    : options_(options), scene_(lightmap::demo_scene()) {
+    if (options.cascades < 0 || options.cascades > shadows::max_cascades)
+        throw Error("--cascades: " + std::to_string(options.cascades) + " is outside 0.." + std::to_string(shadows::max_cascades));
+    if (options.cascades == 0 && options.show == LightmapSceneOptions::Show::realtime_shadow)
+        throw Error("--show realtime-shadow needs real-time shadows (--cascades 1 or more)");
+
+    // The bake, or the cache when it was made from this scene with these settings.
+    const lightmap::BakeSettings settings = [] {
+        lightmap::BakeSettings s = lightmap::demo_bake_settings();
+        if (isatty(2) == 1)
+            s.progress = [last = -1](float done) mutable {
+                const int percent = int(done * 100.0f);
+                if (percent == last) return;
+                last = percent;
+                std::fprintf(stderr, "\rbake: %3d%%%s", percent, percent == 100 ? "\n" : "");
+            };
+        return s;
+    }();
+    const std::uint64_t hash = lightmap::bake_hash(scene_, settings);
+    const auto exr = options.cache / "lightmap.exr";
+    if (!options.rebake) {
+        map_.atlas = lightmap::build_atlas(scene_, settings.atlas);
+        baked_ = !lightmap::read_cached_lightmap(map_, exr, hash);
+    } else {
+        baked_ = true;
+    }
+    if (baked_) {
+        map_ = lightmap::bake(scene_, settings);
+        lightmap::write_lightmap(map_, options.cache, "lightmap", hash);
+    }
+
+    // Each mesh unindexed (the atlas gives each triangle corner its own UV), positions in world.
+    ground_texture_ = engine::Texture(checker(256, 8), {GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, true});
+    light_texture_ = engine::Texture(to_image(map_.width(), map_.height(), lightmap::preview_rgba8(map_)), atlas_texture);
+    {
+        std::vector<std::uint8_t> visibility(map_.sun_visibility.size() * 4);
+        for (std::size_t i = 0; i < map_.sun_visibility.size(); ++i)
+            for (int c = 0; c < 4; ++c)
+                visibility[4 * i + std::size_t(c)] = std::uint8_t(std::lround(std::clamp(map_.sun_visibility[i], 0.0f, 1.0f) * 255.0f));
+        visibility_texture_ = engine::Texture(to_image(map_.width(), map_.height(), std::move(visibility)), atlas_texture);
+    }
+    const engine::VertexAttribute attributes[] = {
+        {engine::attribute::position, 3, GL_FLOAT, offsetof(LightmappedVertex, position)},
+        {engine::attribute::normal, 3, GL_FLOAT, offsetof(LightmappedVertex, normal)},
+        {engine::attribute::uv, 2, GL_FLOAT, offsetof(LightmappedVertex, uv)},
+        {lightmap_uv_location, 2, GL_FLOAT, offsetof(LightmappedVertex, lightmap_uv)},
+    };
+    for (std::size_t m = 0; m < scene_.meshes.size(); ++m) {
+        const lightmap::Mesh& mesh = scene_.meshes[m];
+        std::vector<LightmappedVertex> vertices;
+        std::vector<std::uint32_t> indices;
+        shadows::Aabb box;
+        for (std::size_t k = 0; k < mesh.indices.size(); ++k) {
+            const std::size_t t = k / 3;
+            const glm::vec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
+                            c = mesh.positions[mesh.indices[3 * t + 2]];
+            const glm::vec3 p = mesh.positions[mesh.indices[k]];
+            // The checker in world XZ, a cell every half unit.
+            vertices.push_back({p, glm::normalize(glm::cross(b - a, c - a)), glm::vec2(p.x, p.z) * 0.25f, map_.atlas.corner_uvs[m][k]});
+            indices.push_back(std::uint32_t(k));
+            box.add(p);
+        }
+        const bool ground = mesh.name == "ground";
+        draws_.push_back({engine::Mesh(std::as_bytes(std::span(vertices)), sizeof(LightmappedVertex), attributes, indices),
+                          ground ? glm::vec4(1.0f) : glm::vec4(mesh.albedo, 1.0f), ground, ground, box});
+        scene_bounds_.add(box);
+    }
+
+    camera_.position = {-4.2f, 3.6f, 6.5f};
+    camera_.target = {0.6f, 0.4f, -4.0f};
+    camera_.fov_y_degrees = 50.0f;
+    camera_.near_plane = 0.2f;
+    camera_.far_plane = 60.0f;
+
+    const std::string defines = options.cascades > 0 ? shadows::shadow_defines(0, options.cascades) : std::string();
+    program_ = engine::build_program(shaders, context.api(), {"lightmap.vert", "lightmap.frag", defines});
+    if (options.character) {
+        character_ = animation::make_demo_character();
+        walk_ = find_clip(character_, "walk");
+        skinned_ = std::make_unique<engine::SkinnedModel>(context, shaders, character_, defines);
+        palettes_ = engine::make_palettes(character_);
+        animator_ = std::make_unique<animation::Animator>(character_);
+        for (const auto& mesh : character_.meshes) slots_.push_back(animation::slot_bounds(mesh));
+        // The line it walks, 2 units of height over it.
+        scene_bounds_.add(glm::vec3(-1.0f, 0.0f, walk_to - 1.0f));
+        scene_bounds_.add(glm::vec3(1.0f, 2.0f, walk_from + 1.0f));
+    }
+    if (options.cascades > 0) {
+        shadow_settings_.count = options.cascades;
+        shadow_settings_.resolution = options.shadow_size;
+        if (const auto problem = shadow_settings_.validate(); !problem.empty()) throw Error(problem);
+        maps_ = std::make_unique<shadows::ShadowMapArray>(options.shadow_size, options.cascades);
+        depth_programs_ = shadows::build_depth_programs(shaders, context.api());
+        shadow_uniforms_ = shadows::ShadowUniforms(program_);
+    }
+}
+
+glm::vec3 LightmappedScene::character_position(float seconds) const {
+    const float length = walk_from - walk_to;
+    return {-0.2f, 0.0f, walk_from - std::fmod(seconds * walk_speed, length)};
+}
+
+glm::vec2 LightmappedScene::project(glm::vec3 world, int width, int height) const {
+    const glm::vec4 clip = camera_.view_projection(float(width) / float(height)) * glm::vec4(world, 1.0f);
+    const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return {(ndc.x * 0.5f + 0.5f) * float(width), (0.5f - ndc.y * 0.5f) * float(height)};
+}
+
+void LightmappedScene::depth_pass(float aspect, bool with_character) {
+    const glm::vec3 sun = glm::normalize(scene_.suns[0].direction);
+    cascade_set_ = shadows::compute_cascades(shadow_settings_, shadows::cascade_camera(camera_, aspect), sun, scene_bounds_);
+    animation::Aabb character_box;
+    if (with_character) {
+        for (std::size_t i = 0; i < character_.meshes.size(); ++i)
+            character_box.add(animation::skinned_bounds(slots_[i], palettes_.meshes[i]));
+        character_box = animation::transform(animation::to_rows(character_world_), character_box);
+    }
+    maps_->render(cascade_set_, bias_, [&](shadows::CascadeLayer& layer) {
+        const glm::mat4& light_view_proj = layer.cascade().light_view_proj;
+        // The boxes are closed: their back faces are never the nearest depth. The flat ground
+        // casts on nothing.
+        glEnable(GL_CULL_FACE);
+        for (const auto& d : draws_) {
+            if (d.ground || !layer.admit(d.box)) continue;
+            shadows::set_depth_uniforms(depth_programs_.static_mesh, light_view_proj, glm::mat4(1.0f));
+            d.mesh.draw();
+        }
+        glDisable(GL_CULL_FACE);
+        if (with_character && layer.admit(character_box)) {
+            const auto& depth = skinned_->depth_program();
+            depth.use();
+            glUniformMatrix4fv(depth.uniform("uLightViewProj"), 1, GL_FALSE, glm::value_ptr(light_view_proj));
+            skinned_->draw_with(depth, palettes_, character_world_, true);
+        }
+    });
+}
+
+void LightmappedScene::draw_static(int pass) const {
+    for (const auto& d : draws_) {
+        glUniform4fv(program_.uniform("uColor"), 1, glm::value_ptr(d.color));
+        glUniform1i(program_.uniform("uUseTexture"), d.textured ? 1 : 0);
+        glUniform1i(program_.uniform("uGround"), d.ground ? 1 : 0);
+        glUniform1i(program_.uniform("uLightmapPass"), pass);
+        d.mesh.draw();
+    }
+}
+
+void LightmappedScene::draw(float seconds, int width, int height) {
+    using Show = LightmapSceneOptions::Show;
+    const float aspect = float(width) / float(std::max(1, height));
+    const bool shadow_view = options_.show == Show::baked_shadow || options_.show == Show::realtime_shadow;
+    const bool with_character = skinned_ && !shadow_view;
+    if (with_character) {
+        animation::AnimatorInput input;
+        input.base = {walk_, seconds, animation::Wrap::loop};
+        animator_->update(input);
+        engine::compute_palettes(character_, animator_->models(), palettes_);
+        // Walking toward -Z: the character faces +Z, so half a turn.
+        character_world_ = glm::rotate(glm::translate(glm::mat4(1.0f), character_position(seconds)), glm::pi<float>(), {0, 1, 0});
+    }
+    if (maps_) depth_pass(aspect, with_character);
+
+    glClearColor(shadow_view ? 0.0f : 0.55f, shadow_view ? 0.0f : 0.65f, shadow_view ? 0.0f : 0.78f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_CULL_FACE);
+    const glm::mat4 view = camera_.view(), projection = camera_.projection(aspect);
+
+    if (with_character) {
+        engine::Light light;
+        light.position = glm::vec3(0.0f, 0.0f, -5.0f) - glm::normalize(scene_.suns[0].direction) * 60.0f;
+        light.ambient = 0.3f;
+        light.diffuse = 0.75f;
+        light.specular = 0.1f;
+        if (maps_) shadows::set_shadow_uniforms(skinned_->lit_program(), cascade_set_, *maps_, 2, sampling_);
+        glDisable(GL_CULL_FACE);
+        skinned_->draw(palettes_, character_world_, view, projection, light);
+        glEnable(GL_CULL_FACE);
+    }
+
+    program_.use();
+    glUniformMatrix4fv(program_.uniform("uView"), 1, GL_FALSE, glm::value_ptr(view));
+    glUniformMatrix4fv(program_.uniform("uProjection"), 1, GL_FALSE, glm::value_ptr(projection));
+    glUniform3fv(program_.uniform("uSunIrradiance"), 1, glm::value_ptr(scene_.suns[0].irradiance));
+    const glm::vec3 sun = glm::normalize(scene_.suns[0].direction);
+    glUniform3fv(program_.uniform("uSunDirection"), 1, glm::value_ptr(sun));
+    glUniform1i(program_.uniform("uBase"), 0);
+    glUniform1i(program_.uniform("uLightmap"), 1);
+    glUniform1i(program_.uniform("uSunVisibility"), 3);
+    if (maps_) shadow_uniforms_.apply(cascade_set_, *maps_, 2, sampling_);
+    program_.use();
+    ground_texture_.bind(0);
+    light_texture_.bind(1);
+    visibility_texture_.bind(3);
+
+    switch (options_.show) {
+        case Show::unlit: draw_static(0); break;
+        case Show::baked_shadow: draw_static(3); break;
+        case Show::realtime_shadow: draw_static(4); break;
+        case Show::lit:
+            if (options_.method == LightmapSceneOptions::Method::one_pass) {
+                draw_static(2);
+            } else {
+                // The handbook's two passes: the base, then the map multiplied onto it. The second
+                // pass draws the same triangles with the same vertex stage, so GL_LEQUAL passes
+                // exactly where the first one wrote.
+                draw_static(0);
+                glDepthFunc(GL_LEQUAL);
+                glDepthMask(GL_FALSE);
+                glEnable(GL_BLEND);
+                glBlendFunc(GL_DST_COLOR, GL_ZERO);
+                draw_static(1);
+                glDisable(GL_BLEND);
+                glDepthMask(GL_TRUE);
+                glDepthFunc(GL_LESS);
+            }
+            break;
+    }
+    glDisable(GL_CULL_FACE);
+    glActiveTexture(GL_TEXTURE0);
+}
+
+}  // namespace sinew::samples
