@@ -14,6 +14,7 @@
 #include "sample.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace {
 
@@ -23,7 +24,16 @@ using Options = samples::LightmapSceneOptions;
 class Lightmaps final : public samples::Sample {
 public:
     Lightmaps(samples::SampleContext& s, const Options& options, bool alternate)
-        : scene_(s.context, s.shaders, options), alternate_(alternate) {}
+        : scene_(s.context, s.shaders, options), alternate_(alternate) {
+        const auto& map = scene_.lightmap();
+        if (scene_.baked())
+            std::printf("09_lightmaps: baked %dx%d lightmap (%llu texels, %.2fM rays, %d threads) in %.2f s into %s\n",
+                        map.width(), map.height(), static_cast<unsigned long long>(map.stats.texels),
+                        double(map.stats.shadow_rays + map.stats.ao_rays) * 1e-6, map.stats.threads, map.stats.seconds,
+                        (options.cache / "lightmap.exr").c_str());
+        else
+            std::printf("09_lightmaps: reused the cached lightmap %s\n", (options.cache / "lightmap.exr").c_str());
+    }
 
     void draw(const samples::Frame& frame) override {
         if (alternate_)

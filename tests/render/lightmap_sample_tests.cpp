@@ -1,0 +1,209 @@
+// 09_lightmaps headless on both APIs: the lit frame against its golden; the one-pass and the
+// handbook's two-pass frames agree; baked light against the unlit frame (shadowed ground dark,
+// lit ground near the baked irradiance); the character's real-time shadow on the baked ground;
+// the baked and the real-time cascades' sun shadows agree on at least 98% of the ground; the
+// cache is reused and --bake rebakes; bad flags give one line and exit 2.
+#include "process.hpp"
+
+#include <sinew/engine/image.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using sinew::engine::Image;
+using sinew::test::bin;
+using sinew::test::run_program;
+using ::testing::HasSubstr;
+using ::testing::MatchesRegex;
+namespace fs = std::filesystem;
+
+constexpr int width = 320, height = 200;
+
+double luminance(const Image& image, int x, int y) {
+    const auto* p = image.pixel(x, y);
+    return (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+class LightmapSample : public ::testing::TestWithParam<const char*> {
+protected:
+    // One frame of the sample at time 1.0 into OUT/lightmap/<api>/<name>, the lightmap cache
+    // shared by every run of the API (baked by the first).
+    Image frame(const std::string& name, std::vector<std::string> flags) {
+        const fs::path folder = root() / name;
+        fs::remove_all(folder);
+        fs::create_directories(folder);
+        // The cache lives in --out: copy the shared one in when there is one.
+        if (fs::exists(root() / "cache" / "lightmap.exr"))
+            fs::copy(root() / "cache" / "lightmap.exr", folder / "lightmap.exr");
+        std::vector<std::string> args{"--headless", "--frames", "1", "--time", "1.0", "--size",
+                                      std::to_string(width) + "x" + std::to_string(height), "--api", GetParam(),
+                                      "--out", folder.string()};
+        args.insert(args.end(), flags.begin(), flags.end());
+        const auto run = run_program(bin("09_lightmaps"), args);
+        EXPECT_EQ(run.exit_code, 0) << run.output;
+        last_output_ = run.output;
+        if (!fs::exists(root() / "cache" / "lightmap.exr") && fs::exists(folder / "lightmap.exr")) {
+            fs::create_directories(root() / "cache");
+            fs::copy(folder / "lightmap.exr", root() / "cache" / "lightmap.exr");
+        }
+        return sinew::engine::load_image(folder / "09_lightmaps_0000.png");
+    }
+    fs::path root() const { return fs::path(SINEW_TEST_OUT) / "lightmap" / GetParam(); }
+    std::string last_output_;
+};
+
+TEST_P(LightmapSample, OnePassAndTwoPassMatchTheGoldenAndEachOther) {
+    const Image one = frame("one_pass", {"--method", "one-pass"});
+    const Image two = frame("two_pass", {"--method", "two-pass"});
+    ASSERT_EQ(one.width, width);
+    // The same light through a second UV set or through blending: both multiply the same two
+    // 8-bit values; the framebuffer's rounding of the first pass may move a channel by 1/255.
+    const auto c = sinew::engine::compare_images(two, one, 2.0 / 255.0);
+    EXPECT_LE(sinew::engine::failing_percent(c), 0.5) << "max error " << c.max_error << " at " << c.max_x << ", " << c.max_y;
+
+    // The golden, with the thresholds of the other samples: 4/255 a channel on up to 0.5% of
+    // the pixels (edge rounding on another llvmpipe), none past 64/255 (something moved).
+    const sinew::engine::CompareThresholds t{4.0 / 255.0, 0.5, 64.0 / 255.0};
+    const std::string golden_name = std::string("09_lightmaps_") + GetParam();
+    const fs::path golden = fs::path(SINEW_SOURCE_DIR) / "tests/golden" / (golden_name + ".png");
+    if (const char* update = std::getenv("SINEW_UPDATE_GOLDEN"); update && std::string(update) == "1") {
+        ASSERT_FALSE(HasFailure()) << "not writing golden " << golden;
+        sinew::engine::save_image(one, golden);
+        GTEST_SKIP() << "wrote golden " << golden;
+    }
+    ASSERT_TRUE(fs::exists(golden)) << "no golden " << golden << " (SINEW_UPDATE_GOLDEN=1 makes it)";
+    const auto g = sinew::engine::compare_images(one, sinew::engine::load_image(golden), t);
+    if (!sinew::engine::passes(g, t)) {
+        const fs::path out = fs::path(SINEW_TEST_OUT) / "golden";
+        fs::create_directories(out);
+        sinew::engine::save_image(one, out / (golden_name + ".actual.png"));
+        sinew::engine::save_image(sinew::engine::difference_image(one, sinew::engine::load_image(golden)),
+                                  out / (golden_name + ".diff.png"));
+        ADD_FAILURE() << golden_name << ": " << g.failing_pixels << " pixels off, max error " << g.max_error
+                      << "; actual and diff in " << out;
+    }
+}
+
+TEST_P(LightmapSample, BakedAndRealTimeSunShadowsAgreeOnTheGround) {
+    const Image baked = frame("baked_shadow", {"--show", "baked-shadow"});
+    const Image realtime = frame("realtime_shadow", {"--show", "realtime-shadow"});
+    int ground = 0, agree = 0, shadowed = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const auto *b = baked.pixel(x, y), *r = realtime.pixel(x, y);
+            // g marks the ground in both; r is the sun's visibility.
+            if (b[1] < 128 || r[1] < 128) continue;
+            ++ground;
+            const bool baked_shadow = b[0] < 128, realtime_shadow = r[0] < 128;
+            agree += baked_shadow == realtime_shadow;
+            shadowed += baked_shadow;
+        }
+    ASSERT_GT(ground, width * height / 3) << "the ground fills most of the frame";
+    EXPECT_GT(shadowed, ground / 100) << "the boxes' shadows are on it";
+    const double percent = 100.0 * agree / ground;
+    std::printf("baked vs real-time sun shadow: %.2f%% of %d ground pixels agree (%d baked shadowed)\n", percent, ground, shadowed);
+    EXPECT_GE(percent, 98.0);
+
+    // The lit frame against the unlit one: the baked light the ground took. Where the bake saw
+    // no sun it keeps the ambient sky times AO (0.22..0.3 at most); in the sun about
+    // 0.9 cos(45 deg) = 0.64 more, plus the warm point light near the front.
+    const Image lit = frame("lit", {"--no-character"});
+    const Image unlit = frame("unlit", {"--show", "unlit", "--no-character"});
+    std::vector<double> in_shadow, in_sun;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const auto* b = baked.pixel(x, y);
+            if (b[1] < 128 || (b[0] > 10 && b[0] < 245)) continue;  // ground, clearly in or out
+            const double base = luminance(unlit, x, y);
+            if (base < 0.2) continue;
+            (b[0] < 128 ? in_shadow : in_sun).push_back(luminance(lit, x, y) / base);
+        }
+    ASSERT_GT(in_shadow.size(), 100u);
+    const double shadow_light = median(in_shadow), sun_light = median(in_sun);
+    std::printf("baked light on the ground: %.3f in shadow, %.3f in the sun\n", shadow_light, sun_light);
+    EXPECT_GT(shadow_light, 0.12);
+    EXPECT_LT(shadow_light, 0.32);
+    EXPECT_GT(sun_light, 0.8);
+    EXPECT_LT(sun_light, 1.0);
+}
+
+TEST_P(LightmapSample, TheCharactersRealTimeShadowFallsOnTheBakedGround) {
+    const Image with = frame("character", {});
+    const Image without = frame("no_character", {"--no-character"});
+    const Image ground_mask = frame("mask", {"--show", "baked-shadow"});
+    // Ground pixels, in the baked sun, that the character darkens without covering them: its
+    // shadow. (Where it stands it covers the ground and is lit brighter or darker.)
+    int darker = 0, brighter = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const auto* m = ground_mask.pixel(x, y);
+            if (m[1] < 128 || m[0] < 245) continue;
+            const double d = luminance(with, x, y) - luminance(without, x, y);
+            darker += d < -0.15;
+            brighter += d > 0.15;
+        }
+    std::printf("pixels the character darkens: %d, brightens: %d\n", darker, brighter);
+    EXPECT_GT(darker, 150) << "no real-time shadow of the character on the baked ground";
+}
+
+TEST_P(LightmapSample, CachedMapIsReusedAndBakeRebakes) {
+    const fs::path folder = root() / "cache_runs";
+    fs::remove_all(folder);
+    const std::vector<std::string> common{"--headless", "--size", "64x48", "--api", GetParam(), "--no-character", "--out", folder.string()};
+    const auto first = run_program(bin("09_lightmaps"), common);
+    ASSERT_EQ(first.exit_code, 0) << first.output;
+    EXPECT_THAT(first.output, HasSubstr("09_lightmaps: baked "));
+    EXPECT_TRUE(fs::exists(folder / "lightmap.exr"));
+    EXPECT_TRUE(fs::exists(folder / "lightmap.png"));
+    const auto second = run_program(bin("09_lightmaps"), common);
+    EXPECT_THAT(second.output, HasSubstr("09_lightmaps: reused the cached lightmap"));
+    auto flags = common;
+    flags.push_back("--bake");
+    const auto third = run_program(bin("09_lightmaps"), flags);
+    EXPECT_THAT(third.output, HasSubstr("09_lightmaps: baked "));
+    // A cache from something else (here: not an EXR at all) is not used.
+    {
+        std::FILE* f = std::fopen((folder / "lightmap.exr").c_str(), "w");
+        std::fputs("not an image", f);
+        std::fclose(f);
+    }
+    const auto fourth = run_program(bin("09_lightmaps"), common);
+    EXPECT_EQ(fourth.exit_code, 0) << fourth.output;
+    EXPECT_THAT(fourth.output, HasSubstr("09_lightmaps: baked "));
+}
+
+TEST_P(LightmapSample, BadFlagsGiveOneLineAndExitTwo) {
+    const fs::path folder = root() / "bad";
+    const auto run = [&](std::vector<std::string> flags) {
+        std::vector<std::string> args{"--headless", "--api", GetParam(), "--out", folder.string()};
+        args.insert(args.end(), flags.begin(), flags.end());
+        return run_program(bin("09_lightmaps"), args);
+    };
+    auto r = run({"--method", "three-pass"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "09_lightmaps: --method: 'three-pass' is not one-pass, two-pass or alternate\n");
+    r = run({"--show", "realtime-shadow", "--cascades", "0"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "09_lightmaps: --show realtime-shadow needs real-time shadows (--cascades 1 or more)\n");
+    r = run({"--cascades", "9"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.output, MatchesRegex("09_lightmaps: --cascades: .*\n"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Apis, LightmapSample, ::testing::Values("gl33", "gles30"));
+
+}  // namespace
