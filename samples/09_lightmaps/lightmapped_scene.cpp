@@ -55,7 +55,7 @@ struct LightmappedVertex {
 constexpr GLuint lightmap_uv_location = 6;
 
 // The time it takes the character to walk its line once, and the line.
-constexpr float walk_speed = 1.1f, walk_from = 3.0f, walk_to = -3.5f;
+constexpr float walk_speed = 1.1f, walk_from = 3.0f, walk_to = -6.0f;
 
 }  // namespace
 
@@ -145,8 +145,8 @@ LightmappedScene::LightmappedScene(engine::Context& context, const engine::Shade
         animator_ = std::make_unique<animation::Animator>(character_);
         for (const auto& mesh : character_.meshes) slots_.push_back(animation::slot_bounds(mesh));
         // The line it walks, 2 units of height over it.
-        scene_bounds_.add(glm::vec3(-1.0f, 0.0f, walk_to - 1.0f));
-        scene_bounds_.add(glm::vec3(1.0f, 2.0f, walk_from + 1.0f));
+        scene_bounds_.add(glm::vec3(-3.3f, 0.0f, walk_to - 1.0f));
+        scene_bounds_.add(glm::vec3(-1.3f, 2.0f, walk_from + 1.0f));
     }
     if (options.cascades > 0) {
         shadow_settings_.count = options.cascades;
@@ -160,7 +160,7 @@ LightmappedScene::LightmappedScene(engine::Context& context, const engine::Shade
 
 glm::vec3 LightmappedScene::character_position(float seconds) const {
     const float length = walk_from - walk_to;
-    return {-0.2f, 0.0f, walk_from - std::fmod(seconds * walk_speed, length)};
+    return {-2.3f, 0.0f, walk_from - std::fmod(seconds * walk_speed, length)};
 }
 
 glm::vec2 LightmappedScene::project(glm::vec3 world, int width, int height) const {

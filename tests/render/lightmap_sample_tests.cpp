@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -40,16 +42,16 @@ double median(std::vector<double> v) {
 
 class LightmapSample : public ::testing::TestWithParam<const char*> {
 protected:
-    // One frame of the sample at time 1.0 into OUT/lightmap/<api>/<name>, the lightmap cache
+    // One frame of the sample at a time (1 s by default) into OUT/lightmap/<api>/<name>, the lightmap cache
     // shared by every run of the API (baked by the first).
-    Image frame(const std::string& name, std::vector<std::string> flags) {
+    Image frame(const std::string& name, std::vector<std::string> flags, const char* time = "1.0") {
         const fs::path folder = root() / name;
         fs::remove_all(folder);
         fs::create_directories(folder);
         // The cache lives in --out: copy the shared one in when there is one.
         if (fs::exists(root() / "cache" / "lightmap.exr"))
             fs::copy(root() / "cache" / "lightmap.exr", folder / "lightmap.exr");
-        std::vector<std::string> args{"--headless", "--frames", "1", "--time", "1.0", "--size",
+        std::vector<std::string> args{"--headless", "--frames", "1", "--time", time, "--size",
                                       std::to_string(width) + "x" + std::to_string(height), "--api", GetParam(),
                                       "--out", folder.string()};
         args.insert(args.end(), flags.begin(), flags.end());
@@ -142,22 +144,59 @@ TEST_P(LightmapSample, BakedAndRealTimeSunShadowsAgreeOnTheGround) {
 }
 
 TEST_P(LightmapSample, TheCharactersRealTimeShadowFallsOnTheBakedGround) {
-    const Image with = frame("character", {});
-    const Image without = frame("no_character", {"--no-character"});
     const Image ground_mask = frame("mask", {"--show", "baked-shadow"});
-    // Ground pixels, in the baked sun, that the character darkens without covering them: its
-    // shadow. (Where it stands it covers the ground and is lit brighter or darker.)
-    int darker = 0, brighter = 0;
+    // Ground pixels the character darkens (its shadow) or brightens (its body over dark
+    // ground), in the baked sun and in the baked shade.
+    struct Counts {
+        int darker_in_sun = 0, darker_in_shade = 0, shade = 0;
+    };
+    const auto compare = [&](const char* time) {
+        const Image with = frame(std::string("character_") + time, {}, time);
+        const Image without = frame(std::string("no_character_") + time, {"--no-character"}, time);
+        Counts c;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const auto* m = ground_mask.pixel(x, y);
+                if (m[1] < 128 || (m[0] > 10 && m[0] < 245)) continue;
+                const double d = luminance(with, x, y) - luminance(without, x, y);
+                if (m[0] >= 245) {
+                    c.darker_in_sun += d < -0.15;
+                } else {
+                    ++c.shade;
+                    c.darker_in_shade += d < -0.03;
+                }
+            }
+        std::printf("t = %s s: the character darkens %d pixels of sunlit ground and %d of %d in the baked shade\n", time,
+                    c.darker_in_sun, c.darker_in_shade, c.shade);
+        return c;
+    };
+    // At 1 s it walks in the open: its shadow is on sunlit baked ground, and the ground in the
+    // baked shade stays as it was.
+    const Counts open = compare("1.0");
+    EXPECT_GT(open.darker_in_sun, 150) << "no real-time shadow of the character on the baked ground";
+    EXPECT_LT(open.darker_in_shade, 10);
+    // Where the boxes' baked and real-time shadows overlap, the cascades must not darken the
+    // ground again (lightmap.frag takes off only the sun's share the bake saw): the static
+    // scene with cascades is the static scene without them, bar the few pixels along shadow
+    // edges where the two disagree (the agreement test bounds those to 2% of the ground).
+    const Image cascades = frame("lit", {"--no-character"});
+    const Image baked_only = frame("lit_no_cascades", {"--no-character", "--cascades", "0"});
+    const auto c = sinew::engine::compare_images(cascades, baked_only, 3.0 / 255.0);
+    std::printf("static scene with and without cascades: %.2f%% of the pixels differ, max %.3f\n",
+                sinew::engine::failing_percent(c), c.max_error);
+    EXPECT_LT(sinew::engine::failing_percent(c), 0.5);
+    // And in the baked shade itself none (a second darkening would blacken all of it).
+    int shade = 0, changed = 0;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const auto* m = ground_mask.pixel(x, y);
-            if (m[1] < 128 || m[0] < 245) continue;
-            const double d = luminance(with, x, y) - luminance(without, x, y);
-            darker += d < -0.15;
-            brighter += d > 0.15;
+            if (m[1] < 128 || m[0] > 10) continue;
+            ++shade;
+            changed += std::abs(luminance(cascades, x, y) - luminance(baked_only, x, y)) > 3.0 / 255.0;
         }
-    std::printf("pixels the character darkens: %d, brightens: %d\n", darker, brighter);
-    EXPECT_GT(darker, 150) << "no real-time shadow of the character on the baked ground";
+    std::printf("baked shade: %d of %d pixels change with the cascades\n", changed, shade);
+    EXPECT_GT(shade, 200);
+    EXPECT_LT(changed, shade / 20);
 }
 
 TEST_P(LightmapSample, CachedMapIsReusedAndBakeRebakes) {
