@@ -6,8 +6,8 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cp
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE sinew::import sinew::renderer sinew::platform sinew::demo sinew::raster  sinew::lightmap PkgConfig::epoxy
-    $<TARGET_NAME_IF_EXISTS:sinew_scene> benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE sinew::import sinew::renderer sinew::platform sinew::demo sinew::raster sinew::lightmap PkgConfig::epoxy
+    $<TARGET_NAME_IF_EXISTS:sinew_scene> $<TARGET_NAME_IF_EXISTS:sinew_lightmap_scene> benchmark::benchmark)
   add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.001)
   set_tests_properties(${name}_smoke PROPERTIES LABELS bench TIMEOUT 300)
 endforeach()

@@ -2,11 +2,19 @@
 // 8 texels a unit, 64 AO rays a texel): rays per second on one thread (per core), and the bake
 // time with every hardware thread. Shadow and AO rays both count; the atlas and BVH build are
 // in the bake time but not in the ray rate (BakeStats::seconds is the texel loop alone).
+// And the frame of 09_lightmaps' static scene at 1280x720 on llvmpipe, lit by its map in one
+// pass and in the handbook's two, against the unlit frame (base colours alone), interleaved
+// in one loop so the ratios compare like with like; no character, no cascades.
+#include "lightmapped_scene.hpp"
+
+#include <sinew/engine/context.hpp>
+#include <sinew/engine/framebuffer.hpp>
 #include <sinew/lightmap/bake.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 namespace {
@@ -39,8 +47,41 @@ void BM_BakeDemoAllThreads(benchmark::State& state) {
     bake_demo(state, int(std::max(1u, std::thread::hardware_concurrency())));
 }
 
+void BM_LightmapFrame(benchmark::State& state) {
+    using Options = samples::LightmapSceneOptions;
+    auto context = engine::create_headless_context({});
+    const engine::ShaderLibrary shaders;
+    Options o;
+    o.character = false;
+    o.cascades = 0;
+    o.cache = std::filesystem::temp_directory_path() / "sinew_bench_lightmap";
+    samples::LightmappedScene scene(*context, shaders, o);
+    engine::RenderTarget target(1280, 720);
+    const Options::Method methods[3] = {Options::Method::one_pass, Options::Method::one_pass, Options::Method::two_pass};
+    const Options::Show shows[3] = {Options::Show::unlit, Options::Show::lit, Options::Show::lit};
+    double seconds[3] = {0, 0, 0};
+    for (auto _ : state) {
+        for (int i = 0; i < 3; ++i) {
+            scene.set_method(methods[i]);
+            scene.set_show(shows[i]);
+            const auto start = std::chrono::steady_clock::now();
+            target.bind();
+            scene.draw(0.0f, 1280, 720);
+            glFinish();
+            seconds[i] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
+    }
+    const double n = double(state.iterations());
+    state.counters["unlit_ms"] = seconds[0] / n * 1e3;
+    state.counters["one_pass_ms"] = seconds[1] / n * 1e3;
+    state.counters["two_pass_ms"] = seconds[2] / n * 1e3;
+    state.counters["one_pass_x"] = seconds[1] / seconds[0];
+    state.counters["two_pass_x"] = seconds[2] / seconds[0];
+}
+
 }  // namespace
 
+BENCHMARK(BM_LightmapFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BakeDemoOneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BakeDemoAllThreads)->Unit(benchmark::kMillisecond)->UseRealTime();
 
