@@ -32,7 +32,7 @@ find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # Dear ImGui's GLFW and OpenGL 3 backends are inside Debian's libimgui.a; their headers are here.
 target_include_directories(sinew PRIVATE /usr/include/imgui/backends)
-target_link_libraries(sinew PRIVATE sinew_scene sinew_tooling
+target_link_libraries(sinew PRIVATE sinew_scene sinew_tooling sinew::lightmap
   PkgConfig::imgui glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 # 09_lightmaps' scene (the baked static scene, the walking character, real-time cascades), also

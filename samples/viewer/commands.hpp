@@ -5,6 +5,7 @@
 
 namespace sinew::viewer {
 
+int bake_command(cli::Args& args);
 int cascades_command(cli::Args& args);
 int compare_command(cli::Args& args);
 int contact_sheet_command(cli::Args& args);

@@ -13,6 +13,9 @@ struct Command {
 };
 
 constexpr Command commands[] = {
+    {"bake", sinew::viewer::bake_command,
+     "bake (--demo | MODEL [--all-meshes] [--skip-degenerate] [--sun X,Y,Z] [--point X,Y,Z,I]) [--density T] [--ao N]\n"
+     "        [--threads N] --out DIR  (DIR/lightmap.exr and lightmap.png)"},
     {"cascades", sinew::viewer::cascades_command,
      "cascades [--near N --far F --count M --lambda L --fov DEG --aspect A --light-dir X,Y,Z --resolution R "
      "--splits S0,..,SM --unstable] [--json] [--diagram OUT.png]  (camera at the origin looking down -Z)"},

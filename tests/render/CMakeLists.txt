@@ -28,12 +28,13 @@ add_test(NAME validate_goldens
           --golden ${PROJECT_SOURCE_DIR}/tests/golden/validate --report ${CMAKE_BINARY_DIR}/test-out/validate)
 set_tests_properties(validate_goldens PROPERTIES LABELS render TIMEOUT 300)
 
-# 09_lightmaps (issue 16): its frames, the baked/real-time agreement, the cache, bad flags.
+# 09_lightmaps and `sinew bake` (issue 16): frames, the baked/real-time agreement, the cache, bad input.
 add_executable(lightmap_render_tests lightmap_sample_tests.cpp process.cpp)
 target_link_libraries(lightmap_render_tests PRIVATE sinew::engine GTest::gtest_main GTest::gmock)
-add_dependencies(lightmap_render_tests 09_lightmaps)
+add_dependencies(lightmap_render_tests 09_lightmaps sinew)
 target_compile_definitions(lightmap_render_tests PRIVATE
   SINEW_BIN_DIR="$<TARGET_FILE_DIR:09_lightmaps>"
   SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
   SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
 gtest_discover_tests(lightmap_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300)

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -244,5 +245,67 @@ TEST_P(LightmapSample, BadFlagsGiveOneLineAndExitTwo) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Apis, LightmapSample, ::testing::Values("gl33", "gles30"));
+
+// ---- sinew bake
+std::vector<std::string> files_in(const fs::path& folder) {
+    std::vector<std::string> names;
+    if (fs::exists(folder))
+        for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+TEST(BakeCommand, DemoWritesTheExrAndThePreview) {
+    const fs::path out = fs::path(SINEW_TEST_OUT) / "lightmap" / "bake_demo";
+    fs::remove_all(out);
+    const auto r = run_program(bin("sinew"), {"bake", "--demo", "--out", out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_THAT(r.output, MatchesRegex("wrote .*/lightmap.exr and lightmap.png: 372x156 atlas, 37 charts, 44438 texels, .*\n"));
+    EXPECT_THAT(files_in(out), ::testing::ElementsAre("lightmap.exr", "lightmap.png"));
+    const Image preview = sinew::engine::load_image(out / "lightmap.png");
+    EXPECT_EQ(preview.width, 372);
+    EXPECT_EQ(preview.height, 156);
+}
+
+TEST(BakeCommand, ModelFileStaticMeshes) {
+    const fs::path out = fs::path(SINEW_TEST_OUT) / "lightmap" / "bake_model";
+    fs::remove_all(out);
+    const auto r = run_program(bin("sinew"), {"bake", std::string(SINEW_ASSIMP_MODELS) + "/OBJ/box.obj", "--density", "16",
+                                              "--ao", "4", "--out", out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    // A cube: six faces, six charts.
+    EXPECT_THAT(r.output, HasSubstr("lightmap.png: "));
+    EXPECT_THAT(r.output, HasSubstr(", 6 charts, "));
+}
+
+TEST(BakeCommand, BadInputIsOneLineExitTwoAndNoFile) {
+    const fs::path root = fs::path(SINEW_TEST_OUT) / "lightmap" / "bake_bad";
+    fs::remove_all(root);
+    fs::create_directories(root);
+    const auto expect_error = [&](std::vector<std::string> args, const std::string& line) {
+        args.insert(args.begin(), "bake");
+        const auto r = run_program(bin("sinew"), args);
+        EXPECT_EQ(r.exit_code, 2) << r.output;
+        EXPECT_EQ(r.output, line + "\n");
+    };
+    for (const char* density : {"0", "-1"})
+        expect_error({"--demo", "--density", density, "--out", (root / "density").string()},
+                     std::string("sinew bake: lightmap: texel density '") + density + "' is not a finite positive number of texels per unit");
+    // The command line refuses what is not a finite number before the baker sees it.
+    for (const char* density : {"nan", "inf"})
+        expect_error({"--demo", "--density", density, "--out", (root / "density").string()},
+                     std::string("sinew bake: --density: '") + density + "' is not a finite number");
+    EXPECT_TRUE(files_in(root / "density").empty());
+    std::ofstream(root / "a_file") << "not a folder";
+    expect_error({"--demo", "--out", (root / "a_file" / "maps").string()},
+                 "sinew bake: --out: cannot create " + (root / "a_file" / "maps").string() + " (Not a directory)");
+    expect_error({"--demo"}, "sinew bake: needs --out DIR");
+    // spider.obj has slivers: named, with the way round it.
+    expect_error({std::string(SINEW_ASSIMP_MODELS) + "/OBJ/spider.obj", "--out", (root / "spider").string()},
+                 "sinew bake: lightmap: mesh 'Zahn': triangle 0 is degenerate (zero area)");
+    EXPECT_TRUE(files_in(root / "spider").empty());
+    expect_error({(root / "missing.obj").string(), "--out", (root / "missing").string()},
+                 "sinew bake: import: " + (root / "missing.obj").string() + ": Unable to open file \"" + (root / "missing.obj").string() + "\".");
+}
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <string>
 
@@ -42,9 +43,11 @@ int texels_along(float extent, float density) {
 }  // namespace
 
 Atlas build_atlas(const Scene& scene, const AtlasSettings& settings) {
-    if (!std::isfinite(settings.texels_per_unit) || !(settings.texels_per_unit > 0.0f))
-        throw Error("lightmap: texel density '" + std::to_string(settings.texels_per_unit) +
-                    "' is not a finite positive number of texels per unit");
+    if (!std::isfinite(settings.texels_per_unit) || !(settings.texels_per_unit > 0.0f)) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", double(settings.texels_per_unit));
+        throw Error(std::string("lightmap: texel density '") + text + "' is not a finite positive number of texels per unit");
+    }
     if (settings.gutter < 2) throw Error("lightmap: a gutter of " + std::to_string(settings.gutter) + " texels is under the 2 bilinear filtering needs");
     validate(scene);
 
