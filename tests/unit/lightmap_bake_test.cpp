@@ -230,10 +230,17 @@ TEST(LightmapAmbientOcclusion, HalfAtTheFootOfATallWallAndOneOnAnOpenPlane) {
     EXPECT_NEAR(sum / checked, 0.5, 0.02);
     // Two units out it opens up: at least what an endless wall of that height would leave,
     // 1/2 + (1/2) D / sqrt(D^2 + H^2), and the 40-unit wall leaves a little more.
-    const glm::vec3 far = c.point(0.5f, float(c.height) / 2);
-    ASSERT_NEAR(far.x, -1.94f, 0.01f);
-    const float endless = 0.5f + 0.5f * -far.x / std::hypot(far.x, 40.0f);
-    const float far_ao = map.ao[map.index(c.x, c.y + c.height / 2)];
+    float far_ao = -1.0f, far_x = 0.0f;
+    for (int j = 0; j < c.height; ++j)
+        for (int i = 0; i < c.width; ++i) {
+            const glm::vec3 p = c.point(float(i) + 0.5f, float(j) + 0.5f);
+            if (p.x < far_x && std::abs(p.z) < 0.1f) {
+                far_x = p.x;
+                far_ao = map.ao[map.index(c.x + i, c.y + j)];
+            }
+        }
+    ASSERT_NEAR(far_x, -1.94f, 0.01f);
+    const float endless = 0.5f + 0.5f * -far_x / std::hypot(far_x, 40.0f);
     EXPECT_GE(far_ao, endless - 0.02f);
     EXPECT_LT(far_ao, endless + 0.03f);
 }
