@@ -29,7 +29,7 @@ public:
         if (scene_.baked())
             std::printf("09_lightmaps: baked %dx%d lightmap (%llu texels, %.2fM rays, %d threads) in %.2f s into %s\n",
                         map.width(), map.height(), static_cast<unsigned long long>(map.stats.texels),
-                        double(map.stats.shadow_rays + map.stats.ao_rays) * 1e-6, map.stats.threads, map.stats.seconds,
+                        double(map.stats.shadow_rays + map.stats.ao_rays + map.stats.bounce_rays) * 1e-6, map.stats.threads, map.stats.seconds,
                         (options.cache / "lightmap.exr").c_str());
         else
             std::printf("09_lightmaps: reused the cached lightmap %s\n", (options.cache / "lightmap.exr").c_str());

@@ -111,7 +111,7 @@ int bake_command(cli::Args& args) {
         const lightmap::Lightmap map = lightmap::bake(scene, settings);
         settings.progress = nullptr;
         lightmap::write_lightmap(map, *out, "lightmap", lightmap::bake_hash(scene, settings));
-        const double rays = double(map.stats.shadow_rays + map.stats.ao_rays);
+        const double rays = double(map.stats.shadow_rays + map.stats.ao_rays + map.stats.bounce_rays);
         std::printf("wrote %s/lightmap.exr and lightmap.png: %dx%d atlas, %zu charts, %llu texels, %.2fM rays in %.2f s "
                     "(%d threads, %.2fM rays/s)\n",
                     out->c_str(), map.width(), map.height(), map.atlas.charts.size(),

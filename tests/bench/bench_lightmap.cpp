@@ -1,7 +1,8 @@
 // The lightmap bake of the demo's static scene (lightmap::demo_scene at demo_bake_settings:
-// 8 texels a unit, 64 AO rays a texel): rays per second on one thread (per core), and the bake
-// time with every hardware thread. Shadow and AO rays both count; the atlas and BVH build are
-// in the bake time but not in the ray rate (BakeStats::seconds is the texel loop alone).
+// 8 texels a unit, 64 AO rays and 64 bounce rays a texel): rays per second on one thread (per
+// core), and the bake time with every hardware thread. Shadow, AO and bounce rays all count;
+// the atlas and BVH build are in the bake time but not in the ray rate (BakeStats::seconds is
+// the texel passes alone).
 // And the frame of 09_lightmaps' static scene at 1280x720 on llvmpipe, lit by its map in one
 // pass and in the handbook's two, against the unlit frame (base colours alone), interleaved
 // in one loop so the ratios compare like with like; no character, no cascades.
@@ -29,7 +30,7 @@ void bake_demo(benchmark::State& state, int threads) {
     for (auto _ : state) {
         const lightmap::Lightmap map = lightmap::bake(scene, settings);
         benchmark::DoNotOptimize(map.light.data());
-        rays += double(map.stats.shadow_rays + map.stats.ao_rays);
+        rays += double(map.stats.shadow_rays + map.stats.ao_rays + map.stats.bounce_rays);
         loop_seconds += map.stats.seconds;
         texels = double(map.stats.texels);
         state.counters["atlas_texels"] = double(map.width()) * map.height();

@@ -59,9 +59,10 @@ protected:
         const auto run = run_program(bin("09_lightmaps"), args);
         EXPECT_EQ(run.exit_code, 0) << run.output;
         last_output_ = run.output;
-        if (!fs::exists(root() / "cache" / "lightmap.exr") && fs::exists(folder / "lightmap.exr")) {
+        // A run that had to bake (no cache yet, or a stale one) leaves the fresh map for the next.
+        if (run.output.find("09_lightmaps: baked ") != std::string::npos && fs::exists(folder / "lightmap.exr")) {
             fs::create_directories(root() / "cache");
-            fs::copy(folder / "lightmap.exr", root() / "cache" / "lightmap.exr");
+            fs::copy(folder / "lightmap.exr", root() / "cache" / "lightmap.exr", fs::copy_options::overwrite_existing);
         }
         return sinew::engine::load_image(folder / "09_lightmaps_0000.png");
     }

@@ -146,10 +146,9 @@ TEST(LightmapGeometry, BoxShadowEdgeLiesWithinOneTexelOfItsAnalyticProjection) {
 }
 
 TEST(LightmapSeams, BilinearLookupsAcrossEveryBoxChartEdgeMatchTheEdgeTexels) {
+    // The demo's own bake: AO and the bounce make the faces anything but flat.
     const Scene scene = demo_scene();
-    BakeSettings settings;
-    settings.atlas.texels_per_unit = 8.0f;
-    const Lightmap map = bake(scene, settings);
+    const Lightmap map = bake(scene, demo_bake_settings());
     const float W = float(map.width()), H = float(map.height());
     int edges = 0;
     float worst = 0.0f;
@@ -200,7 +199,8 @@ TEST(LightmapAmbientOcclusion, HalfAtTheFootOfATallWallAndOneOnAnOpenPlane) {
         open.meshes.push_back(make_ground("plane", -4, -4, 4, 4));
         const Lightmap map = bake(open, settings);
         for (std::size_t i = 0; i < map.ao.size(); ++i) {
-            if (map.covered[i]) ASSERT_EQ(map.ao[i], 1.0f);
+            if (!map.covered[i]) continue;
+            ASSERT_EQ(map.ao[i], 1.0f);
         }
         EXPECT_EQ(map.stats.ao_rays, map.stats.texels * 256u);
     }
@@ -245,6 +245,45 @@ TEST(LightmapAmbientOcclusion, HalfAtTheFootOfATallWallAndOneOnAnOpenPlane) {
     EXPECT_LT(far_ao, endless + 0.03f);
 }
 
+TEST(LightmapBounce, FootOfASunlitWallGetsHalfItsAlbedoTimesItsIrradiance) {
+    // The sun from -X at 45 degrees lights the wall's face (x = 0, facing -X) and the ground in
+    // front of it with cos 45; a point at the wall's foot sees the wall over half its
+    // cosine-weighted hemisphere (view factor 1/2, a little less for a finite wall), so one
+    // bounce brings albedo * E_wall / 2 there, and nothing on an open plane.
+    Scene scene;
+    scene.meshes.push_back(make_ground("ground", -3, -10, 0, 10));
+    scene.meshes[0].albedo = glm::vec3(0.3f);
+    scene.meshes.push_back(make_box("wall", {0.25f, 5.0f, 0.0f}, {0.5f, 10.0f, 20.0f}));
+    scene.meshes[1].albedo = glm::vec3(0.8f, 0.6f, 0.4f);
+    scene.suns.push_back({glm::normalize(glm::vec3(1, -1, 0)), glm::vec3(1.0f)});
+    BakeSettings settings;
+    settings.atlas.texels_per_unit = 4.0f;
+    settings.bounce_samples = 256;
+    const Lightmap map = bake(scene, settings);
+    EXPECT_EQ(map.stats.bounce_rays, map.stats.texels * 256u);
+    const Chart& ground = map.atlas.charts[0];
+    ASSERT_EQ(ground.mesh, 0u);
+    const float e_wall = std::sqrt(0.5f);
+    int checked = 0;
+    for (int j = 0; j < ground.height; ++j)
+        for (int i = 0; i < ground.width; ++i) {
+            const glm::vec3 p = ground.point(float(i) + 0.5f, float(j) + 0.5f);
+            if (!(p.x > -0.2f && std::abs(p.z) < 5.0f)) continue;
+            const glm::vec3 indirect = map.indirect[map.index(ground.x + i, ground.y + j)];
+            // The view factor of a 10 x 20 wall from 1/8 unit off its foot is 0.49; 256
+            // stratified rays are good to about 1%.
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(indirect[c], scene.meshes[1].albedo[c] * e_wall * 0.49f, 0.02f) << p.z;
+            const glm::vec3 light = map.light[map.index(ground.x + i, ground.y + j)];
+            EXPECT_NEAR(light.r, e_wall + indirect.r, 1e-5f);
+            ++checked;
+        }
+    EXPECT_GT(checked, 30);
+    Scene open;
+    open.meshes.push_back(make_ground("plane", -4, -4, 4, 4));
+    open.suns.push_back({});
+    for (const glm::vec3 v : bake(open, settings).indirect) ASSERT_EQ(v, glm::vec3(0.0f));
+}
+
 std::vector<char> file_bytes(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -260,6 +299,7 @@ TEST(LightmapDeterminism, SameBytesTwiceAndWithOneTwoAndThreeThreads) {
     BakeSettings settings;
     settings.atlas.texels_per_unit = 4.0f;
     settings.ao_samples = 16;
+    settings.bounce_samples = 9;
     settings.ambient = glm::vec3(0.2f);
     settings.threads = 1;
     const Lightmap one = bake(scene, settings);
@@ -272,6 +312,7 @@ TEST(LightmapDeterminism, SameBytesTwiceAndWithOneTwoAndThreeThreads) {
     for (const Lightmap* other : {&again, &two, &three}) {
         EXPECT_TRUE(same_bytes(one.light, other->light));
         EXPECT_TRUE(same_bytes(one.direct, other->direct));
+        EXPECT_TRUE(same_bytes(one.indirect, other->indirect));
         EXPECT_TRUE(same_bytes(one.ao, other->ao));
         EXPECT_TRUE(same_bytes(one.sun_visibility, other->sun_visibility));
         EXPECT_EQ(one.stats.shadow_rays + one.stats.ao_rays, other->stats.shadow_rays + other->stats.ao_rays);

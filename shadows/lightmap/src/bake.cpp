@@ -4,6 +4,7 @@
 #include <sinew/animation/error.hpp>
 
 #include <algorithm>
+#include <span>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -68,6 +69,7 @@ BakeSettings demo_bake_settings() {
     s.ao_samples = 64;
     s.ao_distance = 4.0f;
     s.ambient = glm::vec3(0.22f, 0.25f, 0.3f);
+    s.bounce_samples = 64;
     return s;
 }
 
@@ -83,6 +85,7 @@ std::uint64_t bake_hash(const Scene& scene, const BakeSettings& settings) {
     add(&settings.ao_distance, sizeof(float));
     add(&settings.ambient, sizeof(glm::vec3));
     add(&settings.ray_offset, sizeof(float));
+    add(&settings.bounce_samples, sizeof(int));
     return h;
 }
 
@@ -91,6 +94,7 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
     if (settings.ao_samples < 0) throw Error("lightmap: AO sample count " + std::to_string(settings.ao_samples) + " is negative");
     if (!(settings.ao_distance > 0.0f)) throw Error("lightmap: AO distance must be positive");
     if (!std::isfinite(settings.ray_offset) || settings.ray_offset < 0.0f) throw Error("lightmap: ray offset must be finite and non-negative");
+    if (settings.bounce_samples < 0) throw Error("lightmap: bounce sample count " + std::to_string(settings.bounce_samples) + " is negative");
     Lightmap map;
     map.atlas = build_atlas(scene, settings.atlas);
     const int W = map.atlas.width, H = map.atlas.height;
@@ -139,10 +143,26 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
 
     const int threads = settings.threads > 0 ? settings.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     const int strata = settings.ao_samples > 0 ? int(std::ceil(std::sqrt(double(settings.ao_samples)))) : 0;
-    std::atomic<int> next_row{0}, rows_done{0};
-    std::vector<std::uint64_t> shadow_rays(std::size_t(threads), 0), ao_rays(std::size_t(threads), 0), baked(std::size_t(threads), 0);
+    const int bounce_strata = settings.bounce_samples > 0 ? int(std::ceil(std::sqrt(double(settings.bounce_samples)))) : 0;
+    std::vector<std::uint64_t> shadow_rays(std::size_t(threads), 0), ao_rays(std::size_t(threads), 0),
+        bounce_rays(std::size_t(threads), 0), baked(std::size_t(threads), 0);
 
-    const auto bake_texel = [&](std::size_t at, int worker) {
+    // Stratified cosine-weighted directions about n (Malley: a point on the disc, lifted), a
+    // pattern seeded by the texel and the use alone.
+    const auto for_each_direction = [](glm::vec3 n, int strata, std::uint64_t seed, auto&& f) {
+        const glm::vec3 helper = std::fabs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+        const glm::vec3 t = glm::normalize(glm::cross(helper, n)), b = glm::cross(n, t);
+        Random random{seed};
+        for (int i = 0; i < strata; ++i)
+            for (int j = 0; j < strata; ++j) {
+                const float u1 = (float(i) + random.next()) / float(strata);
+                const float u2 = (float(j) + random.next()) / float(strata);
+                const float r = std::sqrt(u1), phi = 6.2831853f * u2;
+                f(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * std::sqrt(std::max(0.0f, 1.0f - u1)));
+            }
+    };
+
+    const auto direct_texel = [&](std::size_t at, int worker) {
         const TexelSample& s = samples[at];
         const glm::vec3 n = s.normal;
         const glm::vec3 origin = s.point + n * settings.ray_offset;
@@ -169,98 +189,135 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
         }
         float ao = 1.0f;
         if (strata > 0) {
-            const glm::vec3 helper = std::fabs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-            const glm::vec3 t = glm::normalize(glm::cross(helper, n)), b = glm::cross(n, t);
-            Random random{std::uint64_t(at) * 0x2545f4914f6cdd1dull + 1};
             int open = 0;
-            for (int i = 0; i < strata; ++i)
-                for (int j = 0; j < strata; ++j) {
-                    // Cosine-weighted (Malley): a stratified point on the disc, lifted.
-                    const float u1 = (float(i) + random.next()) / float(strata);
-                    const float u2 = (float(j) + random.next()) / float(strata);
-                    const float r = std::sqrt(u1), phi = 6.2831853f * u2;
-                    const glm::vec3 dir = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * std::sqrt(std::max(0.0f, 1.0f - u1));
-                    if (!bvh.occluded(origin, dir, settings.ao_distance)) ++open;
-                }
+            for_each_direction(n, strata, std::uint64_t(at) * 0x2545f4914f6cdd1dull + 1,
+                               [&](glm::vec3 dir) { open += !bvh.occluded(origin, dir, settings.ao_distance); });
             ao_rays[std::size_t(worker)] += std::uint64_t(strata) * std::uint64_t(strata);
             ao = float(open) / float(strata * strata);
         }
         map.direct[at] = direct;
         map.ao[at] = ao;
-        map.light[at] = direct + settings.ambient * ao;
         ++baked[std::size_t(worker)];
     };
-    const auto work = [&](int worker) {
-        for (int row; (row = next_row.fetch_add(1)) < H;) {
-            for (int x = 0; x < W; ++x) {
-                const std::size_t at = map.index(x, row);
-                if (map.covered[at]) bake_texel(at, worker);
-            }
-            const int done = rows_done.fetch_add(1) + 1;
-            if (worker == 0 && settings.progress) settings.progress(float(done) / float(H));
-        }
+
+    // One bounce: a cosine-weighted ray's first hit on a receiving front face gives back its
+    // albedo times the direct irradiance baked there (a Lambertian surface's radiance is
+    // albedo E / pi and the cosine-weighted estimate of E = integral L cos is pi times the
+    // mean radiance), so E_indirect = mean(albedo * E_direct(hit)). Misses are the sky, which
+    // the ambient term stands for.
+    std::vector<std::uint32_t> first_triangle(scene.meshes.size() + 1, 0);
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m)
+        first_triangle[m + 1] = first_triangle[m] + std::uint32_t(scene.meshes[m].indices.size() / 3);
+    const auto direct_at = [&](float x, float y) {
+        const int x0 = int(std::floor(x - 0.5f)), y0 = int(std::floor(y - 0.5f));
+        const float ax = x - 0.5f - float(x0), ay = y - 0.5f - float(y0);
+        const auto at = [&](int i, int j) { return map.direct[map.index(std::clamp(i, 0, W - 1), std::clamp(j, 0, H - 1))]; };
+        return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), ax), glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), ax), ay);
     };
-    const auto start = std::chrono::steady_clock::now();
-    {
+    const auto bounce_texel = [&](std::size_t at, int worker) {
+        const TexelSample& s = samples[at];
+        const glm::vec3 origin = s.point + s.normal * settings.ray_offset;
+        glm::vec3 sum(0.0f);
+        for_each_direction(s.normal, bounce_strata, std::uint64_t(at) * 0x9e3779b97f4a7c15ull + 7, [&](glm::vec3 dir) {
+            const auto hit = bvh.closest(origin, dir);
+            if (!hit || hit->back_face) return;
+            const auto m = std::size_t(std::upper_bound(first_triangle.begin(), first_triangle.end(), hit->triangle) - first_triangle.begin()) - 1;
+            if (!scene.meshes[m].receives) return;
+            const Chart& chart = map.atlas.charts[map.atlas.triangle_chart[m][hit->triangle - first_triangle[m]]];
+            const glm::vec2 st = glm::clamp(chart.texel_coordinates(origin + dir * hit->t), glm::vec2(0.0f),
+                                            glm::vec2(float(chart.width), float(chart.height)));
+            sum += scene.meshes[m].albedo * direct_at(float(chart.x) + st.x, float(chart.y) + st.y);
+        });
+        bounce_rays[std::size_t(worker)] += std::uint64_t(bounce_strata) * std::uint64_t(bounce_strata);
+        map.indirect[at] = sum / float(bounce_strata * bounce_strata);
+    };
+
+    // Rows to threads; each texel writes only its own slot, so the order does not matter.
+    const int passes = bounce_strata > 0 ? 2 : 1;
+    const auto run_pass = [&](int pass, auto&& texel) {
+        std::atomic<int> next_row{0}, rows_done{0};
+        const auto work = [&](int worker) {
+            for (int row; (row = next_row.fetch_add(1)) < H;) {
+                for (int x = 0; x < W; ++x) {
+                    const std::size_t at = map.index(x, row);
+                    if (map.covered[at]) texel(at, worker);
+                }
+                const int done = rows_done.fetch_add(1) + 1;
+                if (worker == 0 && settings.progress) settings.progress((float(pass) + float(done) / float(H)) / float(passes));
+            }
+        };
         std::vector<std::jthread> pool;
         for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
         work(0);
-    }
-    map.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (settings.progress) settings.progress(1.0f);
-    map.stats.threads = threads;
-    for (int i = 0; i < threads; ++i) {
-        map.stats.shadow_rays += shadow_rays[std::size_t(i)];
-        map.stats.ao_rays += ao_rays[std::size_t(i)];
-        map.stats.texels += baked[std::size_t(i)];
-    }
+    };
 
     // Dilation, chart by chart within its rectangle and gutter: each pass gives every unset
     // texel the mean of its set edge neighbours (corners: of its set diagonal ones), so the
     // gutter beside an edge texel is that texel's exact copy and bilinear lookups on the edge
     // read the face's own light.
-    std::vector<std::uint8_t> set(map.covered);
-    std::vector<std::uint8_t> next;
-    const int g = map.atlas.settings.gutter;
-    for (const Chart& chart : map.atlas.charts) {
-        const int x0 = chart.x - g, y0 = chart.y - g, x1 = chart.x + chart.width + g, y1 = chart.y + chart.height + g;
-        for (bool changed = true; changed;) {
-            changed = false;
-            next = set;
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    const std::size_t at = map.index(x, y);
-                    if (set[at]) continue;
-                    for (const bool diagonal : {false, true}) {
-                        glm::vec3 light(0.0f), direct(0.0f);
-                        float ao = 0.0f, visibility = 0.0f;
-                        int n = 0;
-                        for (int dy = -1; dy <= 1; ++dy)
-                            for (int dx = -1; dx <= 1; ++dx) {
-                                if ((dx == 0 && dy == 0) || ((dx != 0 && dy != 0) != diagonal)) continue;
-                                const int nx = x + dx, ny = y + dy;
-                                if (nx < x0 || ny < y0 || nx >= x1 || ny >= y1) continue;
-                                const std::size_t from = map.index(nx, ny);
-                                if (!set[from]) continue;
-                                light += map.light[from];
-                                direct += map.direct[from];
-                                ao += map.ao[from];
-                                visibility += map.sun_visibility[from];
-                                ++n;
-                            }
-                        if (n == 0) continue;
-                        const float inv = 1.0f / float(n);
-                        map.light[at] = light * inv;
-                        map.direct[at] = direct * inv;
-                        map.ao[at] = ao * inv;
-                        map.sun_visibility[at] = visibility * inv;
-                        next[at] = 1;
-                        changed = true;
-                        break;
+    std::vector<std::uint8_t> in_chart;
+    const auto dilate = [&](auto&& copy_mean) {
+        std::vector<std::uint8_t> set(map.covered), next;
+        const int g = map.atlas.settings.gutter;
+        int from[8];
+        for (const Chart& chart : map.atlas.charts) {
+            const int x0 = chart.x - g, y0 = chart.y - g, x1 = chart.x + chart.width + g, y1 = chart.y + chart.height + g;
+            for (bool changed = true; changed;) {
+                changed = false;
+                next = set;
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        const std::size_t at = map.index(x, y);
+                        if (set[at]) continue;
+                        for (const bool diagonal : {false, true}) {
+                            int n = 0;
+                            for (int dy = -1; dy <= 1; ++dy)
+                                for (int dx = -1; dx <= 1; ++dx) {
+                                    if ((dx == 0 && dy == 0) || ((dx != 0 && dy != 0) != diagonal)) continue;
+                                    const int nx = x + dx, ny = y + dy;
+                                    if (nx < x0 || ny < y0 || nx >= x1 || ny >= y1 || !set[map.index(nx, ny)]) continue;
+                                    from[n++] = int(map.index(nx, ny));
+                                }
+                            if (n == 0) continue;
+                            copy_mean(at, std::span<const int>(from, std::size_t(n)));
+                            next[at] = 1;
+                            changed = true;
+                            break;
+                        }
                     }
-                }
-            set.swap(next);
+                set.swap(next);
+            }
         }
+        in_chart = std::move(set);
+    };
+    const auto mean_of = [](auto& channel, std::size_t at, std::span<const int> from) {
+        auto sum = channel[std::size_t(from[0])];
+        for (std::size_t i = 1; i < from.size(); ++i) sum += channel[std::size_t(from[i])];
+        channel[at] = sum * (1.0f / float(from.size()));
+    };
+
+    const auto start = std::chrono::steady_clock::now();
+    run_pass(0, direct_texel);
+    dilate([&](std::size_t at, std::span<const int> from) {
+        mean_of(map.direct, at, from);
+        mean_of(map.ao, at, from);
+        mean_of(map.sun_visibility, at, from);
+    });
+    map.indirect.assign(texels, glm::vec3(0.0f));
+    if (bounce_strata > 0) {
+        run_pass(1, bounce_texel);
+        dilate([&](std::size_t at, std::span<const int> from) { mean_of(map.indirect, at, from); });
+    }
+    map.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (settings.progress) settings.progress(1.0f);
+    for (std::size_t i = 0; i < texels; ++i)
+        if (in_chart[i]) map.light[i] = map.direct[i] + settings.ambient * map.ao[i] + map.indirect[i];
+    map.stats.threads = threads;
+    for (int i = 0; i < threads; ++i) {
+        map.stats.shadow_rays += shadow_rays[std::size_t(i)];
+        map.stats.ao_rays += ao_rays[std::size_t(i)];
+        map.stats.bounce_rays += bounce_rays[std::size_t(i)];
+        map.stats.texels += baked[std::size_t(i)];
     }
     return map;
 }
