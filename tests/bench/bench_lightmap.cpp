@@ -15,6 +15,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <thread>
 
@@ -26,9 +27,11 @@ void bake_demo(benchmark::State& state, int threads) {
     const lightmap::Scene scene = lightmap::demo_scene();
     lightmap::BakeSettings settings = lightmap::demo_bake_settings();
     settings.threads = threads;
-    double rays = 0, loop_seconds = 0, texels = 0;
+    double rays = 0, loop_seconds = 0, texels = 0, cpu_seconds = 0;
     for (auto _ : state) {
+        const std::clock_t cpu = std::clock();
         const lightmap::Lightmap map = lightmap::bake(scene, settings);
+        cpu_seconds += double(std::clock() - cpu) / CLOCKS_PER_SEC;
         benchmark::DoNotOptimize(map.light.data());
         rays += double(map.stats.shadow_rays + map.stats.ao_rays + map.stats.bounce_rays);
         loop_seconds += map.stats.seconds;
@@ -41,6 +44,9 @@ void bake_demo(benchmark::State& state, int threads) {
     state.counters["threads"] = threads;
     // Rays over the texel loop's own time, divided by the threads: per core.
     state.counters["rays_per_s_per_core"] = rays / loop_seconds / threads;
+    // The same over the CPU time every thread spent (the whole bake): what a core does when the
+    // machine is shared and wall time is not the bake's own.
+    state.counters["rays_per_cpu_s"] = rays / cpu_seconds;
 }
 
 void BM_BakeDemoOneThread(benchmark::State& state) { bake_demo(state, 1); }
