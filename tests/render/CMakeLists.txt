@@ -37,4 +37,4 @@ target_compile_definitions(lightmap_render_tests PRIVATE
   SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
   SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
-gtest_discover_tests(lightmap_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300)
+gtest_discover_tests(lightmap_render_tests TEST_PREFIX "lightmap." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300)
