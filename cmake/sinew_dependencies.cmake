@@ -4,14 +4,14 @@
 # only for sinew::animation needs only GLM.
 include(CMakeFindDependencyMacro)
 if(NOT DEFINED SINEW_NEEDS)
-  set(SINEW_NEEDS animation import raster cascades demo engine platform shadows renderer lightmap)
+  set(SINEW_NEEDS animation import raster cascades demo engine platform shadows renderer lightmap lightmap_files)
 endif()
 find_dependency(glm)
 if(import IN_LIST SINEW_NEEDS)
   find_dependency(assimp)
 endif()
-# sinew::lightmap (GL-free) links threads, and OpenImageIO for its files only.
-if(lightmap IN_LIST SINEW_NEEDS)
+# sinew::lightmap (GL-free) links threads; sinew::lightmap_files, OpenImageIO.
+if(lightmap IN_LIST SINEW_NEEDS OR lightmap_files IN_LIST SINEW_NEEDS)
   find_dependency(Threads)
 endif()
 # The GL components need libepoxy and OpenImageIO (the engine's image files); only the platform
@@ -23,7 +23,7 @@ foreach(component ${sinew_gl_components})
     set(sinew_needs_gl TRUE)
   endif()
 endforeach()
-if(NOT sinew_needs_gl AND NOT lightmap IN_LIST SINEW_NEEDS)
+if(NOT sinew_needs_gl AND NOT lightmap_files IN_LIST SINEW_NEEDS)
   return()
 endif()
 if(sinew_needs_gl)

@@ -32,12 +32,12 @@ find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # Dear ImGui's GLFW and OpenGL 3 backends are inside Debian's libimgui.a; their headers are here.
 target_include_directories(sinew PRIVATE /usr/include/imgui/backends)
-target_link_libraries(sinew PRIVATE sinew_scene sinew_tooling sinew::lightmap
+target_link_libraries(sinew PRIVATE sinew_scene sinew_tooling sinew::lightmap_files
   PkgConfig::imgui glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 # 09_lightmaps' scene (the baked static scene, the walking character, real-time cascades), also
 # drawn by the benchmarks.
 add_library(sinew_lightmap_scene STATIC 09_lightmaps/lightmapped_scene.cpp)
-target_link_libraries(sinew_lightmap_scene PUBLIC sinew_sample_support sinew::lightmap sinew::shadows)
+target_link_libraries(sinew_lightmap_scene PUBLIC sinew_sample_support sinew::lightmap_files sinew::renderer sinew::demo PRIVATE PkgConfig::epoxy)
 target_include_directories(sinew_lightmap_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/09_lightmaps)
 target_link_libraries(09_lightmaps PRIVATE sinew_lightmap_scene)

@@ -23,7 +23,7 @@ sinew_unit_test(animation sinew::animation sinew::demo)
 sinew_unit_test(import sinew::import)
 sinew_unit_test(raster sinew::raster sinew_tooling)
 sinew_unit_test(cascades sinew::shadows sinew::platform PkgConfig::epoxy)
-sinew_unit_test(lightmap sinew::lightmap)
+sinew_unit_test(lightmap sinew::lightmap_files)
 sinew_unit_test(engine sinew::engine sinew_tooling)
 sinew_unit_test(renderer sinew::renderer sinew::platform sinew::demo PkgConfig::epoxy)
 sinew_unit_test(cli sinew_cli)
@@ -66,13 +66,14 @@ endif()
 
 # ---- Targets along the arrows: the GL engine makes no window or context, the GL-free parts
 # link without GL, and the public headers sit beside a game's own GL loader.
-foreach(part animation cascades raster)
+foreach(part animation cascades raster lightmap)
   add_executable(link_only_${part} link/only_${part}.cpp)
   target_link_libraries(link_only_${part} PRIVATE sinew::${part})
 endforeach()
 add_test(NAME link_targets_along_the_arrows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link/check_links.sh $<TARGET_FILE:sinew_engine>
-          $<TARGET_FILE:link_only_animation> $<TARGET_FILE:link_only_cascades> $<TARGET_FILE:link_only_raster>)
+          $<TARGET_FILE:link_only_animation> $<TARGET_FILE:link_only_cascades> $<TARGET_FILE:link_only_raster>
+          $<TARGET_FILE:link_only_lightmap>)
 set_tests_properties(link_targets_along_the_arrows PROPERTIES LABELS unit)
 add_executable(link_own_loader_headers link/own_loader_headers.cpp)
 target_link_libraries(link_own_loader_headers PRIVATE sinew::renderer sinew::platform)

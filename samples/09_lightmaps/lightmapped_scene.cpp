@@ -2,11 +2,12 @@
 
 #include "../common/framing.hpp"
 
-#include <sinew/animation/demo_character.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/animation/palette.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/lightmap/output.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -138,23 +139,33 @@ LightmappedScene::LightmappedScene(engine::Context& context, const engine::Shade
     const std::string defines = options.cascades > 0 ? shadows::shadow_defines(0, options.cascades) : std::string();
     program_ = engine::build_program(shaders, context.api(), {"lightmap.vert", "lightmap.frag", defines});
     if (options.character) {
-        character_ = animation::make_demo_character();
+        character_ = demo::make_character();
         walk_ = find_clip(character_, "walk");
-        skinned_ = std::make_unique<engine::SkinnedModel>(context, shaders, character_, defines);
+        skinned_ = std::make_unique<engine::SkinnedModel>(context, character_);
         palettes_ = engine::make_palettes(character_);
         animator_ = std::make_unique<animation::Animator>(character_);
-        for (const auto& mesh : character_.meshes) slots_.push_back(animation::slot_bounds(mesh));
         // The line it walks, 2 units of height over it.
         scene_bounds_.add(glm::vec3(-3.3f, 0.0f, walk_to - 1.0f));
         scene_bounds_.add(glm::vec3(-1.3f, 2.0f, walk_from + 1.0f));
     }
-    if (options.cascades > 0) {
-        shadow_settings_.count = options.cascades;
-        shadow_settings_.resolution = options.shadow_size;
-        if (const auto problem = shadow_settings_.validate(); !problem.empty()) throw Error(problem);
-        maps_ = std::make_unique<shadows::ShadowMapArray>(options.shadow_size, options.cascades);
-        depth_programs_ = shadows::build_depth_programs(shaders, context.api());
-        shadow_uniforms_ = shadows::ShadowUniforms(program_);
+    if (options.cascades > 0 || options.character) {
+        renderer::ShadowSettings shadow_settings;
+        shadow_settings.cascades = options.cascades;
+        shadow_settings.resolution = options.shadow_size;
+        if (const auto problem = shadow_settings.validate(); !problem.empty()) throw Error(problem);
+        renderer_ = std::make_unique<renderer::FrameRenderer>(context, shaders, shadow_settings);
+        // The boxes cast into the cascades (closed: back faces culled); the flat ground casts on
+        // nothing but receives.
+        for (const auto& d : draws_) {
+            renderer::StaticMesh m;
+            m.mesh = &d.mesh;
+            m.material.color = d.color;
+            m.bounds = d.box;
+            m.casts = !d.ground;
+            m.closed = !d.ground;
+            casters_.push_back(m);
+        }
+        if (options.cascades > 0) shadow_uniforms_ = shadows::ShadowUniforms(program_);
     }
 }
 
@@ -167,35 +178,6 @@ glm::vec2 LightmappedScene::project(glm::vec3 world, int width, int height) cons
     const glm::vec4 clip = camera_.view_projection(float(width) / float(height)) * glm::vec4(world, 1.0f);
     const glm::vec2 ndc = glm::vec2(clip) / clip.w;
     return {(ndc.x * 0.5f + 0.5f) * float(width), (0.5f - ndc.y * 0.5f) * float(height)};
-}
-
-void LightmappedScene::depth_pass(float aspect, bool with_character) {
-    const glm::vec3 sun = glm::normalize(scene_.suns[0].direction);
-    cascade_set_ = shadows::compute_cascades(shadow_settings_, shadows::cascade_camera(camera_, aspect), sun, scene_bounds_);
-    animation::Aabb character_box;
-    if (with_character) {
-        for (std::size_t i = 0; i < character_.meshes.size(); ++i)
-            character_box.add(animation::skinned_bounds(slots_[i], palettes_.meshes[i]));
-        character_box = animation::transform(animation::to_rows(character_world_), character_box);
-    }
-    maps_->render(cascade_set_, bias_, [&](shadows::CascadeLayer& layer) {
-        const glm::mat4& light_view_proj = layer.cascade().light_view_proj;
-        // The boxes are closed: their back faces are never the nearest depth. The flat ground
-        // casts on nothing.
-        glEnable(GL_CULL_FACE);
-        for (const auto& d : draws_) {
-            if (d.ground || !layer.admit(d.box)) continue;
-            shadows::set_depth_uniforms(depth_programs_.static_mesh, light_view_proj, glm::mat4(1.0f));
-            d.mesh.draw();
-        }
-        glDisable(GL_CULL_FACE);
-        if (with_character && layer.admit(character_box)) {
-            const auto& depth = skinned_->depth_program();
-            depth.use();
-            glUniformMatrix4fv(depth.uniform("uLightViewProj"), 1, GL_FALSE, glm::value_ptr(light_view_proj));
-            skinned_->draw_with(depth, palettes_, character_world_, true);
-        }
-    });
 }
 
 void LightmappedScene::draw_static(int pass) const {
@@ -221,26 +203,39 @@ void LightmappedScene::draw(float seconds, int width, int height) {
         // Walking toward -Z: the character faces +Z, so half a turn.
         character_world_ = glm::rotate(glm::translate(glm::mat4(1.0f), character_position(seconds)), glm::pi<float>(), {0, 1, 0});
     }
-    if (maps_) depth_pass(aspect, with_character);
-
-    glClearColor(shadow_view ? 0.0f : 0.55f, shadow_view ? 0.0f : 0.65f, shadow_view ? 0.0f : 0.78f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glEnable(GL_CULL_FACE);
     const glm::mat4 view = camera_.view(), projection = camera_.projection(aspect);
-
-    if (with_character) {
-        engine::Light light;
-        light.position = glm::vec3(0.0f, 0.0f, -5.0f) - glm::normalize(scene_.suns[0].direction) * 60.0f;
-        light.ambient = 0.3f;
-        light.diffuse = 0.75f;
-        light.specular = 0.1f;
-        if (maps_) shadows::set_shadow_uniforms(skinned_->lit_program(), cascade_set_, *maps_, 2, sampling_);
-        glDisable(GL_CULL_FACE);
-        skinned_->draw(palettes_, character_world_, view, projection, light);
-        glEnable(GL_CULL_FACE);
+    if (renderer_) {
+        // The renderer's frame: the depth pass of every caster, the character lit with its
+        // shadows, and its Phong shading of the statics, which the baked statics replace below.
+        const renderer::Character character{skinned_.get(), &palettes_, character_world_, true, true, {0.3f, 0.75f, 0.1f, 40.0f}, {}};
+        renderer::Frame frame;
+        frame.camera = camera_;
+        const glm::vec3 sun = glm::normalize(scene_.suns[0].direction);
+        frame.light = {glm::vec3(0.0f, 0.0f, -5.0f) - sun * 60.0f, sun};
+        frame.width = width;
+        frame.height = height;
+        if (with_character) frame.characters = {&character, 1};
+        frame.meshes = casters_;
+        frame.scene_bounds = scene_bounds_;
+        renderer::View v = renderer_->view();
+        v.clear_color = shadow_view ? glm::vec4(0.0f, 0.0f, 0.0f, 1.0f) : glm::vec4(0.55f, 0.65f, 0.78f, 1.0f);
+        renderer_->set_view(v);
+        renderer_->render(frame);
+    } else {
+        glClearColor(shadow_view ? 0.0f : 0.55f, shadow_view ? 0.0f : 0.65f, shadow_view ? 0.0f : 0.78f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     }
+    glEnable(GL_DEPTH_TEST);
+    // Over the renderer's own drawing of the same triangles: pulled a hair toward the eye so
+    // they win the depth test everywhere they are, and nowhere the character is in front.
+    // The renderer's lit pass draws both sides of the boxes, so along their far top edges a
+    // pixel of a back face keeps its Phong colour (0.13% of the frame); drawing both sides here
+    // too is worse (the offset lets back faces win at silhouettes). A renderer::StaticMesh that
+    // casts without being drawn would end this.
+    glEnable(GL_CULL_FACE);
+    glDepthFunc(GL_LEQUAL);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(-1.0f, -1.0f);
 
     program_.use();
     glUniformMatrix4fv(program_.uniform("uView"), 1, GL_FALSE, glm::value_ptr(view));
@@ -251,7 +246,7 @@ void LightmappedScene::draw(float seconds, int width, int height) {
     glUniform1i(program_.uniform("uBase"), 0);
     glUniform1i(program_.uniform("uLightmap"), 1);
     glUniform1i(program_.uniform("uSunVisibility"), 3);
-    if (maps_) shadow_uniforms_.apply(cascade_set_, *maps_, 2, sampling_);
+    if (renderer_ && renderer_->has_shadows()) shadow_uniforms_.apply(renderer_->cascades(), *renderer_->shadow_maps(), 2, sampling_);
     program_.use();
     ground_texture_.bind(0);
     light_texture_.bind(1);
@@ -269,17 +264,17 @@ void LightmappedScene::draw(float seconds, int width, int height) {
                 // pass draws the same triangles with the same vertex stage, so GL_LEQUAL passes
                 // exactly where the first one wrote.
                 draw_static(0);
-                glDepthFunc(GL_LEQUAL);
                 glDepthMask(GL_FALSE);
                 glEnable(GL_BLEND);
                 glBlendFunc(GL_DST_COLOR, GL_ZERO);
                 draw_static(1);
                 glDisable(GL_BLEND);
                 glDepthMask(GL_TRUE);
-                glDepthFunc(GL_LESS);
             }
             break;
     }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
     glActiveTexture(GL_TEXTURE0);
 }

@@ -2,9 +2,10 @@
 // The scene of 09_lightmaps: the demo's static ground and boxes (lightmap::demo_scene) lit
 // only by their baked lightmap, drawn the handbook's way (base texture, then the map
 // multiplied on in a second pass with glBlendFunc(GL_DST_COLOR, GL_ZERO)) or in one pass
-// through a second UV set; the demo character walks through it lit in real time, with the
-// real-time cascaded shadows of every caster, which the baked surfaces take for the character
-// (shaders/lightmap.frag). Also drawn by the benchmarks.
+// through a second UV set; the demo character walks through it, drawn with the real-time
+// cascaded shadows of every caster by renderer::FrameRenderer, whose cascades the baked
+// surfaces then read for the character's shadow (shaders/lightmap.frag). Also drawn by the
+// benchmarks.
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/bounds.hpp>
 #include <sinew/animation/model.hpp>
@@ -14,9 +15,9 @@
 #include <sinew/engine/shader.hpp>
 #include <sinew/engine/skinned_model.hpp>
 #include <sinew/engine/texture.hpp>
+#include <sinew/renderer/frame_renderer.hpp>
 #include <sinew/lightmap/bake.hpp>
 #include <sinew/shadows/cascades.hpp>
-#include <sinew/shadows/shadow_map.hpp>
 #include <sinew/shadows/shadow_uniforms.hpp>
 
 #include <filesystem>
@@ -64,7 +65,6 @@ private:
         bool ground;
         shadows::Aabb box;
     };
-    void depth_pass(float aspect, bool with_character);
     void draw_static(int pass) const;
 
     LightmapSceneOptions options_;
@@ -76,20 +76,17 @@ private:
     std::vector<StaticDraw> draws_;
     engine::Texture ground_texture_, light_texture_, visibility_texture_;
     shadows::Aabb scene_bounds_;
-    // The real-time part.
+    // The real-time part: the renderer draws the character and fills the cascades (the boxes
+    // cast into them); the baked statics are drawn over its shading of them.
     animation::Model character_;
     int walk_ = -1;
     std::unique_ptr<engine::SkinnedModel> skinned_;
     engine::ModelPalettes palettes_;
     std::unique_ptr<animation::Animator> animator_;
-    std::vector<std::vector<animation::Aabb>> slots_;
     glm::mat4 character_world_{1.0f};
-    std::unique_ptr<shadows::ShadowMapArray> maps_;
-    shadows::DepthPrograms depth_programs_;
+    std::unique_ptr<renderer::FrameRenderer> renderer_;
+    std::vector<renderer::StaticMesh> casters_;
     shadows::ShadowUniforms shadow_uniforms_;
-    shadows::CascadeSet cascade_set_;
-    shadows::CascadeSettings shadow_settings_;
-    shadows::DepthBias bias_;
     shadows::ShadowSampling sampling_;
 };
 

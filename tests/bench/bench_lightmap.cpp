@@ -11,6 +11,9 @@
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/lightmap/bake.hpp>
+#include <sinew/platform/context.hpp>
+
+#include <epoxy/gl.h>
 
 #include <benchmark/benchmark.h>
 
@@ -56,7 +59,7 @@ void BM_BakeDemoAllThreads(benchmark::State& state) {
 
 void BM_LightmapFrame(benchmark::State& state) {
     using Options = samples::LightmapSceneOptions;
-    auto context = engine::create_headless_context({});
+    auto context = platform::create_headless_context({});
     const engine::ShaderLibrary shaders;
     Options o;
     o.character = false;

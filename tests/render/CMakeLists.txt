@@ -30,7 +30,7 @@ set_tests_properties(validate_goldens PROPERTIES LABELS render TIMEOUT 300)
 
 # 09_lightmaps and `sinew bake` (issue 16): frames, the baked/real-time agreement, the cache, bad input.
 add_executable(lightmap_render_tests lightmap_sample_tests.cpp process.cpp)
-target_link_libraries(lightmap_render_tests PRIVATE sinew::engine GTest::gtest_main GTest::gmock)
+target_link_libraries(lightmap_render_tests PRIVATE sinew::engine sinew_tooling GTest::gtest_main GTest::gmock)
 add_dependencies(lightmap_render_tests 09_lightmaps sinew)
 target_compile_definitions(lightmap_render_tests PRIVATE
   SINEW_BIN_DIR="$<TARGET_FILE_DIR:09_lightmaps>"

@@ -6,6 +6,7 @@
 #include "process.hpp"
 
 #include <sinew/engine/image.hpp>
+#include <sinew/tooling/image_compare.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -76,12 +77,12 @@ TEST_P(LightmapSample, OnePassAndTwoPassMatchTheGoldenAndEachOther) {
     ASSERT_EQ(one.width, width);
     // The same light through a second UV set or through blending: both multiply the same two
     // 8-bit values; the framebuffer's rounding of the first pass may move a channel by 1/255.
-    const auto c = sinew::engine::compare_images(two, one, 2.0 / 255.0);
-    EXPECT_LE(sinew::engine::failing_percent(c), 0.5) << "max error " << c.max_error << " at " << c.max_x << ", " << c.max_y;
+    const auto c = sinew::tooling::compare_images(two, one, 2.0 / 255.0);
+    EXPECT_LE(sinew::tooling::failing_percent(c), 0.5) << "max error " << c.max_error << " at " << c.max_x << ", " << c.max_y;
 
     // The golden, with the thresholds of the other samples: 4/255 a channel on up to 0.5% of
     // the pixels (edge rounding on another llvmpipe), none past 64/255 (something moved).
-    const sinew::engine::CompareThresholds t{4.0 / 255.0, 0.5, 64.0 / 255.0};
+    const sinew::tooling::CompareThresholds t{4.0 / 255.0, 0.5, 64.0 / 255.0};
     const std::string golden_name = std::string("09_lightmaps_") + GetParam();
     const fs::path golden = fs::path(SINEW_SOURCE_DIR) / "tests/golden" / (golden_name + ".png");
     if (const char* update = std::getenv("SINEW_UPDATE_GOLDEN"); update && std::string(update) == "1") {
@@ -90,12 +91,12 @@ TEST_P(LightmapSample, OnePassAndTwoPassMatchTheGoldenAndEachOther) {
         GTEST_SKIP() << "wrote golden " << golden;
     }
     ASSERT_TRUE(fs::exists(golden)) << "no golden " << golden << " (SINEW_UPDATE_GOLDEN=1 makes it)";
-    const auto g = sinew::engine::compare_images(one, sinew::engine::load_image(golden), t);
-    if (!sinew::engine::passes(g, t)) {
+    const auto g = sinew::tooling::compare_images(one, sinew::engine::load_image(golden), t);
+    if (!sinew::tooling::passes(g, t)) {
         const fs::path out = fs::path(SINEW_TEST_OUT) / "golden";
         fs::create_directories(out);
         sinew::engine::save_image(one, out / (golden_name + ".actual.png"));
-        sinew::engine::save_image(sinew::engine::difference_image(one, sinew::engine::load_image(golden)),
+        sinew::engine::save_image(sinew::tooling::difference_image(one, sinew::engine::load_image(golden)),
                                   out / (golden_name + ".diff.png"));
         ADD_FAILURE() << golden_name << ": " << g.failing_pixels << " pixels off, max error " << g.max_error
                       << "; actual and diff in " << out;
@@ -183,10 +184,10 @@ TEST_P(LightmapSample, TheCharactersRealTimeShadowFallsOnTheBakedGround) {
     // edges where the two disagree (the agreement test bounds those to 2% of the ground).
     const Image cascades = frame("lit", {"--no-character"});
     const Image baked_only = frame("lit_no_cascades", {"--no-character", "--cascades", "0"});
-    const auto c = sinew::engine::compare_images(cascades, baked_only, 3.0 / 255.0);
+    const auto c = sinew::tooling::compare_images(cascades, baked_only, 3.0 / 255.0);
     std::printf("static scene with and without cascades: %.2f%% of the pixels differ, max %.3f\n",
-                sinew::engine::failing_percent(c), c.max_error);
-    EXPECT_LT(sinew::engine::failing_percent(c), 0.5);
+                sinew::tooling::failing_percent(c), c.max_error);
+    EXPECT_LT(sinew::tooling::failing_percent(c), 0.5);
     // And in the baked shade itself none (a second darkening would blacken all of it).
     int shade = 0, changed = 0;
     for (int y = 0; y < height; ++y)
