@@ -39,3 +39,14 @@ target_compile_definitions(motion_command_tests PRIVATE
   SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
   SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
 gtest_discover_tests(motion_command_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "render;motion" TIMEOUT 300)
+
+# 09_lightmaps and `sinew bake` (issue 16): frames, the baked/real-time agreement, the cache, bad input.
+add_executable(lightmap_render_tests lightmap_sample_tests.cpp process.cpp)
+target_link_libraries(lightmap_render_tests PRIVATE sinew::engine sinew_tooling GTest::gtest_main GTest::gmock)
+add_dependencies(lightmap_render_tests 09_lightmaps sinew)
+target_compile_definitions(lightmap_render_tests PRIVATE
+  SINEW_BIN_DIR="$<TARGET_FILE_DIR:09_lightmaps>"
+  SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
+  SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
+gtest_discover_tests(lightmap_render_tests TEST_PREFIX "lightmap." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300)
