@@ -283,6 +283,7 @@ void FrameRenderer::lit_pass(const Frame& frame) {
 
     const Lit* current = nullptr;
     for (const StaticMesh& m : frame.meshes) {
+        if (!m.visible) continue;
         Lit& lit = lit_program(0, m.receives);
         if (&lit != current) {
             current = &lit;

@@ -155,7 +155,7 @@ LightmappedScene::LightmappedScene(engine::Context& context, const engine::Shade
         if (const auto problem = shadow_settings.validate(); !problem.empty()) throw Error(problem);
         renderer_ = std::make_unique<renderer::FrameRenderer>(context, shaders, shadow_settings);
         // The boxes cast into the cascades (closed: back faces culled); the flat ground casts on
-        // nothing but receives.
+        // nothing. The renderer shades none of them: the baked pass below does.
         for (const auto& d : draws_) {
             renderer::StaticMesh m;
             m.mesh = &d.mesh;
@@ -163,6 +163,7 @@ LightmappedScene::LightmappedScene(engine::Context& context, const engine::Shade
             m.bounds = d.box;
             m.casts = !d.ground;
             m.closed = !d.ground;
+            m.visible = false;
             casters_.push_back(m);
         }
         if (options.cascades > 0) shadow_uniforms_ = shadows::ShadowUniforms(program_);
@@ -205,8 +206,8 @@ void LightmappedScene::draw(float seconds, int width, int height) {
     }
     const glm::mat4 view = camera_.view(), projection = camera_.projection(aspect);
     if (renderer_) {
-        // The renderer's frame: the depth pass of every caster, the character lit with its
-        // shadows, and its Phong shading of the statics, which the baked statics replace below.
+        // The renderer's frame: the depth pass of every caster and the character lit with its
+        // shadows; the statics are the baked pass's below.
         const renderer::Character character{skinned_.get(), &palettes_, character_world_, true, true, {0.3f, 0.75f, 0.1f, 40.0f}, {}};
         renderer::Frame frame;
         frame.camera = camera_;
@@ -226,16 +227,10 @@ void LightmappedScene::draw(float seconds, int width, int height) {
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     }
     glEnable(GL_DEPTH_TEST);
-    // Over the renderer's own drawing of the same triangles: pulled a hair toward the eye so
-    // they win the depth test everywhere they are, and nowhere the character is in front.
-    // The renderer's lit pass draws both sides of the boxes, so along their far top edges a
-    // pixel of a back face keeps its Phong colour (0.13% of the frame); drawing both sides here
-    // too is worse (the offset lets back faces win at silhouettes). A renderer::StaticMesh that
-    // casts without being drawn would end this.
+    // Against the character's depth from the renderer's pass; the boxes are closed and the
+    // ground faces up, so back faces are culled.
     glEnable(GL_CULL_FACE);
     glDepthFunc(GL_LEQUAL);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(-1.0f, -1.0f);
 
     program_.use();
     glUniformMatrix4fv(program_.uniform("uView"), 1, GL_FALSE, glm::value_ptr(view));

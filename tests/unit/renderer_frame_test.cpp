@@ -238,6 +238,23 @@ TEST_P(Renderer, CastsAndReceivesAreHonoured) {
     const raster::Image no_receive = world.draw(r);
     EXPECT_NEAR(world.luminance(no_receive, in_shadow), world.luminance(no_receive, open), 0.03f)
         << "a ground that does not receive";
+
+    // A box the game shades itself: it still casts, and the lit pass leaves it out (the ground
+    // shows where its top face would be).
+    world.meshes[0].receives = true;
+    world.meshes[1].visible = false;
+    world.frame.meshes = world.meshes;
+    const raster::Image unseen = world.draw(r);
+    EXPECT_LT(world.luminance(unseen, in_shadow), world.luminance(unseen, open) - 0.15f) << "an invisible box casts";
+    const glm::vec3 box_top(1.4f, 1.0f, -0.5f);
+    EXPECT_GT(std::abs(world.luminance(both, box_top) - world.luminance(unseen, box_top)), 0.05f) << "the box is not drawn";
+    const raster::Image no_box = [&] {
+        world.meshes[1].casts = false;
+        world.frame.meshes = world.meshes;
+        return world.draw(r);
+    }();
+    EXPECT_NEAR(world.luminance(unseen, box_top), world.luminance(no_box, box_top), 0.01f)
+        << "where the box would be drawn, the frame is as if it were not there (it casts no shadow onto that point)";
     EXPECT_EQ(world.context->check_errors("casts and receives"), 0);
 }
 

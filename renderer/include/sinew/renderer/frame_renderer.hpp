@@ -72,6 +72,9 @@ struct StaticMesh {
     // Encloses a volume with counter-clockwise front faces: its depth draws cull back faces
     // (the nearest surface seen from the light is always a front face), halving the raster work.
     bool closed = false;
+    // False: it casts (when casts) but the lit pass leaves it out, for what the game shades
+    // itself after render() (a lightmapped scene, say) with the same cascades.
+    bool visible = true;
 };
 
 // One draw of a skinned character: its GPU model, this frame's palettes (engine::compute_palettes)
