@@ -431,9 +431,9 @@ TEST(ImportBadInput, NonFiniteKeysAreRefusedNamingClipAndJoint) {
     EXPECT_EQ(error_of(path), "import: " + path + ": clip 'slide' joint 'mover': translation key 1 is not finite");
     path = write_animated_triangle("inf_value", {0.0f, 1.0f}, {0, 0, 0, 0, inf, 0});
     EXPECT_EQ(error_of(path), "import: " + path + ": clip 'slide' joint 'mover': translation key 1 is not finite");
-    // An infinite key time makes the clip's duration infinite: refused naming the clip.
+    // An infinite key time: glTF samplers are read from the file itself, so the key is named.
     path = write_animated_triangle("inf_time", {0.0f, inf}, {0, 0, 0, 1, 0, 0});
-    EXPECT_EQ(error_of(path).rfind("import: " + path + ": clip 'slide': duration inf", 0), 0u) << error_of(path);
+    EXPECT_EQ(error_of(path), "import: " + path + ": clip 'slide' joint 'mover': translation key 1 is not finite");
     // The same file with finite keys loads.
     path = write_animated_triangle("good_keys", {0.0f, 1.0f}, {0, 0, 0, 1, 0, 0});
     EXPECT_NO_THROW(import::load(path));

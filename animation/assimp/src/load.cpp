@@ -1,3 +1,5 @@
+#include "gltf_samplers.hpp"
+
 #include <sinew/animation/error.hpp>
 #include <sinew/import/load.hpp>
 
@@ -15,6 +17,9 @@
 #include <cmath>
 #include <filesystem>
 #include <numeric>
+#include <optional>
+#include <string_view>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -202,6 +207,108 @@ void build_clips(Context& c) {
         }
         c.model.clips.push_back(std::move(clip));
     }
+}
+
+// glTF node index -> Assimp node, walking both trees side by side: Assimp 5.2.5 keeps glTF's
+// nodes and their children in order, and hangs several scene roots under a node it adds.
+// Empty when the two trees differ, so no key is given to the wrong joint.
+std::vector<const aiNode*> map_gltf_nodes(const detail::GltfFile& file, const aiNode* root) {
+    std::vector<const aiNode*> map(file.children.size(), nullptr);
+    std::vector<std::pair<std::size_t, const aiNode*>> stack;
+    if (file.scene_roots.size() == 1) {
+        stack.push_back({file.scene_roots[0], root});
+    } else {
+        if (root->mNumChildren != file.scene_roots.size()) return {};
+        for (std::size_t i = 0; i < file.scene_roots.size(); ++i) stack.push_back({file.scene_roots[i], root->mChildren[i]});
+    }
+    while (!stack.empty()) {
+        auto [index, node] = stack.back();
+        stack.pop_back();
+        if (!node || map[index]) return {};  // a node reached twice: not a tree
+        map[index] = node;
+        const auto& children = file.children[index];
+        if (children.size() != node->mNumChildren) return {};
+        for (std::size_t i = 0; i < children.size(); ++i) stack.push_back({children[i], node->mChildren[i]});
+    }
+    return map;
+}
+
+// One track as the file writes it: checked like Assimp's keys (finite, sorted or sorted with a
+// warning, rotations of non-zero length), then given to the clip with its interpolation.
+template <class Value>
+void set_exact_track(const Context& c, Clip& clip, std::size_t joint, const char* what, std::vector<float> times,
+                     std::vector<Value> values, Interpolation interpolation) {
+    const std::string where = "clip '" + clip.name() + "' joint '" + c.model.skeleton.name(joint) + "': ";
+    const std::size_t per_key = interpolation == Interpolation::cubic ? 3 : 1;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        bool ok = std::isfinite(times[k]) && std::abs(times[k]) < 1e30f;
+        for (std::size_t i = 0; i < per_key; ++i)
+            for (int e = 0; e < Value::length(); ++e) ok = ok && std::isfinite(values[k * per_key + i][e]);
+        if (!ok) c.fail(where + what + " key " + std::to_string(k) + " is not finite");
+        if constexpr (std::is_same_v<Value, glm::quat>) {
+            const glm::quat& q = values[k * per_key + (per_key == 3 ? 1 : 0)];
+            if (glm::dot(q, q) < 1e-20f) c.fail(where + "rotation key " + std::to_string(k) + " has zero length");
+        }
+    }
+    if (!std::is_sorted(times.begin(), times.end())) {
+        if (c.options.refuse_unsorted_keys) c.fail(where + what + " key times are not sorted");
+        std::vector<std::size_t> order(times.size());
+        std::iota(order.begin(), order.end(), std::size_t(0));
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+        std::vector<float> sorted_times;
+        std::vector<Value> sorted_values;
+        for (std::size_t k : order) {
+            sorted_times.push_back(times[k]);
+            for (std::size_t i = 0; i < per_key; ++i) sorted_values.push_back(values[k * per_key + i]);
+        }
+        times = std::move(sorted_times);
+        values = std::move(sorted_values);
+        c.warn(where + what + " key times were not sorted; sorted them");
+    }
+    if (times.empty()) return;
+    if constexpr (std::is_same_v<Value, glm::quat>) clip.set_rotation(joint, times, values, interpolation);
+    else if (std::string_view(what) == "translation") clip.set_translation(joint, times, values, interpolation);
+    else clip.set_scale(joint, times, values, interpolation);
+}
+
+// The clips of a glTF 2.0 file from its own samplers (STEP and CUBICSPLINE kept), one per
+// animation in the file's order, as Assimp makes them. False when the file's node tree or
+// animations do not line up with Assimp's scene; the caller then keeps Assimp's keys.
+bool build_gltf_clips(Context& c, const detail::GltfFile& file) {
+    if (file.animations.size() != c.scene.mNumAnimations) return false;
+    const std::vector<const aiNode*> nodes = map_gltf_nodes(file, c.scene.mRootNode);
+    if (nodes.empty()) return false;
+    const Skeleton& skeleton = c.model.skeleton;
+    for (std::size_t a = 0; a < file.animations.size(); ++a) {
+        const detail::GltfAnimation& anim = file.animations[a];
+        std::string name = name_of(c.scene.mAnimations[a]->mName, anim.name.empty() ? "clip " + std::to_string(a) : anim.name);
+        float duration = 0.0f;
+        for (const detail::GltfTrack& track : anim.tracks)
+            for (float t : track.times)
+                if (std::isfinite(t)) duration = std::max(duration, t);
+        Clip clip(name, duration, skeleton.size());
+        std::vector<std::array<bool, 3>> animated(skeleton.size(), {false, false, false});
+        for (const detail::GltfTrack& track : anim.tracks) {
+            const aiNode* node = nodes[track.node];
+            auto found = node ? c.joint_of.find(node) : c.joint_of.end();
+            if (found == c.joint_of.end()) continue;  // moves a node that moves no bone and no mesh
+            const std::size_t joint = std::size_t(found->second);
+            const char* what = track.channel == Channel::translation ? "translation"
+                               : track.channel == Channel::rotation  ? "rotation"
+                                                                     : "scale";
+            if (animated[joint][std::size_t(track.channel)]) {
+                c.warn("clip '" + name + "' joint '" + skeleton.name(joint) + "': a second " + what + " channel, ignored");
+                continue;
+            }
+            animated[joint][std::size_t(track.channel)] = true;
+            if (track.channel == Channel::rotation)
+                set_exact_track(c, clip, joint, what, track.times, track.rotations, track.interpolation);
+            else
+                set_exact_track(c, clip, joint, what, track.times, track.vectors, track.interpolation);
+        }
+        c.model.clips.push_back(std::move(clip));
+    }
+    return true;
 }
 
 void build_meshes(Context& c) {
@@ -487,7 +594,17 @@ Model load(const std::string& path, const Options& options) {
     model.source = path;
     Context c{path, options, *scene, model, {}, {}};
     build_skeleton(c);
-    build_clips(c);
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    std::optional<detail::GltfFile> gltf;
+    if (ext == ".gltf" || ext == ".glb") gltf = detail::read_gltf_animations(path);
+    if (!gltf || !build_gltf_clips(c, *gltf)) {
+        if (gltf)
+            c.warn("the glTF node tree or animation list differs from Assimp's scene; its keys are played as "
+                   "Assimp reads them (STEP as linear, CUBICSPLINE without tangents)");
+        model.clips.clear();
+        build_clips(c);
+    }
     build_meshes(c);
     build_materials(c);
     return model;
