@@ -43,6 +43,13 @@ endif()
 add_executable(walk_models unit/walk_models.cpp)
 target_link_libraries(walk_models PRIVATE sinew::import)
 add_test(NAME import_walk_models COMMAND walk_models ${SINEW_ASSIMP_MODELS} --seconds 60 --jobs 2)
+# Mutation fuzzing through import::load_isolated, bounded by inputs and time: Assimp's crashes
+# and hangs must come back as one error line, and the parent must never fail.
+add_executable(fuzz_isolated fuzz/fuzz_isolated.cpp)
+target_link_libraries(fuzz_isolated PRIVATE sinew::import)
+add_test(NAME import_fuzz_isolated COMMAND fuzz_isolated ${SINEW_ASSIMP_MODELS} --runs 1500 --max-seconds 240
+  --file-seconds 5 --seed 1 --keep ${CMAKE_BINARY_DIR}/test-out/fuzz_isolated)
+set_tests_properties(import_fuzz_isolated PROPERTIES LABELS "import;slow;fuzz" TIMEOUT 600)
 set_tests_properties(import_walk_models PROPERTIES LABELS "import;slow" TIMEOUT 3000)
 # The `sinew info` and `sinew pose` commands on a real file and on bad input (exit 2, one line).
 if(TARGET sinew)

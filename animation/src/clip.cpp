@@ -90,7 +90,9 @@ void Clip::set_rotation(std::size_t joint, std::span<const float> times,
             if (len < 1e-12f)
                 throw Error("Clip '" + name_ + "': joint " + std::to_string(joint) +
                             " rotation: value " + std::to_string(i) + " has zero length");
-            q = q / len;
+            // Kept bit for bit when already of unit length, so a clip written out
+            // (animation::to_bytes) and read back is the same clip.
+            if (std::abs(len - 1.0f) > 1e-6f) q = q / len;
         }
         rotations_.push_back(q);
     }

@@ -33,4 +33,23 @@ struct Options {
 // a palette over the limit, a skeleton over Skeleton::max_joints joints.
 animation::Model load(const std::string& path, const Options& options = {});
 
+struct Isolation {
+    // Wall-clock limit for the whole import; the child is killed past it.
+    double seconds = 20.0;
+    // Address space the child may add to what the caller's process had mapped at the fork.
+    std::size_t memory_mib = 4096;
+};
+
+// load() in a child process, for files nobody vouches for (user content, downloads): a crash,
+// a hang or an out-of-memory inside Assimp becomes one sinew::Error, e.g.
+//   "import: PATH: the importer crashed (signal 11)"
+//   "import: PATH: the importer ran past 20 s"
+//   "import: PATH: the importer ran out of memory (limit 4096 MiB)"
+// and every error load() would throw is thrown with the same text. The child is fork()ed from
+// the calling thread (POSIX), runs only the import and sends the Model back as
+// animation::to_bytes, which is checked on arrival. Costs a fork and a copy of the model (see
+// tests/bench/bench_import.cpp).
+animation::Model load_isolated(const std::string& path, const Options& options = {},
+                               const Isolation& isolation = {});
+
 }  // namespace sinew::import
