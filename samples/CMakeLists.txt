@@ -20,7 +20,7 @@ target_link_libraries(08_software_raster PRIVATE sinew::import)
 
 # The scene the sinew command renders (demo or file, ground, casters, shadows), also used by
 # the benchmarks.
-add_library(sinew_scene STATIC viewer/scene.cpp)
+add_library(sinew_scene STATIC viewer/scene.cpp viewer/model_file.cpp)
 target_link_libraries(sinew_scene PUBLIC sinew_sample_support sinew::import sinew::shadows)
 target_include_directories(sinew_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
 

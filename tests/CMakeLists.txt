@@ -51,20 +51,46 @@ add_test(NAME import_fuzz_isolated COMMAND fuzz_isolated ${SINEW_ASSIMP_MODELS} 
   --file-seconds 5 --seed 1 --keep ${CMAKE_BINARY_DIR}/test-out/fuzz_isolated)
 set_tests_properties(import_fuzz_isolated PROPERTIES LABELS "import;slow;fuzz" TIMEOUT 600)
 set_tests_properties(import_walk_models PROPERTIES LABELS "import;slow" TIMEOUT 3000)
-# The `sinew info` and `sinew pose` commands on a real file and on bad input (exit 2, one line).
+# The `sinew info` and `sinew pose` commands on a real file and on bad input: the exit status
+# (0, or 2 with one line naming the problem) and the text, through run_and_check.cmake.
+function(sinew_command_test name code match)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -D CODE=${code} "-DMATCH=${match}" ${SINEW_CHECK_EXTRA}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS import)
+endfunction()
 if(TARGET sinew)
   set(out ${CMAKE_BINARY_DIR}/test-out)
-  add_test(NAME import_info_anim_test COMMAND sinew info ${SINEW_ASSIMP_MODELS}/X/anim_test.x)
-  set_tests_properties(import_info_anim_test PROPERTIES LABELS import
-    PASS_REGULAR_EXPRESSION "bone 'joint3' has no node in the hierarchy; its vertices keep their bind pose")
-  add_test(NAME import_pose_simple_skin COMMAND sinew pose ${SINEW_ASSIMP_MODELS}/glTF2/simple_skin/simple_skin.gltf
-    --clip 0 --time 1.0 --obj ${out}/simple_skin_1s.obj)
-  set_tests_properties(import_pose_simple_skin PROPERTIES LABELS import PASS_REGULAR_EXPRESSION "wrote .*: 1 meshes, 10 vertices")
-  add_test(NAME import_pose_missing_file COMMAND sinew pose ${out}/no_such_file.fbx --obj ${out}/never.obj)
-  set_tests_properties(import_pose_missing_file PROPERTIES LABELS import WILL_FAIL TRUE)
-  add_test(NAME import_pose_bad_clip COMMAND sinew pose ${SINEW_ASSIMP_MODELS}/X/anim_test.x --clip walk --obj ${out}/never.obj)
-  set_tests_properties(import_pose_bad_clip PROPERTIES LABELS import PASS_REGULAR_EXPRESSION "^sinew pose: --clip: no clip named 'walk'")
-  add_test(NAME import_info_invalid_off COMMAND sinew info ${SINEW_ASSIMP_MODELS}/invalid/OutOfMemory.off)
-  set_tests_properties(import_info_invalid_off PROPERTIES LABELS import PASS_REGULAR_EXPRESSION "^sinew info: import: .*OutOfMemory.off: the OFF header promises")
+  sinew_command_test(import_info_anim_test 0
+    "bone 'joint3' has no node in the hierarchy. its vertices keep their bind pose"
+    $<TARGET_FILE:sinew> info ${SINEW_ASSIMP_MODELS}/X/anim_test.x)
+  sinew_command_test(import_pose_simple_skin 0 "wrote .*: 1 meshes, 10 vertices"
+    $<TARGET_FILE:sinew> pose ${SINEW_ASSIMP_MODELS}/glTF2/simple_skin/simple_skin.gltf --clip 0 --time 1.0
+    --obj ${out}/simple_skin_1s.obj)
+  set(SINEW_CHECK_EXTRA -DABSENT=${out}/never.obj)
+  sinew_command_test(import_pose_missing_file 2 "^sinew pose: import: .*no_such_file.fbx: Unable to open file"
+    $<TARGET_FILE:sinew> pose ${out}/no_such_file.fbx --obj ${out}/never.obj)
+  sinew_command_test(import_pose_bad_clip 2 "^sinew pose: --clip: no clip named 'walk'"
+    $<TARGET_FILE:sinew> pose ${SINEW_ASSIMP_MODELS}/X/anim_test.x --clip walk --obj ${out}/never.obj)
+  set(SINEW_CHECK_EXTRA "")
+  sinew_command_test(import_info_invalid_off 2 "^sinew info: import: .*OutOfMemory.off: the OFF header promises"
+    $<TARGET_FILE:sinew> info ${SINEW_ASSIMP_MODELS}/invalid/OutOfMemory.off)
+  # A file that crashes Assimp 5.2.5 in-process (a Half-Life model cut short) is one error line.
+  add_test(NAME import_info_importer_crash COMMAND sh -c
+    "head -c 2000 '${SINEW_ASSIMP_MODELS}/MDL/MDL (HL1)/unnamed_bones.mdl' > '${out}/cut_short.mdl' && exec \"$0\" \"$@\""
+    ${CMAKE_COMMAND} -D CODE=2 "-DMATCH=^sinew info: import: .*cut_short.mdl: the importer crashed [(]signal 11[)]"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- $<TARGET_FILE:sinew> info ${out}/cut_short.mdl)
+  set_tests_properties(import_info_importer_crash PROPERTIES LABELS import)
+
+  # --help on every program and subcommand: usage on stdout, exit 0, no window (no display).
+  foreach(command cascades compare contact-sheet info render view validate pose)
+    add_test(NAME help_sinew_${command} COMMAND ${CMAKE_COMMAND} -D CODE=0 "-DMATCH=^usage: sinew ${command} "
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- $<TARGET_FILE:sinew> ${command} --help)
+    set_tests_properties(help_sinew_${command} PROPERTIES LABELS cli ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
+  endforeach()
+  foreach(sample ${SINEW_SAMPLE_NAMES})
+    add_test(NAME help_${sample} COMMAND ${CMAKE_COMMAND} -D CODE=0 "-DMATCH=^usage: ${sample} \\[--"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- $<TARGET_FILE:${sample}> --help)
+    set_tests_properties(help_${sample} PROPERTIES LABELS cli ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
+  endforeach()
 endif()
 # ---- end of animation import block

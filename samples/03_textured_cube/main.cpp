@@ -54,5 +54,5 @@ private:
 
 int main(int argc, char** argv) {
     return samples::run_sample(argc, argv, "03_textured_cube",
-                               [](samples::SampleContext& s) { return std::make_unique<TexturedCube>(s); });
+                               [](samples::SampleContext& s) { return std::make_unique<TexturedCube>(s); }, "[--texture FILE]");
 }

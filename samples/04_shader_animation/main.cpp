@@ -76,5 +76,5 @@ private:
 
 int main(int argc, char** argv) {
     return samples::run_sample(argc, argv, "04_shader_animation",
-                               [](samples::SampleContext& s) { return std::make_unique<ShaderAnimation>(s); });
+                               [](samples::SampleContext& s) { return std::make_unique<ShaderAnimation>(s); }, "[--texture FILE]");
 }

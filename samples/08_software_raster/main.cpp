@@ -116,5 +116,6 @@ int main(int argc, char** argv) {
     return samples::run_software_sample(argc, argv, sample_name,
                                         [](const samples::SampleOptions& options, cli::Args& args) {
                                             return std::make_unique<SoftwareRaster>(options, parse_choices(args));
-                                        });
+                                        },
+                                        "[MODEL | --demo] [--clip C] [--mode flat|gouraud|wireframe|mask] [--camera auto|x,y,z]");
 }

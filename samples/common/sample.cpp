@@ -136,11 +136,30 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
 
 }  // namespace
 
-int run_sample(int argc, char** argv, std::string_view name, const SampleFactory& factory) {
+// True (and the usage printed) when the arguments ask for help.
+bool printed_help(int argc, char** argv, std::string_view name, std::string_view common, std::string_view own) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (a != "--help" && a != "-h") continue;
+        std::printf("usage: %.*s %.*s%s%.*s\n", int(name.size()), name.data(), int(common.size()), common.data(),
+                    own.empty() ? "" : " ", int(own.size()), own.data());
+        return true;
+    }
+    return false;
+}
+
+constexpr std::string_view gl_sample_flags =
+    "[--headless] [--frames N] [--size WxH] [--api gl33|gles30] [--time T] [--fps F] [--out DIR] [--shaders DIR]";
+
+int run_sample(int argc, char** argv, std::string_view name, const SampleFactory& factory, std::string_view own_usage) {
+    if (printed_help(argc, argv, name, gl_sample_flags, own_usage)) return 0;
     return report_errors(name, [&] { return run(argc, argv, name, factory); });
 }
 
-int run_software_sample(int argc, char** argv, std::string_view name, const SoftwareSampleFactory& factory) {
+int run_software_sample(int argc, char** argv, std::string_view name, const SoftwareSampleFactory& factory,
+                        std::string_view own_usage) {
+    // Always headless: --headless is accepted and changes nothing.
+    if (printed_help(argc, argv, name, "[--frames N] [--size WxH] [--time T] [--fps F] [--out DIR]", own_usage)) return 0;
     return report_errors(name, [&] {
         cli::Args args(argc, argv);
         const SampleOptions options = parse_sample_options(args, true);

@@ -56,7 +56,10 @@ struct SampleContext {
 
 using SampleFactory = std::function<std::unique_ptr<Sample>(SampleContext&)>;
 
-int run_sample(int argc, char** argv, std::string_view name, const SampleFactory& factory);
+// `--help` (or -h) anywhere prints "usage: NAME <common flags> <own_usage>" and returns 0
+// before anything is opened.
+int run_sample(int argc, char** argv, std::string_view name, const SampleFactory& factory,
+               std::string_view own_usage = {});
 
 class SoftwareSample {
 public:
@@ -67,7 +70,8 @@ public:
 // Takes the sample's own flags from args.
 using SoftwareSampleFactory = std::function<std::unique_ptr<SoftwareSample>(const SampleOptions&, cli::Args&)>;
 
-int run_software_sample(int argc, char** argv, std::string_view name, const SoftwareSampleFactory& factory);
+int run_software_sample(int argc, char** argv, std::string_view name, const SoftwareSampleFactory& factory,
+                        std::string_view own_usage = {});
 
 // The folder of the images the samples ship (samples/assets), for their default textures.
 std::filesystem::path assets_folder();

@@ -1,5 +1,6 @@
 // sinew info MODEL: what the importer makes of a file (joints, clips, meshes, materials).
 #include "commands.hpp"
+#include "model_file.hpp"
 
 #include <sinew/import/load.hpp>
 
@@ -15,7 +16,7 @@ int info_command(cli::Args& args) {
     if (!path) throw Error("needs a model file: sinew info MODEL");
     import::Options options;
     if (max_palette) options.max_palette_joints = std::size_t(cli::parse_int("--max-palette", *max_palette, 2, 65535));
-    const animation::Model model = import::load(*path, options);
+    const animation::Model model = load_model_file(*path, options);
     const animation::Skeleton& skeleton = model.skeleton;
 
     std::printf("model %s\n", path->c_str());

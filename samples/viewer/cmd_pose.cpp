@@ -1,5 +1,6 @@
 // sinew pose MODEL --clip C --time T --obj OUT.obj: skinned world-space positions as OBJ.
 #include "commands.hpp"
+#include "model_file.hpp"
 
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/import/load.hpp>
@@ -45,7 +46,7 @@ int pose_command(cli::Args& args) {
     else
         throw Error("--skinning: '" + skinning + "' is not linear or dq");
 
-    const animation::Model model = import::load(*path);
+    const animation::Model model = load_model_file(*path);
     const int clip = choose_clip(model, clip_text);
     const auto posed = animation::pose_model(model, clip, float(seconds), method);
 

@@ -1,8 +1,10 @@
 #include "commands.hpp"
+#include "model_file.hpp"
 
 #include <cstdio>
 #include <exception>
 #include <string_view>
+#include <vector>
 
 namespace {
 
@@ -34,11 +36,23 @@ constexpr Command commands[] = {
 void print_usage(std::FILE* to) {
     std::fputs("usage: sinew COMMAND ...\n", to);
     for (auto& c : commands) std::fprintf(to, "  sinew %.*s\n", int(c.usage.size()), c.usage.data());
+    std::fputs("every command: --help prints its usage; --in-process reads model files in this process\n"
+               "(faster, but a crash or hang inside Assimp is then the command's own)\n",
+               to);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Model files are read in a child process unless told otherwise; the switch is the same
+    // for every command, so it is taken out here.
+    std::vector<char*> kept;
+    for (int i = 0; i < argc; ++i) {
+        if (i >= 2 && std::string_view(argv[i]) == "--in-process") sinew::viewer::load_models_in_process(true);
+        else kept.push_back(argv[i]);
+    }
+    argc = int(kept.size());
+    argv = kept.data();
     if (argc < 2 || std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h") {
         print_usage(argc < 2 ? stderr : stdout);
         return argc < 2 ? 2 : 0;
@@ -46,6 +60,12 @@ int main(int argc, char** argv) {
     std::string_view name = argv[1];
     for (auto& c : commands) {
         if (c.name != name) continue;
+        for (int i = 2; i < argc; ++i) {
+            if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
+                std::printf("usage: sinew %.*s\n", int(c.usage.size()), c.usage.data());
+                return 0;
+            }
+        }
         try {
             sinew::cli::Args args(argc, argv, 2);
             return c.run(args);

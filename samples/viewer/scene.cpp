@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include "model_file.hpp"
+
 #include <sinew/animation/bounds.hpp>
 #include <sinew/animation/demo_character.hpp>
 #include <sinew/animation/model_pose.hpp>
@@ -48,7 +50,7 @@ animation::Model load_model(const SceneOptions& options) {
     if (options.model.empty()) return animation::make_demo_character();
     import::Options import_options;
     import_options.max_palette_joints = std::size_t(std::max(1, engine::palette_capacity()));
-    return import::load(options.model, import_options);
+    return viewer::load_model_file(options.model, import_options);
 }
 
 // The lit programs' defines: the shadow lookup with its kernel and cascade count (0: no
