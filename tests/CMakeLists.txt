@@ -81,6 +81,12 @@ if(TARGET sinew)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- $<TARGET_FILE:sinew> info ${out}/cut_short.mdl)
   set_tests_properties(import_info_importer_crash PROPERTIES LABELS import)
 
+  # A refused render creates no output folder.
+  set(SINEW_CHECK_EXTRA -DABSENT=${out}/render_refused)
+  sinew_command_test(render_refused_leaves_no_folder 2 "^sinew render: import: .*no_such_file.fbx: "
+    $<TARGET_FILE:sinew> render ${out}/no_such_file.fbx --out ${out}/render_refused)
+  set(SINEW_CHECK_EXTRA "")
+
   # --help on every program and subcommand: usage on stdout, exit 0, no window (no display).
   foreach(command cascades compare contact-sheet info render view validate pose)
     add_test(NAME help_sinew_${command} COMMAND ${CMAKE_COMMAND} -D CODE=0 "-DMATCH=^usage: sinew ${command} "

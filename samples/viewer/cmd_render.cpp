@@ -39,19 +39,20 @@ int render_command(cli::Args& args) {
     if (fps <= 0) throw Error("--fps: must be positive");
     const double start = time_text ? cli::parse_double("--time", *time_text) : 0.0;
 
-    const std::filesystem::path out(*out_text);
-    std::error_code ec;
-    std::filesystem::create_directories(out, ec);
-    if (ec) throw Error("--out: cannot create " + out.string() + " (" + ec.message() + ")");
-    if (!std::ofstream(out / ".sinew-write-test")) throw Error("--out: cannot write to " + out.string());
-    std::filesystem::remove(out / ".sinew-write-test", ec);
-
     engine::ContextDesc desc;
     desc.api = api;
     auto context = engine::create_headless_context(desc);
     const engine::ShaderLibrary shaders(shader_folder ? std::filesystem::path(*shader_folder) : std::filesystem::path());
     Scene scene(*context, shaders, scene_options);
     for (const auto& warning : scene.model().warnings) context->log("warning: " + warning);
+
+    // The output folder only once the inputs are known good: a refused model leaves nothing.
+    const std::filesystem::path out(*out_text);
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw Error("--out: cannot create " + out.string() + " (" + ec.message() + ")");
+    if (!std::ofstream(out / ".sinew-write-test")) throw Error("--out: cannot write to " + out.string());
+    std::filesystem::remove(out / ".sinew-write-test", ec);
 
     engine::RenderTarget target(size.width, size.height);
     std::vector<std::filesystem::path> written;
