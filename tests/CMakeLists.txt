@@ -24,6 +24,11 @@ sinew_unit_test(raster sinew::engine)
 sinew_unit_test(cascades sinew::shadows)
 sinew_unit_test(engine sinew::engine)
 sinew_unit_test(cli sinew_cli)
+# The cascades command tests run the sinew binary; it is part of this build whenever samples are.
+if(TARGET cascades_tests AND TARGET sinew)
+  target_compile_definitions(cascades_tests PRIVATE SINEW_COMMAND="$<TARGET_FILE:sinew>")
+  add_dependencies(cascades_tests sinew)
+endif()
 
 if(SINEW_SAMPLES)
   add_subdirectory(render)
@@ -34,7 +39,8 @@ endif()
 
 # ---- Animation import (issue 3): the reference evaluator in import_tests reads Assimp's scene
 # graph itself; walk_models loads every file of assimp-testmodels in a child process with a time
-# limit each, so a crash or hang in any of them fails the test.
+# limit each and compares each outcome (load, refused, crash, hang) with unit/walk_models.manifest,
+# so a crash, a hang, or a file that stops (or starts) loading fails the test.
 if(TARGET import_tests)
   find_package(assimp REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
@@ -42,7 +48,8 @@ if(TARGET import_tests)
 endif()
 add_executable(walk_models unit/walk_models.cpp)
 target_link_libraries(walk_models PRIVATE sinew::import)
-add_test(NAME import_walk_models COMMAND walk_models ${SINEW_ASSIMP_MODELS} --seconds 60 --jobs 2)
+add_test(NAME import_walk_models COMMAND walk_models ${SINEW_ASSIMP_MODELS}
+  --manifest ${CMAKE_CURRENT_SOURCE_DIR}/unit/walk_models.manifest --seconds 60 --jobs 2)
 # Mutation fuzzing through import::load_isolated, bounded by inputs and time: Assimp's crashes
 # and hangs must come back as one error line, and the parent must never fail.
 add_executable(fuzz_isolated fuzz/fuzz_isolated.cpp)

@@ -133,6 +133,7 @@ TEST(CascadeReport, JsonParsesAndMatchesTheMath) {
     EXPECT_NEAR(json["splits"][1].number(), 10.0, 1e-4);
 }
 
+#ifdef SINEW_COMMAND
 std::string run(const std::string& command, int& status) {
     std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
     std::string out;
@@ -143,11 +144,12 @@ std::string run(const std::string& command, int& status) {
     return out;
 }
 
-std::filesystem::path sinew_binary() { return std::filesystem::path(SINEW_TEST_OUT).parent_path() / "bin" / "sinew"; }
+// The build that has these tests has the command (tests/CMakeLists.txt): a missing binary fails.
+std::filesystem::path sinew_binary() { return SINEW_COMMAND; }
 
 TEST(CascadeReport, CommandJsonMatchesTheMath) {
     const auto binary = sinew_binary();
-    if (!std::filesystem::exists(binary)) GTEST_SKIP() << "no " << binary << " (build the sinew target)";
+    ASSERT_TRUE(std::filesystem::exists(binary)) << "no " << binary;
     int status = 0;
     const std::string out =
         run(binary.string() + " cascades --near 0.5 --far 250 --count 4 --lambda 0.8 --json", status);
@@ -157,7 +159,7 @@ TEST(CascadeReport, CommandJsonMatchesTheMath) {
 
 TEST(CascadeReport, CommandRejectsBadInputWithOneLine) {
     const auto binary = sinew_binary();
-    if (!std::filesystem::exists(binary)) GTEST_SKIP() << "no " << binary;
+    ASSERT_TRUE(std::filesystem::exists(binary)) << "no " << binary;
     for (const char* args : {"--near 0", "--near 5 --far 2", "--count 0", "--count 9", "--lambda 1.5",
                              "--resolution 8", "--light-dir 0,0,0", "--fov 190", "--near x"}) {
         int status = 0;
@@ -167,6 +169,7 @@ TEST(CascadeReport, CommandRejectsBadInputWithOneLine) {
         EXPECT_EQ(err.rfind("sinew cascades: ", 0), 0u) << err;
     }
 }
+#endif  // SINEW_COMMAND
 
 TEST(CascadeReport, DiagramDrawsEveryCascadeInItsColour) {
     const CascadeSet set = command_cascades(0.5f, 60, 4, 0.7f);

@@ -342,12 +342,15 @@ TEST(ImportAnimTestX, RefusesTheMissingBoneWhenAsked) {
 }
 
 TEST(ImportFiles, MoreFilesMatchTheReference) {
+    // Every file is part of assimp-testmodels, a required package: a missing one is a failure,
+    // and the count of files compared says the loop did not pass by skipping.
+    int compared = 0;
     for (const char* file : {"X/BCN_Epileptic.X", "X/Testwuson.X", "FBX/animation_with_skeleton.fbx",
                              "CSM/ThomasFechten.csm", "ASE/MotionCaptureROM.ase", "BVH/01_01.bvh",
                              "Collada/anims_with_full_rotations_between_keys.DAE"}) {
         const std::string path = models + "/" + file;
-        if (!std::filesystem::exists(path)) continue;
         SCOPED_TRACE(path);
+        ASSERT_TRUE(std::filesystem::exists(path));
         animation::Model model;
         try {
             model = import::load(path);
@@ -355,9 +358,11 @@ TEST(ImportFiles, MoreFilesMatchTheReference) {
             ADD_FAILURE() << e.what();
             continue;
         }
-        if (model.meshes.empty()) continue;  // e.g. BVH: a skeleton only
+        EXPECT_FALSE(model.meshes.empty());  // Assimp gives even the BVH skeleton a mesh
         check_against_reference(path);
+        ++compared;
     }
+    EXPECT_EQ(compared, 7);
 }
 
 // The per-frame skinned box (animation::skinned_bounds, what shadow culling and footprints use)
