@@ -211,7 +211,33 @@ TEST(RasterLines, WritesTheHandbookLinesMagnified) {
     for (auto [x, y] : line_pixels({80, 50}, {13, 30})) block(1, x, y, green);
     sinew::engine::draw_line(image, {100 * scale, 0}, {100 * scale, image.height - 1}, {90, 90, 90, 255});
     std::filesystem::create_directories(SINEW_TEST_OUT);
-    sinew::engine::save_image(image, std::filesystem::path(SINEW_TEST_OUT) / "raster_handbook_lines.png");
+    const auto path = std::filesystem::path(SINEW_TEST_OUT) / "raster_handbook_lines.png";
+    sinew::engine::save_image(image, path);
+
+    // Count each colour per panel (a block is (scale - 1)^2 pixels).
+    auto count = [&](int panel, Color c) {
+        int n = 0;
+        for (int y = 0; y < image.height; ++y)
+            for (int x = panel * 100 * scale; x < (panel + 1) * 100 * scale; ++x) {
+                const auto* p = image.pixel(x, y);
+                if (p[0] == c.r && p[1] == c.g && p[2] == c.b) ++n;
+            }
+        return n / ((scale - 1) * (scale - 1));
+    };
+    // The handbook's loop: the steep line gets one pixel per column, 21 of its 68 rows (the
+    // holes); the reversed line, whose x loop never runs, nothing. Bresenham: all 68 rows,
+    // and the reversed line in full (drawn last, nothing covers it).
+    EXPECT_EQ(count(0, red), 21);
+    EXPECT_EQ(count(0, green), 0);
+    EXPECT_GE(count(1, red), 66);  // at most where the green line crosses it
+    EXPECT_EQ(count(1, green), 68);
+    EXPECT_GT(count(0, white), 60);
+    EXPECT_GT(count(1, white), 60);
+    // What was written is what was drawn.
+    const Image back = sinew::engine::load_image(path);
+    ASSERT_EQ(back.width, image.width);
+    ASSERT_EQ(back.height, image.height);
+    EXPECT_TRUE(back.rgba == image.rgba);
 }
 
 }  // namespace

@@ -465,13 +465,55 @@ TEST(RasterTriangles, WritesShadedTorusImages) {
     options.light_direction = glm::vec3(-0.5f, -1.0f, 1.2f);
     options.base = {255, 190, 120, 255};
     options.ambient = 0.1f;
+    auto background = [&](int x, int y) {
+        const auto* p = target.color.pixel(x, y);
+        return p[0] == 30 && p[1] == 30 && p[2] == 40;
+    };
+    auto brightness = [&](int x, int y) {
+        const auto* p = target.color.pixel(x, y);
+        return int(p[0]) + p[1] + p[2];
+    };
+    std::vector<bool> filled_coverage;
+    std::size_t filled_pixels = 0;
     for (ShadeMode mode : {ShadeMode::flat, ShadeMode::gouraud, ShadeMode::wireframe, ShadeMode::mask}) {
+        SCOPED_TRACE(int(mode));
         options.mode = mode;
         target.clear({30, 30, 40, 255});
         const RasterStats stats = render_mesh(target, ring.view(), view_projection, model, options);
-        EXPECT_GT(stats.pixels, 10000u);
         const char* name[] = {"flat", "gouraud", "wireframe", "mask"};
         save_image(target.color, std::filesystem::path(SINEW_TEST_OUT) / ("raster_torus_" + std::string(name[int(mode)]) + ".png"));
+        std::vector<bool> coverage(std::size_t(target.width() * target.height()));
+        std::size_t covered = 0;
+        for (int y = 0; y < target.height(); ++y)
+            for (int x = 0; x < target.width(); ++x)
+                if (!background(x, y)) coverage[std::size_t(y * target.width() + x)] = true, ++covered;
+        // The ring leaves the image's corners and the hole in its middle to the background.
+        EXPECT_TRUE(background(5, 5) && background(634, 354) && background(320, 190));
+        if (mode == ShadeMode::wireframe) {
+            // Edges only: a fraction of the filled ring.
+            EXPECT_GT(covered, filled_pixels / 10);
+            EXPECT_LT(covered, filled_pixels);
+            continue;
+        }
+        // The filled modes cover the same pixels: about 0.25 of the image for this framing.
+        EXPECT_GT(covered, 640u * 360u / 5);
+        EXPECT_LT(covered, 640u * 360u / 3);
+        EXPECT_GE(stats.pixels, covered);  // some pixels are written twice (depth test passes)
+        if (filled_coverage.empty()) {
+            filled_coverage = coverage;
+            filled_pixels = covered;
+        } else {
+            EXPECT_EQ(covered, filled_pixels);
+            EXPECT_TRUE(coverage == filled_coverage);
+        }
+        const int front = brightness(250, 280), inside_back = brightness(320, 125);
+        if (mode == ShadeMode::mask) {
+            EXPECT_EQ(front, inside_back);  // one colour
+        } else {
+            // Lit from the front and above: the front of the tube is bright, the inside of the
+            // far side, turned away from the light, is dark.
+            EXPECT_GT(front, inside_back + 150) << front << " " << inside_back;
+        }
     }
 }
 
