@@ -14,6 +14,8 @@
 #include <sinew/animation/skeleton.hpp>
 #include <sinew/animation/skinning.hpp>
 
+#include "bench_main.hpp"
+
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -298,13 +300,13 @@ BENCHMARK(BM_Sinew_Skinning);
 // Keeps the console output and remembers each run's CPU time (the median when aggregates are
 // reported), so the ratios can be printed from the same run. CPU time, not wall time, so a
 // busy machine (other builds preempting the benchmark) does not skew the ratio.
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public sinew::bench::ErrorCountingReporter {
 public:
     std::map<std::string, double> time;  // name without the aggregate suffix -> ns per iteration
     std::map<std::string, std::string> kind;
 
     void ReportRuns(const std::vector<Run>& runs) override {
-        ConsoleReporter::ReportRuns(runs);
+        ErrorCountingReporter::ReportRuns(runs);
         for (const Run& r : runs) {
             if (r.error_occurred) continue;
             std::string name = r.run_name.str();
@@ -343,5 +345,5 @@ int main(int argc, char** argv) {
                 setup().clip.header_bytes(), std::size_t(3 * joint_count * key_count),
                 double(setup().clip.key_bytes()) / double(3 * joint_count * key_count));
     benchmark::Shutdown();
-    return 0;
+    return reporter.exit_code();
 }

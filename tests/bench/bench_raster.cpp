@@ -4,6 +4,8 @@
 // of the hidden half, fill with depth test); the target is 10 M/s for flat + edge function.
 #include <sinew/engine/raster.hpp>
 
+#include "bench_main.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -78,4 +80,4 @@ BENCHMARK(BM_Wireframe)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+SINEW_BENCHMARK_MAIN()

@@ -8,6 +8,8 @@
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/framebuffer.hpp>
 
+#include "bench_main.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -69,4 +71,4 @@ BENCHMARK(BM_ShadowCost)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseReal
 
 }  // namespace
 
-BENCHMARK_MAIN();
+SINEW_BENCHMARK_MAIN()

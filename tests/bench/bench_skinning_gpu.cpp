@@ -15,6 +15,8 @@
 #include <sinew/engine/mesh.hpp>
 #include <sinew/engine/skinned_model.hpp>
 
+#include "bench_main.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -113,4 +115,4 @@ BENCHMARK(BM_CrowdFrame)->Arg(1)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond
 
 }  // namespace
 
-BENCHMARK_MAIN();
+SINEW_BENCHMARK_MAIN()
