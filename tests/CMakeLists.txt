@@ -24,10 +24,14 @@ sinew_unit_test(raster sinew::engine)
 sinew_unit_test(cascades sinew::shadows)
 sinew_unit_test(engine sinew::engine)
 sinew_unit_test(cli sinew_cli)
-# The cascades command tests run the sinew binary; it is part of this build whenever samples are.
-if(TARGET cascades_tests AND TARGET sinew)
-  target_compile_definitions(cascades_tests PRIVATE SINEW_COMMAND="$<TARGET_FILE:sinew>")
-  add_dependencies(cascades_tests sinew)
+# The commands' output (tests/unit/commands_*.cpp) and the cascades command tests run the sinew
+# binary; it is part of this build whenever samples are, so a missing one fails them.
+if(TARGET sinew)
+  sinew_unit_test(commands sinew::import sinew::engine)
+  foreach(t cascades_tests commands_tests)
+    target_compile_definitions(${t} PRIVATE SINEW_COMMAND="$<TARGET_FILE:sinew>")
+    add_dependencies(${t} sinew)
+  endforeach()
 endif()
 
 if(SINEW_SAMPLES)
