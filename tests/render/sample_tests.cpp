@@ -181,7 +181,12 @@ TEST_P(SampleTest, RendersGoldenAndSemanticFrames) {
     ASSERT_EQ(first.width, width);
     ASSERT_EQ(first.height, height);
     semantic_checks().at(sample)(first, second);
+    // Every frame rendered is compared: frame 0 with NAME_API.png, frame k with NAME_API_framek.png.
+    std::size_t written = 0;
+    for (const auto& entry : fs::directory_iterator(out)) written += entry.path().extension() == ".png";
+    EXPECT_EQ(written, 2u) << "frames written that no golden checks";
     compare_with_golden(first, sample + "_" + api);
+    compare_with_golden(second, sample + "_" + api + "_frame1");
 }
 
 std::vector<Case> all_cases() {
