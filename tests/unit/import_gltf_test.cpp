@@ -370,3 +370,30 @@ TEST(ImportGltf, AssimpTestModelsStillImport) {
     EXPECT_EQ(cube.meshes.size(), 1u);
     for (const std::string& w : cube.warnings) EXPECT_EQ(w.find("differs from Assimp"), std::string::npos) << w;
 }
+
+// The buffer in a file beside the glTF (Assimp 5.2.5 does not percent-decode uris, so a plain
+// name); and a sparse accessor that
+// replaces the step track's middle key.
+TEST(ImportGltf, ExternalBufferAndSparseAccessor) {
+    std::vector<std::uint8_t> buffer;
+    json j = scene(buffer);
+    const std::size_t at = buffer.size();
+    append(buffer, std::vector<std::uint32_t>{1});
+    append(buffer, std::vector<glm::vec3>{{7, 8, 9}});
+    j["buffers"][0] = {{"byteLength", buffer.size()}, {"uri", "keys_data.bin"}};
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", 4}});
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at + 4}, {"byteLength", 12}});
+    const std::size_t views = j["bufferViews"].size();
+    j["accessors"][2]["sparse"] = {{"count", 1},
+                                   {"indices", {{"bufferView", views - 2}, {"componentType", 5125}}},
+                                   {"values", {{"bufferView", views - 1}}}};
+    std::ofstream(out_dir() + "/keys_data.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(buffer.data()), std::streamsize(buffer.size()));
+    const std::string path = out_dir() + "/external.gltf";
+    std::ofstream(path) << j.dump(1);
+    const animation::Model model = import::load(path);
+    expect_near(sample(model, 0.5f).stepper.translation, step_translations[0], 1e-6f, "key 0 as written");
+    expect_near(sample(model, 1.5f).stepper.translation, glm::vec3(7, 8, 9), 1e-6f, "key 1 from the sparse values");
+    expect_near(sample(model, 3.0f).stepper.translation, step_translations[2], 1e-6f, "key 2 as written");
+    expect_near(sample(model, 2.0f).spline.translation, hermite(cubic_translations, 2.0f), 1e-5f, "cubic from the file");
+}

@@ -18,8 +18,9 @@ namespace {
 using json = nlohmann::json;
 using Bytes = std::vector<std::uint8_t>;
 
-// Far more keys than any clip has, and few enough that count * stride cannot overflow.
-constexpr std::uint64_t max_count = std::uint64_t(1) << 28;
+// Far more keys than any clip has, and few enough that count * stride cannot overflow and a
+// file of a few bytes cannot ask for gigabytes (an accessor without bufferView is all zeros).
+constexpr std::uint64_t max_count = std::uint64_t(1) << 24;
 
 struct Reader {
     const std::string& path;
@@ -149,10 +150,20 @@ const Bytes& Reader::buffer(std::uint64_t index, const std::string& who) {
         if (!decoded) fail(where + ": its data URI is not valid base64");
         data = std::move(*decoded);
     } else {
+        // Only the bytes the buffer says it has, and only from a regular file (a uri naming
+        // /dev/zero or a fifo would never end).
         std::filesystem::path file = std::filesystem::path(path).parent_path() / percent_decoded(uri);
-        auto bytes = read_file(file);
-        if (!bytes) fail(where + ": cannot read '" + file.string() + "'");
-        data = std::move(*bytes);
+        std::error_code ec;
+        const bool regular = std::filesystem::is_regular_file(file, ec);
+        const std::uintmax_t size = regular ? std::filesystem::file_size(file, ec) : 0;
+        if (!regular || ec) fail(where + ": cannot read '" + file.string() + "'");
+        if (size < length)
+            fail(where + " says " + std::to_string(length) + " bytes and '" + file.string() + "' holds " +
+                 std::to_string(size));
+        std::ifstream in(file, std::ios::binary);
+        data.resize(std::size_t(length));
+        if (!in.read(reinterpret_cast<char*>(data.data()), std::streamsize(length)))
+            fail(where + ": cannot read '" + file.string() + "'");
     }
     if (data.size() < length)
         fail(where + " says " + std::to_string(length) + " bytes and holds " + std::to_string(data.size()));
@@ -235,12 +246,14 @@ std::vector<float> Reader::read_accessor(std::uint64_t index, const char* type, 
         return data.data() + view_offset + offset;
     };
 
+    // The bytes are checked before anything is allocated for them.
+    const std::uint8_t* p = nullptr;
+    std::size_t stride = 0;
+    if (a.contains("bufferView"))
+        p = view_bytes(uint_member(a, "bufferView", where, true), uint_member(a, "byteOffset", where, false), count,
+                       element_size, true, stride, where);
     std::vector<float> out(std::size_t(count) * components, 0.0f);
-    if (a.contains("bufferView")) {
-        std::size_t stride = 0;
-        const std::uint8_t* p = view_bytes(uint_member(a, "bufferView", where, true),
-                                           uint_member(a, "byteOffset", where, false), count, element_size, true,
-                                           stride, where);
+    if (p) {
         for (std::uint64_t e = 0; e < count; ++e)
             for (std::size_t c = 0; c < components; ++c)
                 out[std::size_t(e) * components + c] = decode(p + e * stride + c * component_size);
@@ -259,13 +272,13 @@ std::vector<float> Reader::read_accessor(std::uint64_t index, const char* type, 
         const std::uint64_t index_type = uint_member(*indices, "componentType", sparse_where, true);
         const std::size_t index_size = index_type == 5121 ? 1 : index_type == 5123 ? 2 : index_type == 5125 ? 4 : 0;
         if (!index_size) fail(sparse_where + ": index component type " + std::to_string(index_type) + " is not unsigned");
-        std::size_t stride = 0;
+        std::size_t sparse_stride = 0;
         const std::uint8_t* ip = view_bytes(uint_member(*indices, "bufferView", sparse_where, true),
                                             uint_member(*indices, "byteOffset", sparse_where, false), n, index_size,
-                                            false, stride, sparse_where + " indices");
+                                            false, sparse_stride, sparse_where + " indices");
         const std::uint8_t* vp = view_bytes(uint_member(*values, "bufferView", sparse_where, true),
                                             uint_member(*values, "byteOffset", sparse_where, false), n, element_size,
-                                            false, stride, sparse_where + " values");
+                                            false, sparse_stride, sparse_where + " values");
         for (std::uint64_t s = 0; s < n; ++s) {
             std::uint64_t target = index_size == 1 ? ip[s] : index_size == 2 ? (ip[2 * s] | ip[2 * s + 1] << 8)
                                                                               : le32(ip + 4 * s);
