@@ -94,7 +94,7 @@ std::vector<std::uint8_t> mutate(const std::vector<Seed>& seeds, std::size_t whi
 
 std::string kind_of(const std::string& message, const std::string& prefix) {
     const std::string rest = message.substr(prefix.size());
-    if (rest.rfind("the importer crashed (signal ", 0) == 0) return rest.substr(13);  // "crashed (signal N)"
+    if (rest.rfind("the importer crashed (", 0) == 0) return rest.substr(13);  // "crashed (signal N)" and the like
     if (rest.rfind("the importer ran past", 0) == 0) return "ran past the limit";
     if (rest.rfind("the importer ran out of memory", 0) == 0) return "ran out of memory";
     if (rest.rfind("the importer", 0) == 0) return "other importer failure: " + rest;

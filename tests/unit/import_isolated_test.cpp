@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -106,6 +108,16 @@ std::string truncated_mdl() {
     return path;
 }
 
+// Under AddressSanitizer the read past the buffer is caught by its strlen interceptor, which
+// reports and exits 1, before it can fault.
+#if defined(__SANITIZE_ADDRESS__)
+#define crash_text "exit status 1 without a reply"
+constexpr bool address_sanitizer = true;
+#else
+#define crash_text "signal 11"
+constexpr bool address_sanitizer = false;
+#endif
+
 }  // namespace
 
 TEST(ImportIsolated, SameModelAsInProcessForRealFiles) {
@@ -141,9 +153,9 @@ TEST(ImportIsolated, AnImporterCrashIsOneErrorLine) {
             std::fprintf(stderr, "[%s]\n", error_of([&] { return import::load_isolated(path); }).c_str());
             std::exit(0);
         },
-        testing::ExitedWithCode(0), "\\[import: .*truncated_unnamed_bones.mdl: the importer crashed \\(signal 11\\)\\]");
+        testing::ExitedWithCode(0), "\\[import: .*truncated_unnamed_bones.mdl: the importer crashed \\(" crash_text "\\)\\]");
     // And the same file takes a process down when loaded in it.
-    EXPECT_EXIT((void)import::load(path), testing::KilledBySignal(SIGSEGV), "");
+    EXPECT_EXIT((void)import::load(path), [](int status) { return !WIFEXITED(status) || WEXITSTATUS(status) != 0; }, "");
 }
 
 TEST(ImportIsolated, TheTimeLimitStopsTheImporter) {
@@ -156,6 +168,9 @@ TEST(ImportIsolated, TheTimeLimitStopsTheImporter) {
 
 TEST(ImportIsolated, TheMemoryLimitStopsTheImporter) {
     const std::string path = models + "/X/BCN_Epileptic.X";
+    if (address_sanitizer)
+        GTEST_SKIP() << "AddressSanitizer maps its own memory and reports, instead of failing, an allocation past "
+                        "RLIMIT_AS; the plain build runs this test";
     import::Isolation small;
     small.memory_mib = 1;
     GTEST_FLAG_SET(death_test_style, "threadsafe");

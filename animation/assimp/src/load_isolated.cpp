@@ -148,8 +148,10 @@ animation::Model load_isolated(const std::string& path, const Options& options, 
     }
     if (read_error) throw fail("cannot read the importer's reply");
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    // Without a reply, an exit status is a crash the child reported itself (a sanitizer's
+    // report ends in exit status 1) or an exception that is not sinew::Error (3).
     if (reply.empty() || code != 0)
-        throw fail("the importer exited with status " + std::to_string(code) + " and no reply");
+        throw fail("the importer crashed (exit status " + std::to_string(code) + " without a reply)");
     const auto kind = Reply(reply[0]);
     const std::span<const std::uint8_t> body(reply.data() + 1, reply.size() - 1);
     if (kind == Reply::out_of_memory)

@@ -45,6 +45,7 @@ struct Isolation {
 //   "import: PATH: the importer crashed (signal 11)"
 //   "import: PATH: the importer ran past 20 s"
 //   "import: PATH: the importer ran out of memory (limit 4096 MiB)"
+//   "import: PATH: the importer crashed (exit status 1 without a reply)"  (e.g. a sanitizer)
 // and every error load() would throw is thrown with the same text. The child is fork()ed from
 // the calling thread (POSIX), runs only the import and sends the Model back as
 // animation::to_bytes, which is checked on arrival. Costs a fork and a copy of the model (see
