@@ -2,18 +2,18 @@
 //            [--ik JOINT=x,y,z [--pole x,y,z]] (--obj OUT.obj | --joints OUT.json)...
 // The pose at a time in world space: skinned positions as OBJ, every joint as JSON.
 #include "commands.hpp"
+#include "model_file.hpp"
 
-#include <sinew/demo/character.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/root_motion.hpp>
 #include <sinew/animation/sampling.hpp>
 #include <sinew/animation/two_bone_ik.hpp>
+#include <sinew/demo/character.hpp>
 #include <sinew/import/load.hpp>
 
 #include <glm/gtc/quaternion.hpp>
-
 #include <unistd.h>
 
 #include <cerrno>
@@ -135,7 +135,7 @@ int pose_command(cli::Args& args) {
     const std::optional<glm::vec3> pole =
         pole_text ? std::optional<glm::vec3>(parse_vector("--pole", *pole_text)) : std::nullopt;
 
-    animation::Model model = demo ? sinew::demo::make_character() : import::load(*path);
+    animation::Model model = demo ? sinew::demo::make_character() : load_model_file(*path);
     const animation::Skeleton& skeleton = model.skeleton;
     const int clip = choose_clip(model, clip_text);
 

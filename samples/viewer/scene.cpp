@@ -1,7 +1,8 @@
+#include "model_file.hpp"
 #include "scene.hpp"
 
-#include <sinew/animation/bounds.hpp>
 #include <sinew/animation/aim_ik.hpp>
+#include <sinew/animation/bounds.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/demo/character.hpp>
 #include <sinew/engine/geometry.hpp>
@@ -54,7 +55,7 @@ animation::Model load_model(const SceneOptions& options) {
     if (options.model.empty()) return demo::make_character();
     import::Options import_options;
     import_options.max_palette_joints = std::size_t(std::max(1, engine::palette_capacity()));
-    return import::load(options.model, import_options);
+    return viewer::load_model_file(options.model, import_options);
 }
 
 renderer::ShadowSettings shadow_settings(const SceneOptions& options) {

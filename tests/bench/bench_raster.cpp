@@ -2,6 +2,8 @@
 //   bench_raster --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // "triangles" is triangles submitted per second (a whole frame: clear, vertex stage, culling
 // of the hidden half, fill with depth test); the target is 10 M/s for flat + edge function.
+#include "bench_main.hpp"
+
 #include <sinew/raster/raster.hpp>
 
 #include <benchmark/benchmark.h>
@@ -77,4 +79,4 @@ BENCHMARK(BM_Wireframe)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+SINEW_BENCHMARK_MAIN()

@@ -3,6 +3,7 @@
 // 2048, each frame closed by glFinish. One iteration renders one frame of each, interleaved, so
 // the ratios compare like with like on a noisy machine. Also the draws and triangles each
 // cascade took: culling keeps a caster out of the cascades it does not touch.
+#include "bench_main.hpp"
 #include "scene.hpp"
 
 #include <sinew/engine/context.hpp>
@@ -71,4 +72,4 @@ BENCHMARK(BM_ShadowCost)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseReal
 
 }  // namespace
 
-BENCHMARK_MAIN();
+SINEW_BENCHMARK_MAIN()

@@ -7,6 +7,8 @@
 // counted.
 // Counters (medians with --benchmark_repetitions): frame_ms, animation_ms, upload_us,
 // palette_bytes per frame, and the two shares of the frame the issue sets targets for.
+#include "bench_main.hpp"
+
 #include <sinew/animation/animator.hpp>
 #include <sinew/demo/character.hpp>
 #include <sinew/engine/camera.hpp>
@@ -118,4 +120,4 @@ BENCHMARK(BM_CrowdFrame)->Arg(1)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond
 
 }  // namespace
 
-BENCHMARK_MAIN();
+SINEW_BENCHMARK_MAIN()

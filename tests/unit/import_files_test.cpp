@@ -343,12 +343,15 @@ TEST(ImportAnimTestX, RefusesTheMissingBoneWhenAsked) {
 }
 
 TEST(ImportFiles, MoreFilesMatchTheReference) {
+    // Every file is part of assimp-testmodels, a required package: a missing one is a failure,
+    // and the count of files compared says the loop did not pass by skipping.
+    int compared = 0;
     for (const char* file : {"X/BCN_Epileptic.X", "X/Testwuson.X", "FBX/animation_with_skeleton.fbx",
                              "CSM/ThomasFechten.csm", "ASE/MotionCaptureROM.ase", "BVH/01_01.bvh",
                              "Collada/anims_with_full_rotations_between_keys.DAE"}) {
         const std::string path = models + "/" + file;
-        if (!std::filesystem::exists(path)) continue;
         SCOPED_TRACE(path);
+        ASSERT_TRUE(std::filesystem::exists(path));
         animation::Model model;
         try {
             model = import::load(path);
@@ -356,9 +359,11 @@ TEST(ImportFiles, MoreFilesMatchTheReference) {
             ADD_FAILURE() << e.what();
             continue;
         }
-        if (model.meshes.empty()) continue;  // e.g. BVH: a skeleton only
+        EXPECT_FALSE(model.meshes.empty());  // Assimp gives even the BVH skeleton a mesh
         check_against_reference(path);
+        ++compared;
     }
+    EXPECT_EQ(compared, 7);
 }
 
 // The per-frame skinned box (animation::skinned_bounds, what shadow culling and footprints use)
@@ -432,9 +437,9 @@ TEST(ImportBadInput, NonFiniteKeysAreRefusedNamingClipAndJoint) {
     EXPECT_EQ(error_of(path), "import: " + path + ": clip 'slide' joint 'mover': translation key 1 is not finite");
     path = write_animated_triangle("inf_value", {0.0f, 1.0f}, {0, 0, 0, 0, inf, 0});
     EXPECT_EQ(error_of(path), "import: " + path + ": clip 'slide' joint 'mover': translation key 1 is not finite");
-    // An infinite key time makes the clip's duration infinite: refused naming the clip.
+    // An infinite key time: glTF samplers are read from the file itself, so the key is named.
     path = write_animated_triangle("inf_time", {0.0f, inf}, {0, 0, 0, 1, 0, 0});
-    EXPECT_EQ(error_of(path).rfind("import: " + path + ": clip 'slide': duration inf", 0), 0u) << error_of(path);
+    EXPECT_EQ(error_of(path), "import: " + path + ": clip 'slide' joint 'mover': translation key 1 is not finite");
     // The same file with finite keys loads.
     path = write_animated_triangle("good_keys", {0.0f, 1.0f}, {0, 0, 0, 1, 0, 0});
     EXPECT_NO_THROW(import::load(path));
