@@ -1,7 +1,7 @@
 // The lit pass for skinned meshes: skinned into model space by the palette, placed in the
 // world by uModel, then into view space with the handbook's varyings (lit.frag shades it).
-// With SINEW_CAPTURE the model-space skinned position is also written out for transform
-// feedback, so tests can compare the GPU's skinning with the CPU reference.
+// With SINEW_CAPTURE the model-space skinned position and normal are also written out for
+// transform feedback, so tests can compare the GPU's skinning with the CPU reference.
 #include "skinning.glsl"
 #ifdef SINEW_SHADOWS
 #include "shadow_vertex.glsl"
@@ -20,6 +20,7 @@ out vec3 vNormalViewSpace;
 out vec2 vUV;
 #ifdef SINEW_CAPTURE
 out vec3 vSkinnedPosition;
+out vec3 vSkinnedNormal;
 #endif
 
 void main() {
@@ -28,6 +29,7 @@ void main() {
     vec3 normal = skin_normal(m, aNormal);
 #ifdef SINEW_CAPTURE
     vSkinnedPosition = position;
+    vSkinnedNormal = normal;
 #endif
     vec4 world = uModel * vec4(position, 1.0);
     // uModel places a character: rotation, translation and uniform scale, so its 3x3 turns

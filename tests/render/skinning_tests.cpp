@@ -1,7 +1,7 @@
-// The GPU skins exactly where the CPU reference does: positions captured from the vertex
-// stage by transform feedback against SkinningJob, on both APIs, for the demo character and
-// real files, at several times. Tolerance 1e-4 of the bounding-box diagonal (float rounding
-// of a 4-term blend, far below a pixel).
+// The GPU skins exactly where the CPU reference does: positions and normals captured from the
+// vertex stage by transform feedback against SkinningJob, on both APIs, for the demo character
+// and real files, at several times. Tolerance 1e-4 of the bounding-box diagonal for positions
+// (float rounding of a 4-term blend, far below a pixel), 1e-4 for the unit normals.
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/animation/palette.hpp>
@@ -42,8 +42,12 @@ animation::Model load(const std::string& name, std::size_t palette_limit = 1024)
     return import::load(std::string(SINEW_ASSIMP_MODELS) + "/" + name, options);
 }
 
-// CPU reference for one mesh: its palette as mat4 and the linear skinning job.
-std::vector<glm::vec3> cpu_skin(const animation::SkinnedMesh& mesh, std::span<const glm::mat4> joint_models) {
+// CPU reference for one mesh: its palette as mat4 and the linear skinning job, positions and
+// normals (the exact cofactor transform, unit length).
+struct CpuSkinned {
+    std::vector<glm::vec3> positions, normals;
+};
+CpuSkinned cpu_skin(const animation::SkinnedMesh& mesh, std::span<const glm::mat4> joint_models) {
     std::vector<glm::mat4> palette(mesh.joints.size());
     animation::PaletteJob palette_job;
     palette_job.models = joint_models;
@@ -51,20 +55,22 @@ std::vector<glm::vec3> cpu_skin(const animation::SkinnedMesh& mesh, std::span<co
     palette_job.inverse_bind = mesh.inverse_bind;
     palette_job.palette = palette;
     EXPECT_TRUE(palette_job.run());
-    std::vector<glm::vec3> out(mesh.vertex_count());
+    CpuSkinned out{std::vector<glm::vec3>(mesh.vertex_count()), std::vector<glm::vec3>(mesh.vertex_count())};
     animation::SkinningJob job;
     job.palette = palette;
     job.joint_slots = mesh.joint_slots;
     job.weights = mesh.weights;
     job.positions = mesh.positions;
-    job.out_positions = out;
+    job.normals = mesh.normals;
+    job.out_positions = out.positions;
+    job.out_normals = out.normals;
     EXPECT_TRUE(job.run());
     return out;
 }
 
 class GpuSkinning : public ::testing::TestWithParam<Case> {};
 
-TEST_P(GpuSkinning, TransformFeedbackMatchesCpuSkinning) {
+TEST_P(GpuSkinning, TransformFeedbackPositionsAndNormalsMatchCpuSkinning) {
     const auto& [name, api] = GetParam();
     engine::ContextDesc desc;
     desc.api = api;
@@ -87,19 +93,32 @@ TEST_P(GpuSkinning, TransformFeedbackMatchesCpuSkinning) {
         animator.update(input);
         engine::compute_palettes(model, animator.models(), palettes);
         for (std::size_t m = 0; m < model.meshes.size(); ++m) {
-            const auto cpu = cpu_skin(model.meshes[m], animator.models());
-            const auto captured = capture.positions(palettes, m);
-            ASSERT_EQ(captured.size(), cpu.size());
+            const CpuSkinned cpu = cpu_skin(model.meshes[m], animator.models());
+            const auto gpu_skinned = capture.skin(palettes, m);
+            ASSERT_EQ(gpu_skinned.positions.size(), cpu.positions.size());
+            ASSERT_EQ(gpu_skinned.normals.size(), cpu.normals.size());
             glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-            for (const auto& p : cpu) {
+            for (const auto& p : cpu.positions) {
                 lo = glm::min(lo, p);
                 hi = glm::max(hi, p);
             }
             const float tolerance = 1e-4f * std::max(glm::length(hi - lo), 1e-6f);
-            float worst = 0.0f;
-            for (std::size_t v = 0; v < cpu.size(); ++v) worst = std::max(worst, glm::length(captured[v] - cpu[v]));
+            float worst = 0.0f, worst_normal = 0.0f;
+            std::size_t compared_normals = 0;
+            for (std::size_t v = 0; v < cpu.positions.size(); ++v) {
+                worst = std::max(worst, glm::length(gpu_skinned.positions[v] - cpu.positions[v]));
+                // Both sides are unit normals of the same cofactor transform; a vertex whose
+                // blended matrix is singular has none (the CPU leaves it zero).
+                if (glm::length(cpu.normals[v]) < 0.5f) continue;
+                ++compared_normals;
+                worst_normal = std::max(worst_normal, glm::length(gpu_skinned.normals[v] - cpu.normals[v]));
+            }
             EXPECT_LE(worst, tolerance) << "mesh " << m << " '" << model.meshes[m].name << "' at " << fraction * duration
                                         << " s: worst vertex off by " << worst;
+            EXPECT_GT(compared_normals, cpu.normals.size() * 9 / 10) << "mesh " << m;
+            // 1e-4 of unit length: about 0.006 degrees.
+            EXPECT_LE(worst_normal, 1e-4f) << "mesh " << m << " '" << model.meshes[m].name << "' at "
+                                           << fraction * duration << " s: worst normal off by " << worst_normal;
         }
     }
     EXPECT_EQ(context->error_count(), 0);

@@ -1,6 +1,7 @@
 // renderer::FrameRenderer on real headless contexts (both APIs): it allocates nothing per frame
 // once warm, compiles each program variant once, leaves no stale depth whatever the draw list
-// does, honours casts / receives, and refuses bad settings with one line.
+// does, honours casts / receives / visible, renders every PCF kernel and cascade count, and
+// refuses bad settings (and palettes the context cannot hold) with one line.
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/demo/character.hpp>
@@ -303,6 +304,68 @@ TEST_P(Renderer, WithoutShadowsDrawsTheLitFrameAlone) {
     EXPECT_NEAR(world.luminance(image, World::box_shadow), world.luminance(image, World::open_ground), 0.03f);
     EXPECT_THROW(r.shadow_maps_image(64), Error);
     EXPECT_EQ(r.programs_built(), 1);
+}
+
+}  // namespace
+
+namespace {
+
+// PCF radii 2..5 (the kernel compiled into the lit programs) and 5..8 cascades on the GPU: each
+// compiles, draws without a GL error, and the box still shadows the ground.
+TEST_P(Renderer, EveryKernelAndCascadeCountRendersItsShadow) {
+    World world(GetParam());
+    renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 4, .resolution = 512});
+    for (const auto& [cascades, pcf] : {std::pair{4, 2}, std::pair{4, 3}, std::pair{4, 4}, std::pair{4, 5},
+                                        std::pair{5, 0}, std::pair{6, 1}, std::pair{7, 0}, std::pair{8, 5}}) {
+        auto settings = r.shadow_settings();
+        settings.cascades = cascades;
+        settings.pcf_radius = pcf;
+        r.configure(settings);
+        const raster::Image image = world.draw(r);
+        EXPECT_EQ(r.cascades().count, cascades);
+        EXPECT_EQ(r.shadow_maps()->layers(), cascades);
+        EXPECT_LT(world.luminance(image, World::box_shadow), world.luminance(image, World::open_ground) - 0.15f)
+            << cascades << " cascades, PCF radius " << pcf;
+        EXPECT_EQ(world.context->check_errors("cascades " + std::to_string(cascades) + " pcf " + std::to_string(pcf)), 0);
+    }
+}
+
+// A mesh whose palette does not fit one draw of this context is refused at creation, with one
+// line that says what to do (the importer splits meshes to a palette limit).
+TEST_P(Renderer, APaletteTooLargeForTheContextIsOneError) {
+    World world(GetParam());
+    const int capacity = engine::palette_capacity();
+    ASSERT_GT(capacity, 16);
+    animation::Model model;
+    model.source = "too_many_joints";
+    model.skeleton = animation::Skeleton({"root"}, {animation::Skeleton::no_parent}, {animation::Transform{}});
+    animation::SkinnedMesh mesh;
+    mesh.name = "wide";
+    mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    mesh.normals.assign(3, {0, 0, 1});
+    mesh.uvs.assign(3, {0, 0});
+    mesh.joint_slots.assign(3, {0, 0, 0, 0});
+    mesh.weights.assign(3, {1, 0, 0, 0});
+    mesh.indices = {0, 1, 2};
+    mesh.joints.assign(std::size_t(capacity) + 1, 0);
+    mesh.inverse_bind.assign(std::size_t(capacity) + 1, glm::mat4(1.0f));
+    model.meshes.push_back(mesh);
+    try {
+        const engine::SkinnedModel gpu(*world.context, model);
+        ADD_FAILURE() << "a palette of " << capacity + 1 << " joints was accepted";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("too_many_joints: a mesh needs " + std::to_string(capacity + 1) + " joints in one draw"),
+                  std::string::npos)
+            << what;
+        EXPECT_NE(what.find("palette limit"), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos);
+    }
+    // One joint fewer fits.
+    model.meshes[0].joints.pop_back();
+    model.meshes[0].inverse_bind.pop_back();
+    EXPECT_NO_THROW(engine::SkinnedModel(*world.context, model));
+    EXPECT_EQ(world.context->check_errors("palette capacity"), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Apis, Renderer, ::testing::Values(engine::Api::gl33, engine::Api::gles30),

@@ -10,19 +10,21 @@ namespace sinew::tooling {
 
 SkinningCapture::SkinningCapture(const engine::ShaderLibrary& shaders, engine::Api api, const engine::SkinnedModel& model)
     : model_(&model) {
-    const char* const captured[] = {"vSkinnedPosition"};
+    const char* const captured[] = {"vSkinnedPosition", "vSkinnedNormal"};
     program_ = engine::build_program(shaders, api,
                                      {"skinned.vert", "color.frag", model.skinning_defines() + "#define SINEW_CAPTURE 1\n", captured});
 }
 
-std::vector<glm::vec3> SkinningCapture::positions(const engine::ModelPalettes& palettes, std::size_t mesh) const {
+SkinningCapture::Skinned SkinningCapture::skin(const engine::ModelPalettes& palettes, std::size_t mesh) const {
     const auto& source = model_->model().meshes.at(mesh);
     const auto count = GLsizei(source.vertex_count());
-    std::vector<glm::vec3> positions(source.vertex_count());
-    if (count == 0) return positions;
+    Skinned out;
+    if (count == 0) return out;
+    // Interleaved: position, normal per vertex.
+    std::vector<glm::vec3> captured(source.vertex_count() * 2);
     engine::BufferHandle feedback = engine::make_buffer();
     glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, feedback.get());
-    glBufferData(GL_TRANSFORM_FEEDBACK_BUFFER, GLsizeiptr(positions.size() * sizeof(glm::vec3)), nullptr, GL_STATIC_READ);
+    glBufferData(GL_TRANSFORM_FEEDBACK_BUFFER, GLsizeiptr(captured.size() * sizeof(glm::vec3)), nullptr, GL_STATIC_READ);
     glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback.get());
     program_.use();
     const glm::mat4 identity(1.0f);
@@ -39,13 +41,19 @@ std::vector<glm::vec3> SkinningCapture::positions(const engine::ModelPalettes& p
     glBindVertexArray(0);
     glDisable(GL_RASTERIZER_DISCARD);
     const void* mapped = glMapBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0,
-                                          GLsizeiptr(positions.size() * sizeof(glm::vec3)), GL_MAP_READ_BIT);
-    if (mapped) std::memcpy(positions.data(), mapped, positions.size() * sizeof(glm::vec3));
+                                          GLsizeiptr(captured.size() * sizeof(glm::vec3)), GL_MAP_READ_BIT);
+    if (mapped) std::memcpy(captured.data(), mapped, captured.size() * sizeof(glm::vec3));
     glUnmapBuffer(GL_TRANSFORM_FEEDBACK_BUFFER);
     glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
     glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, 0);
     if (!mapped) throw Error("skinning: transform feedback buffer could not be read");
-    return positions;
+    out.positions.reserve(source.vertex_count());
+    out.normals.reserve(source.vertex_count());
+    for (std::size_t v = 0; v < source.vertex_count(); ++v) {
+        out.positions.push_back(captured[2 * v]);
+        out.normals.push_back(captured[2 * v + 1]);
+    }
+    return out;
 }
 
 }  // namespace sinew::tooling

@@ -1,6 +1,6 @@
 #pragma once
-// The GPU's skinned positions of one mesh in model space (before the world matrix), captured
-// from skinned.vert by transform feedback: what the tests compare with the CPU reference. Test
+// The GPU's skinned positions and unit normals of one mesh in model space (before the world
+// matrix), captured from skinned.vert by transform feedback: what the tests compare with the CPU reference. Test
 // tooling: the runtime never compiles this program.
 #include <sinew/engine/shader.hpp>
 #include <sinew/engine/skinned_model.hpp>
@@ -16,8 +16,11 @@ class SkinningCapture {
 public:
     SkinningCapture(const engine::ShaderLibrary& shaders, engine::Api api, const engine::SkinnedModel& model);
 
+    struct Skinned {
+        std::vector<glm::vec3> positions, normals;
+    };
     // Needs a complete draw framebuffer bound (headless contexts have no default one).
-    std::vector<glm::vec3> positions(const engine::ModelPalettes& palettes, std::size_t mesh) const;
+    Skinned skin(const engine::ModelPalettes& palettes, std::size_t mesh) const;
 
 private:
     const engine::SkinnedModel* model_;
