@@ -91,8 +91,9 @@ if(TARGET sinew)
   # A file that crashes Assimp 5.2.5 in-process (a Half-Life model cut short) is one error line.
   add_test(NAME import_info_importer_crash COMMAND sh -c
     "head -c 2000 '${SINEW_ASSIMP_MODELS}/MDL/MDL (HL1)/unnamed_bones.mdl' > '${out}/cut_short.mdl' && exec \"$0\" \"$@\""
-    # Plain, Assimp's SEGV kills the child; under AddressSanitizer its report exits 1 first.
-    ${CMAKE_COMMAND} -D CODE=2 "-DMATCH=^sinew info: import: .*cut_short.mdl: the importer crashed [(](signal 11|exit status 1 without a reply)[)]"
+    # Plain, Assimp's SEGV kills the child; under AddressSanitizer its report exits 1 first, and
+    # that report comes before the line (hence no ^ here).
+    ${CMAKE_COMMAND} -D CODE=2 "-DMATCH=sinew info: import: [^\n]*cut_short.mdl: the importer crashed [(](signal 11|exit status 1 without a reply)[)]"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- $<TARGET_FILE:sinew> info ${out}/cut_short.mdl)
   set_tests_properties(import_info_importer_crash PROPERTIES LABELS import)
 
