@@ -3,7 +3,9 @@
 // runtimes: 64 joints (a root and 3 chains of 21), one 2 s clip with 61 keys (30/s) on every
 // T, R and S track, time advancing 1/60 s per call, 1 and 1000 characters each with its own
 // playback state and time phase; skinning 10,000 vertices with 4 influences, positions and
-// normals. Run: bench_animation --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// normals. Before timing, the palettes and skinned vertices of both ways are compared (and
+// every job validated); any difference over 1e-5 exits 1.
+// Run: bench_animation --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // The ratios of the medians are printed at the end. Allocations in the timed loops are counted
 // through the replaced operator new below and reported as allocs_per_iter.
 #include "bench_main.hpp"
@@ -26,6 +28,7 @@
 #include <map>
 #include <new>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -174,6 +177,14 @@ std::vector<glm::mat4> palette_at_half_second(const Setup& s) {
     return palette;
 }
 
+// One character's frame through sinew's jobs; false when a job refused its input.
+bool sinew_step(const Setup& s, Character& c) {
+    bool ok = SamplingJob{&s.clip, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.run();
+    ok &= LocalToModelJob{&s.skeleton, c.locals, c.models}.run();
+    ok &= PaletteJob{c.models, s.palette_joints, s.inverse_bind, c.palette, {}, {}}.run();
+    return ok;
+}
+
 void BM_Sinew_SampleHierarchyPalette(benchmark::State& state) {
     const Setup& s = setup();
     const int characters = int(state.range(0));
@@ -185,28 +196,31 @@ void BM_Sinew_SampleHierarchyPalette(benchmark::State& state) {
         crowd[i].palette.resize(joint_count);
         crowd[i].time = std::fmod(0.37f * float(i), duration);
     }
+    bool ok = true;
     std::size_t before = allocations.load();
     for (auto _ : state) {
         for (Character& c : crowd) {
             c.time += frame;
             if (c.time >= duration) c.time -= duration;
-            SamplingJob{&s.clip, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.run();
-            LocalToModelJob{&s.skeleton, c.locals, c.models}.run();
-            PaletteJob{c.models, s.palette_joints, s.inverse_bind, c.palette, {}, {}}.run();
+            ok &= sinew_step(s, c);
             benchmark::DoNotOptimize(c.palette.data());
         }
         benchmark::ClobberMemory();
     }
     report_per_joint(state, characters, allocations.load() - before);
+    if (!ok) state.SkipWithError("a job's run() returned false");
 }
 
 void BM_Sinew_Skinning(benchmark::State& state) {
     const Setup& s = setup();
     const std::vector<glm::mat4> palette = palette_at_half_second(s);
     std::vector<glm::vec3> out_p(vertex_count), out_n(vertex_count);
+    const SkinningJob job{SkinningMethod::linear, palette, {}, s.slots, s.weights, s.positions, s.normals, out_p, out_n};
+    if (!job.validate()) return state.SkipWithError("SkinningJob::validate() failed");
+    bool ok = true;
     std::size_t before = allocations.load();
     for (auto _ : state) {
-        SkinningJob{SkinningMethod::linear, palette, {}, s.slots, s.weights, s.positions, s.normals, out_p, out_n}.run();
+        ok &= job.run();
         benchmark::DoNotOptimize(out_p.data());
         benchmark::DoNotOptimize(out_n.data());
         benchmark::ClobberMemory();
@@ -215,6 +229,7 @@ void BM_Sinew_Skinning(benchmark::State& state) {
     state.counters["ns_per_vertex"] = benchmark::Counter(double(vertex_count), benchmark::Counter::kIsIterationInvariantRate |
                                                                                   benchmark::Counter::kInvert);
     state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
+    if (!ok) state.SkipWithError("SkinningJob::run() returned false");
 }
 
 // ---- the tutorial way ----
@@ -231,6 +246,36 @@ struct BaselineCharacter {
     float time;
 };
 
+void baseline_step(const Setup& s, std::span<const std::int32_t> parents, BaselineCharacter& c) {
+    const float t = c.time;
+    for (int j = 0; j < joint_count; ++j) {
+        const Setup::Track& track = s.tracks[j];
+        std::size_t k = find_linear(track.translation, t);
+        float f = (t - track.translation[k].time) / (track.translation[k + 1].time - track.translation[k].time);
+        glm::vec3 p = glm::mix(track.translation[k].value, track.translation[k + 1].value, f);
+        k = find_linear(track.rotation, t);
+        f = (t - track.rotation[k].time) / (track.rotation[k + 1].time - track.rotation[k].time);
+        glm::quat r = glm::normalize(glm::slerp(track.rotation[k].value, track.rotation[k + 1].value, f));
+        k = find_linear(track.scale, t);
+        f = (t - track.scale[k].time) / (track.scale[k + 1].time - track.scale[k].time);
+        glm::vec3 sc = glm::mix(track.scale[k].value, track.scale[k + 1].value, f);
+        glm::mat4 local = glm::translate(glm::mat4(1.0f), p) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.0f), sc);
+        c.globals[j] = parents[j] < 0 ? local : c.globals[parents[j]] * local;
+        c.palette[j] = c.globals[j] * s.inverse_bind[j];
+    }
+}
+
+void baseline_skin(const Setup& s, std::span<const glm::mat4> palette, std::span<glm::vec3> out_p,
+                   std::span<glm::vec3> out_n) {
+    for (int v = 0; v < vertex_count; ++v) {
+        const glm::u16vec4 j = s.slots[v];
+        const glm::vec4 w = s.weights[v];
+        glm::mat4 skin = palette[j.x] * w.x + palette[j.y] * w.y + palette[j.z] * w.z + palette[j.w] * w.w;
+        out_p[v] = glm::vec3(skin * glm::vec4(s.positions[v], 1.0f));
+        out_n[v] = glm::normalize(glm::mat3(skin) * s.normals[v]);
+    }
+}
+
 void BM_Baseline_SampleHierarchyPalette(benchmark::State& state) {
     const Setup& s = setup();
     const int characters = int(state.range(0));
@@ -246,22 +291,7 @@ void BM_Baseline_SampleHierarchyPalette(benchmark::State& state) {
         for (BaselineCharacter& c : crowd) {
             c.time += frame;
             if (c.time >= duration) c.time -= duration;
-            const float t = c.time;
-            for (int j = 0; j < joint_count; ++j) {
-                const Setup::Track& track = s.tracks[j];
-                std::size_t k = find_linear(track.translation, t);
-                float f = (t - track.translation[k].time) / (track.translation[k + 1].time - track.translation[k].time);
-                glm::vec3 p = glm::mix(track.translation[k].value, track.translation[k + 1].value, f);
-                k = find_linear(track.rotation, t);
-                f = (t - track.rotation[k].time) / (track.rotation[k + 1].time - track.rotation[k].time);
-                glm::quat r = glm::normalize(glm::slerp(track.rotation[k].value, track.rotation[k + 1].value, f));
-                k = find_linear(track.scale, t);
-                f = (t - track.scale[k].time) / (track.scale[k + 1].time - track.scale[k].time);
-                glm::vec3 sc = glm::mix(track.scale[k].value, track.scale[k + 1].value, f);
-                glm::mat4 local = glm::translate(glm::mat4(1.0f), p) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.0f), sc);
-                c.globals[j] = parents[j] < 0 ? local : c.globals[parents[j]] * local;
-                c.palette[j] = c.globals[j] * s.inverse_bind[j];
-            }
+            baseline_step(s, parents, c);
             benchmark::DoNotOptimize(c.palette.data());
         }
         benchmark::ClobberMemory();
@@ -275,13 +305,7 @@ void BM_Baseline_Skinning(benchmark::State& state) {
     std::vector<glm::vec3> out_p(vertex_count), out_n(vertex_count);
     std::size_t before = allocations.load();
     for (auto _ : state) {
-        for (int v = 0; v < vertex_count; ++v) {
-            const glm::u16vec4 j = s.slots[v];
-            const glm::vec4 w = s.weights[v];
-            glm::mat4 skin = palette[j.x] * w.x + palette[j.y] * w.y + palette[j.z] * w.z + palette[j.w] * w.w;
-            out_p[v] = glm::vec3(skin * glm::vec4(s.positions[v], 1.0f));
-            out_n[v] = glm::normalize(glm::mat3(skin) * s.normals[v]);
-        }
+        baseline_skin(s, palette, out_p, out_n);
         benchmark::DoNotOptimize(out_p.data());
         benchmark::DoNotOptimize(out_n.data());
         benchmark::ClobberMemory();
@@ -327,12 +351,107 @@ void print_ratio(const RatioReporter& r, const std::string& base, const std::str
                 r.kind.at(mine).c_str(), b->second, m->second);
 }
 
+// ---- before timing: both ways must give the same answer ----
+
+// Largest |a - b| over the components of two matrix lists.
+float max_difference(std::span<const glm::mat4> a, std::span<const glm::mat4> b) {
+    float d = 0.0f;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) d = std::max(d, std::abs(a[i][c][r] - b[i][c][r]));
+    return d;
+}
+
+// Over 8 characters and 150 frames each (past a loop), sinew's palette against the tutorial's;
+// then both skinnings of the 0.5 s palette: positions against each other, sinew's normals
+// against the exact inverse transpose of the blended matrix (in double). Every job must pass
+// validate(). Prints what it found; false when anything is off by more than 1e-5.
+bool check_agreement() {
+    const Setup& s = setup();
+    constexpr float tolerance = 1e-5f;
+    bool ok = true;
+    float palette_error = 0.0f;
+    for (int i = 0; i < 8 && ok; ++i) {
+        Character c;
+        c.context.bind(s.clip);
+        c.locals = Pose(s.skeleton);
+        c.models.resize(joint_count);
+        c.palette.resize(joint_count);
+        BaselineCharacter b;
+        b.globals.resize(joint_count);
+        b.palette.resize(joint_count);
+        c.time = b.time = std::fmod(0.37f * float(i), duration);
+        for (int f = 0; f < 150; ++f) {
+            c.time = b.time = std::fmod(c.time + frame, duration);
+            if (!sinew_step(s, c)) {
+                std::fprintf(stderr, "check: a sinew job refused the bench input\n");
+                return false;
+            }
+            baseline_step(s, s.skeleton.parents(), b);
+            palette_error = std::max(palette_error, max_difference(c.palette, b.palette));
+        }
+    }
+    {
+        Character c;
+        c.context.bind(s.clip);
+        c.locals = Pose(s.skeleton);
+        c.models.resize(joint_count);
+        c.palette.resize(joint_count);
+        if (!SamplingJob{&s.clip, 0.0f, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.validate() ||
+            !LocalToModelJob{&s.skeleton, c.locals, c.models}.validate() ||
+            !PaletteJob{c.models, s.palette_joints, s.inverse_bind, c.palette, {}, {}}.validate()) {
+            std::fprintf(stderr, "check failed: a job's validate() refused the bench input\n");
+            return false;
+        }
+    }
+    std::printf("check: palette, sinew vs tutorial over 8 characters x 150 frames: max |difference| %.2e\n",
+                double(palette_error));
+    if (!(palette_error <= tolerance)) {
+        std::fprintf(stderr, "check failed: the palettes differ by %.2e (> %.0e)\n", double(palette_error),
+                     double(tolerance));
+        ok = false;
+    }
+
+    const std::vector<glm::mat4> palette = palette_at_half_second(s);
+    std::vector<glm::vec3> sp(vertex_count), sn(vertex_count), bp(vertex_count), bn(vertex_count);
+    const SkinningJob job{SkinningMethod::linear, palette, {}, s.slots, s.weights, s.positions, s.normals, sp, sn};
+    if (!job.validate() || !job.run()) {
+        std::fprintf(stderr, "check failed: SkinningJob refused the bench input\n");
+        return false;
+    }
+    baseline_skin(s, palette, bp, bn);
+    float position_error = 0.0f, normal_error = 0.0f, length_error = 0.0f, tutorial_normal_error = 0.0f;
+    for (int v = 0; v < vertex_count; ++v) {
+        for (int k = 0; k < 3; ++k) position_error = std::max(position_error, std::abs(sp[v][k] - bp[v][k]));
+        const glm::u16vec4 j = s.slots[v];
+        const glm::dvec4 w(s.weights[v]);
+        glm::dmat3 blended(0.0);
+        for (int i = 0; i < 4; ++i) blended += glm::dmat3(glm::mat3(palette[j[i]])) * w[i];
+        const glm::dvec3 exact = glm::normalize(glm::transpose(glm::inverse(blended)) * glm::dvec3(s.normals[v]));
+        for (int k = 0; k < 3; ++k) {
+            normal_error = std::max(normal_error, float(std::abs(double(sn[v][k]) - exact[k])));
+            tutorial_normal_error = std::max(tutorial_normal_error, float(std::abs(double(bn[v][k]) - exact[k])));
+        }
+        length_error = std::max(length_error, std::abs(glm::length(sn[v]) - 1.0f));
+    }
+    std::printf("check: skinning %d vertices: positions vs tutorial max |difference| %.2e, normals vs exact "
+                "inverse transpose %.2e (the tutorial's mat3 normals: %.2e), | |n| - 1 | %.2e\n",
+                vertex_count, double(position_error), double(normal_error), double(tutorial_normal_error),
+                double(length_error));
+    if (!(position_error <= tolerance && normal_error <= tolerance && length_error <= tolerance)) {
+        std::fprintf(stderr, "check failed: skinning is off by more than %.0e\n", double(tolerance));
+        ok = false;
+    }
+    return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     setup();
+    if (!check_agreement()) return 1;
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     std::printf("\nspeedup over the tutorial way (baseline time / sinew time):\n");

@@ -1,0 +1,239 @@
+// No per-frame allocation in the runtime jobs: every operator new of this test binary is
+// counted (plain, array, aligned and nothrow forms), and a window of warm frames over
+// sampling, blending, cross-fade, local-to-model (whole and a joint range), the palette (every
+// output), dual quaternions, skinning (both methods, with and without normals) and the
+// Animator must count zero. One allocation fails the test, which checks its own counter first.
+#include <sinew/animation/animator.hpp>
+#include <sinew/animation/blending.hpp>
+#include <sinew/animation/clip.hpp>
+#include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/model.hpp>
+#include <sinew/animation/palette.hpp>
+#include <sinew/animation/pose.hpp>
+#include <sinew/animation/sampling.hpp>
+#include <sinew/animation/skeleton.hpp>
+#include <sinew/animation/skinning.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+// (GCC warns on free() in a replaced operator delete, which is what it must call.)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> allocations{0};
+std::atomic<bool> counting{false};
+void count_allocation() {
+    if (counting.load()) ++allocations;
+}
+}  // namespace
+
+void* operator new(std::size_t size) {
+    count_allocation();
+    if (void* p = std::malloc(size ? size : 1)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+    count_allocation();
+    const std::size_t a = std::max(std::size_t(align), sizeof(void*));
+    if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+    count_allocation();
+    return std::malloc(size ? size : 1);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
+void* operator new(std::size_t size, std::align_val_t align, const std::nothrow_t&) noexcept {
+    count_allocation();
+    const std::size_t a = std::max(std::size_t(align), sizeof(void*));
+    return std::aligned_alloc(a, (size + a - 1) / a * a);
+}
+void* operator new[](std::size_t size, std::align_val_t align, const std::nothrow_t& tag) noexcept {
+    return operator new(size, align, tag);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+
+using namespace sinew::animation;
+
+namespace {
+
+constexpr int joints = 24;
+
+// A root and two chains; clip 0 linear on shared times, clip 1 mixes step, cubic and tracks of
+// their own times (the sampler's general path), clip 2 animates a few joints only.
+Model make_model() {
+    std::vector<std::string> names{"root"};
+    std::vector<std::int32_t> parents{-1};
+    std::vector<Transform> rest{Transform{}};
+    for (int j = 1; j < joints; ++j) {
+        names.push_back("j" + std::to_string(j));
+        parents.push_back(j == 12 ? 0 : j - 1);
+        rest.push_back({{0.0f, 0.2f, 0.0f}, glm::angleAxis(0.1f * float(j), glm::vec3(0, 0, 1)), glm::vec3(1.0f)});
+    }
+    Model model;
+    model.skeleton = Skeleton(names, parents, rest);
+    std::vector<float> times;
+    for (int k = 0; k < 31; ++k) times.push_back(float(k) / 30.0f);
+    for (int c = 0; c < 3; ++c) {
+        Clip clip("clip" + std::to_string(c), 1.0f, joints);
+        for (int j = 0; j < joints; ++j) {
+            if (c == 2 && j % 5 != 0) continue;
+            std::vector<glm::vec3> t, s;
+            std::vector<glm::quat> r;
+            for (float time : times) {
+                const float a = 6.0f * time + 0.3f * float(j);
+                t.push_back({0.05f * std::sin(a), 0.2f, 0.0f});
+                r.push_back(glm::angleAxis(0.8f * std::sin(a), glm::normalize(glm::vec3(1.0f, std::cos(a), 0.5f))));
+                s.push_back(glm::vec3(1.0f + 0.1f * std::sin(a)));
+            }
+            if (c == 1 && j % 3 == 1) {
+                std::vector<glm::vec3> cubic;
+                for (const glm::vec3& v : t) cubic.insert(cubic.end(), {glm::vec3(0.1f), v, glm::vec3(-0.1f)});
+                clip.set_translation(j, times, cubic, Interpolation::cubic);
+                clip.set_rotation(j, times, r, Interpolation::step);
+                std::vector<float> fewer(times.begin(), times.begin() + 7);
+                clip.set_scale(j, fewer, std::span(s).first(7));
+            } else {
+                clip.set_translation(j, times, t);
+                clip.set_rotation(j, times, r);
+                clip.set_scale(j, times, s);
+            }
+        }
+        model.clips.push_back(std::move(clip));
+    }
+    SkinnedMesh mesh;
+    for (int v = 0; v < 37; ++v) {  // not a multiple of 4 or 8: the padded tail block too
+        mesh.positions.push_back({0.01f * float(v), 0.1f * float(v % 7), 0.0f});
+        mesh.normals.push_back(glm::normalize(glm::vec3(1.0f, 0.1f * float(v), 0.3f)));
+        mesh.joint_slots.push_back({std::uint16_t(v % joints), std::uint16_t((v + 1) % joints), std::uint16_t(0),
+                                    std::uint16_t((v * 7) % joints)});
+        mesh.weights.push_back({0.4f, 0.3f, 0.2f, 0.1f});
+    }
+    for (int j = 0; j < joints; ++j) {
+        mesh.joints.push_back(std::uint16_t(j));
+        mesh.inverse_bind.push_back(glm::mat4(1.0f));
+    }
+    model.meshes.push_back(std::move(mesh));
+    return model;
+}
+
+// One frame of everything, at time t; false when a job refused its input.
+struct Frame {
+    const Model& model;
+    SamplingContext walk, run, partial;
+    Pose a, b, c, blended, faded;
+    std::vector<float> mask;
+    std::vector<glm::mat4> models, palette;
+    std::vector<AffineRows> rows;
+    std::vector<glm::mat3> normals;
+    std::vector<DualQuat> dqs;
+    std::vector<glm::vec3> out_p, out_n;
+    Animator animator;
+
+    explicit Frame(const Model& m)
+        : model(m),
+          walk(m.clips[0]),
+          run(m.clips[1]),
+          partial(m.clips[2]),
+          a(m.skeleton),
+          b(m.skeleton),
+          c(m.skeleton),
+          blended(m.skeleton),
+          faded(m.skeleton),
+          mask(joints),
+          models(joints),
+          palette(joints),
+          rows(joints),
+          normals(joints),
+          dqs(joints),
+          out_p(m.meshes[0].vertex_count()),
+          out_n(m.meshes[0].vertex_count()),
+          animator(m) {
+        for (int j = 0; j < joints; ++j) mask[std::size_t(j)] = j < 12 ? 1.0f : 0.25f;
+    }
+
+    bool operator()(float t) {
+        const auto rest = model.skeleton.rest();
+        const SkinnedMesh& mesh = model.meshes[0];
+        bool ok = SamplingJob{&model.clips[0], t, Wrap::loop, &walk, rest, a.joints}.run();
+        ok &= SamplingJob{&model.clips[1], 1.7f * t, Wrap::clamp, &run, rest, b.joints}.run();
+        ok &= SamplingJob{&model.clips[2], 1.0f - t, Wrap::loop, &partial, rest, c.joints}.run();  // backwards
+        const BlendLayer layers[] = {{a.joints, 0.6f, {}}, {b.joints, 0.4f, mask}};
+        const AdditiveLayer additive[] = {{c.joints, rest, 0.5f, mask}};
+        ok &= BlendingJob{layers, additive, rest, blended.joints}.run();
+        ok &= CrossFadeJob{a.joints, blended.joints, t, 0.5f, faded.joints}.run();
+        ok &= LocalToModelJob{&model.skeleton, faded.joints, models}.run();
+        LocalToModelJob range{&model.skeleton, faded.joints, models};
+        range.from = 12;
+        range.to = 20;
+        ok &= range.run();
+        ok &= PaletteJob{models, mesh.joints, mesh.inverse_bind, palette, rows, normals}.run();
+        ok &= to_dual_quaternions(palette, dqs);
+        SkinningJob skin{SkinningMethod::linear, palette, {}, mesh.joint_slots, mesh.weights, mesh.positions,
+                         mesh.normals, out_p, out_n};
+        ok &= skin.run();
+        skin.normals = {};
+        ok &= skin.run();
+        skin.method = SkinningMethod::dual_quaternion;
+        skin.dual_quaternions = dqs;
+        skin.normals = mesh.normals;
+        ok &= skin.run();
+        AnimatorInput input;
+        input.base = {0, t, Wrap::loop};
+        input.target = {1, 2.0f * t, Wrap::loop};
+        input.fade_elapsed = t;
+        input.fade_duration = 0.4f;
+        input.layer = {2, t, Wrap::clamp};
+        input.layer_mask = mask;
+        input.layer_weight = 0.7f;
+        animator.update(input);
+        input.base.clip = 7;  // out of range: the rest pose
+        animator.update(input);
+        return ok;
+    }
+};
+
+}  // namespace
+
+TEST(NoFrameAllocation, CounterSeesOneAllocation) {
+    allocations = 0;
+    counting = true;
+    auto p = std::make_unique<int>(3);
+    auto q = std::unique_ptr<int[]>(new (std::nothrow) int[4]);
+    counting = false;
+    EXPECT_EQ(allocations.load(), 2);
+}
+
+TEST(NoFrameAllocation, RuntimeJobsAndAnimator) {
+    const Model model = make_model();
+    Frame frame(model);
+    ASSERT_TRUE(frame(0.0f));  // warm: any lazy set-up happens here, outside the window
+    allocations = 0;
+    counting = true;
+    bool ok = true;
+    for (int i = 1; i <= 120; ++i) ok &= frame(float(i) / 60.0f);  // two loops, a jump back at each wrap
+    counting = false;
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(allocations.load(), 0) << "allocations over 120 frames of the runtime jobs";
+}
