@@ -211,6 +211,71 @@ void BM_Sinew_SampleHierarchyPalette(benchmark::State& state) {
     if (!ok) state.SkipWithError("a job's run() returned false");
 }
 
+// The chain's stages one at a time, each over the crowd (ns per joint): sampling alone, then
+// local-to-model of the sampled pose, then the standalone palette job of the model matrices.
+std::vector<Character> make_crowd(const Setup& s, int characters) {
+    std::vector<Character> crowd(characters);
+    for (int i = 0; i < characters; ++i) {
+        crowd[i].context.bind(s.clip);
+        crowd[i].locals = Pose(s.skeleton);
+        crowd[i].models.resize(joint_count);
+        crowd[i].palette.resize(joint_count);
+        crowd[i].time = std::fmod(0.37f * float(i), duration);
+        sinew_step(s, crowd[i]);
+    }
+    return crowd;
+}
+
+void BM_Sinew_Stage_Sample(benchmark::State& state) {
+    const Setup& s = setup();
+    std::vector<Character> crowd = make_crowd(s, int(state.range(0)));
+    bool ok = true;
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (Character& c : crowd) {
+            c.time += frame;
+            if (c.time >= duration) c.time -= duration;
+            ok &= SamplingJob{&s.clip, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.run();
+            benchmark::DoNotOptimize(c.locals.joints.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    report_per_joint(state, int(crowd.size()), allocations.load() - before);
+    if (!ok) state.SkipWithError("SamplingJob::run() returned false");
+}
+
+void BM_Sinew_Stage_LocalToModel(benchmark::State& state) {
+    const Setup& s = setup();
+    std::vector<Character> crowd = make_crowd(s, int(state.range(0)));
+    bool ok = true;
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (Character& c : crowd) {
+            ok &= LocalToModelJob{&s.skeleton, c.locals, c.models}.run();
+            benchmark::DoNotOptimize(c.models.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    report_per_joint(state, int(crowd.size()), allocations.load() - before);
+    if (!ok) state.SkipWithError("LocalToModelJob::run() returned false");
+}
+
+void BM_Sinew_Stage_Palette(benchmark::State& state) {
+    const Setup& s = setup();
+    std::vector<Character> crowd = make_crowd(s, int(state.range(0)));
+    bool ok = true;
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (Character& c : crowd) {
+            ok &= PaletteJob{c.models, s.palette_joints, s.inverse_bind, c.palette, {}, {}}.run();
+            benchmark::DoNotOptimize(c.palette.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    report_per_joint(state, int(crowd.size()), allocations.load() - before);
+    if (!ok) state.SkipWithError("PaletteJob::run() returned false");
+}
+
 void BM_Sinew_Skinning(benchmark::State& state) {
     const Setup& s = setup();
     const std::vector<glm::mat4> palette = palette_at_half_second(s);
@@ -299,6 +364,67 @@ void BM_Baseline_SampleHierarchyPalette(benchmark::State& state) {
     report_per_joint(state, characters, allocations.load() - before);
 }
 
+// The tutorial's stages one at a time: its sampling into a local matrix per joint, its
+// hierarchy (parent * local), its palette (global * inverse bind).
+struct BaselineStages {
+    std::vector<glm::mat4> locals, globals, palette;
+    float time;
+};
+
+void baseline_sample(const Setup& s, BaselineStages& c) {
+    const float t = c.time;
+    for (int j = 0; j < joint_count; ++j) {
+        const Setup::Track& track = s.tracks[j];
+        std::size_t k = find_linear(track.translation, t);
+        float f = (t - track.translation[k].time) / (track.translation[k + 1].time - track.translation[k].time);
+        glm::vec3 p = glm::mix(track.translation[k].value, track.translation[k + 1].value, f);
+        k = find_linear(track.rotation, t);
+        f = (t - track.rotation[k].time) / (track.rotation[k + 1].time - track.rotation[k].time);
+        glm::quat r = glm::normalize(glm::slerp(track.rotation[k].value, track.rotation[k + 1].value, f));
+        k = find_linear(track.scale, t);
+        f = (t - track.scale[k].time) / (track.scale[k + 1].time - track.scale[k].time);
+        glm::vec3 sc = glm::mix(track.scale[k].value, track.scale[k + 1].value, f);
+        c.locals[j] = glm::translate(glm::mat4(1.0f), p) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.0f), sc);
+    }
+}
+
+template <int stage>
+void BM_Baseline_Stage(benchmark::State& state) {
+    const Setup& s = setup();
+    const auto parents = s.skeleton.parents();
+    std::vector<BaselineStages> crowd(std::size_t(state.range(0)));
+    for (std::size_t i = 0; i < crowd.size(); ++i) {
+        crowd[i].locals.resize(joint_count);
+        crowd[i].globals.resize(joint_count);
+        crowd[i].palette.resize(joint_count);
+        crowd[i].time = std::fmod(0.37f * float(i), duration);
+        baseline_sample(s, crowd[i]);
+    }
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (BaselineStages& c : crowd) {
+            if constexpr (stage == 0) {
+                c.time += frame;
+                if (c.time >= duration) c.time -= duration;
+                baseline_sample(s, c);
+                benchmark::DoNotOptimize(c.locals.data());
+            } else if constexpr (stage == 1) {
+                for (int j = 0; j < joint_count; ++j)
+                    c.globals[j] = parents[j] < 0 ? c.locals[j] : c.globals[parents[j]] * c.locals[j];
+                benchmark::DoNotOptimize(c.globals.data());
+            } else {
+                for (int j = 0; j < joint_count; ++j) c.palette[j] = c.globals[j] * s.inverse_bind[j];
+                benchmark::DoNotOptimize(c.palette.data());
+            }
+        }
+        benchmark::ClobberMemory();
+    }
+    report_per_joint(state, int(crowd.size()), allocations.load() - before);
+}
+void BM_Baseline_Stage_Sample(benchmark::State& state) { BM_Baseline_Stage<0>(state); }
+void BM_Baseline_Stage_LocalToModel(benchmark::State& state) { BM_Baseline_Stage<1>(state); }
+void BM_Baseline_Stage_Palette(benchmark::State& state) { BM_Baseline_Stage<2>(state); }
+
 void BM_Baseline_Skinning(benchmark::State& state) {
     const Setup& s = setup();
     const std::vector<glm::mat4> palette = palette_at_half_second(s);
@@ -318,6 +444,12 @@ void BM_Baseline_Skinning(benchmark::State& state) {
 
 BENCHMARK(BM_Baseline_SampleHierarchyPalette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Sinew_SampleHierarchyPalette)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Baseline_Stage_Sample)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Sinew_Stage_Sample)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Baseline_Stage_LocalToModel)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Sinew_Stage_LocalToModel)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Baseline_Stage_Palette)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Sinew_Stage_Palette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Baseline_Skinning);
 BENCHMARK(BM_Sinew_Skinning);
 
@@ -459,6 +591,11 @@ int main(int argc, char** argv) {
                 "sample+hierarchy+palette, 1 character");
     print_ratio(reporter, "BM_Baseline_SampleHierarchyPalette/1000", "BM_Sinew_SampleHierarchyPalette/1000",
                 "sample+hierarchy+palette, 1000 characters");
+    for (const char* stage : {"Sample", "LocalToModel", "Palette"})
+        for (const char* n : {"1", "1000"})
+            print_ratio(reporter, std::string("BM_Baseline_Stage_") + stage + "/" + n,
+                        std::string("BM_Sinew_Stage_") + stage + "/" + n,
+                        (std::string("  stage ") + stage + ", " + n + (n[1] ? " characters" : " character")).c_str());
     print_ratio(reporter, "BM_Baseline_Skinning", "BM_Sinew_Skinning", "skinning 10,000 vertices");
     std::printf("clip: %zu key bytes + %zu header bytes for %zu keys = %.2f bytes per key\n", setup().clip.key_bytes(),
                 setup().clip.header_bytes(), std::size_t(3 * joint_count * key_count),
