@@ -1,15 +1,83 @@
 #include <sinew/animation/hierarchy.hpp>
 
 #include "affine.hpp"
+#include "simd4.hpp"
 
 #include <algorithm>
+#include <cstddef>
 
 namespace sinew::animation {
+
+namespace {
+
+using simd::Affine4;
+using simd::f4;
+
+static_assert(sizeof(Transform) == 40 && offsetof(Transform, rotation) == 12 && offsetof(Transform, scale) == 28,
+              "compose4 reads a Transform as 10 floats: t.xyz, q.xyzw, s.xyz");
+
+// T * R * S of 4 joints at once: the transforms are transposed into x, y, z, w lanes, the 9
+// rotation-scale entries computed for the 4 joints together (the same arithmetic as
+// detail::compose, so the same bits), and transposed back into 4 column-major matrices.
+SINEW_SIMD_INLINE void compose4(const Transform* t, Affine4 (&out)[4]) {
+    const float* f0 = &t[0].translation.x;
+    const float* f1 = &t[1].translation.x;
+    const float* f2 = &t[2].translation.x;
+    const float* f3 = &t[3].translation.x;
+    f4 tx = simd::load4(f0), ty = simd::load4(f1), tz = simd::load4(f2), qx = simd::load4(f3);
+    simd::transpose(tx, ty, tz, qx);
+    f4 qy = simd::load4(f0 + 4), qz = simd::load4(f1 + 4), qw = simd::load4(f2 + 4), sx = simd::load4(f3 + 4);
+    simd::transpose(qy, qz, qw, sx);
+    f4 c0 = simd::load4(f0 + 6), c1 = simd::load4(f1 + 6), sy = simd::load4(f2 + 6), sz = simd::load4(f3 + 6);
+    simd::transpose(c0, c1, sy, sz);
+    const f4 one = simd::splat(1.0f), two = simd::splat(2.0f);
+    const f4 xx = qx * qx, yy = qy * qy, zz = qz * qz;
+    const f4 xy = qx * qy, xz = qx * qz, yz = qy * qz;
+    const f4 wx = qw * qx, wy = qw * qy, wz = qw * qz;
+    f4 a0 = (one - two * (yy + zz)) * sx, a1 = (two * (xy + wz)) * sx, a2 = (two * (xz - wy)) * sx, a3{};
+    f4 b0 = (two * (xy - wz)) * sy, b1 = (one - two * (xx + zz)) * sy, b2 = (two * (yz + wx)) * sy, b3{};
+    f4 d0 = (two * (xz + wy)) * sz, d1 = (two * (yz - wx)) * sz, d2 = (one - two * (xx + yy)) * sz, d3{};
+    f4 w = one;
+    simd::transpose(a0, a1, a2, a3);
+    simd::transpose(b0, b1, b2, b3);
+    simd::transpose(d0, d1, d2, d3);
+    simd::transpose(tx, ty, tz, w);
+    out[0] = {{a0, b0, d0, tx}};
+    out[1] = {{a1, b1, d1, ty}};
+    out[2] = {{a2, b2, d2, tz}};
+    out[3] = {{a3, b3, d3, w}};
+}
+
+struct Outputs {
+    glm::mat4* models;
+    const glm::mat4* inverse_bind;  // null: no fused palette
+    glm::mat4* palette;             // each may be null
+    AffineRows* rows;
+};
+
+SINEW_SIMD_INLINE void write(const Outputs& o, std::size_t j, const Affine4& m) {
+    simd::store(o.models[j], m);
+    if (!o.inverse_bind) return;
+    const Affine4 p = simd::multiply(m, simd::load(o.inverse_bind[j]));
+    if (o.palette) simd::store(o.palette[j], p);
+    if (o.rows) simd::store_rows(&o.rows[j].rows[0].x, p);
+}
+
+SINEW_SIMD_INLINE Affine4 compose1(const Transform& t) { return simd::load(detail::compose(t)); }
+
+}  // namespace
 
 bool LocalToModelJob::validate() const {
     if (!skeleton) return false;
     std::size_t n = skeleton->size();
     if (from != Skeleton::no_parent && (from < 0 || std::size_t(from) >= n || to < from)) return false;
+    if (inverse_bind.empty()) {
+        if (!palette.empty() || !rows.empty()) return false;  // a palette needs its inverse binds
+    } else {
+        if (inverse_bind.size() < n || (palette.empty() && rows.empty())) return false;
+        if (!palette.empty() && palette.size() < n) return false;
+        if (!rows.empty() && rows.size() < n) return false;
+    }
     return locals.size() >= n && models.size() >= n;
 }
 
@@ -17,26 +85,47 @@ bool LocalToModelJob::run() const {
     if (!validate()) return false;
     const std::int32_t* parents = skeleton->parents().data();
     const std::size_t n = skeleton->size();
+    const Transform* local = locals.data();
+    const Outputs out{models.data(), inverse_bind.empty() ? nullptr : inverse_bind.data(),
+                      palette.empty() ? nullptr : palette.data(), rows.empty() ? nullptr : rows.data()};
+    const Affine4 root4 = simd::load(root);
     if (from == Skeleton::no_parent) {
-        for (std::size_t j = 0; j < n; ++j) {
-            glm::mat4 local = detail::compose(locals[j]);
-            std::int32_t p = parents[j];
-            models[j] = detail::affine_multiply(p < 0 ? root : models[std::size_t(p)], local);
+        // The previous joint's matrix stays in registers: in a chain it is the next one's parent.
+        Affine4 previous = root4;
+        std::size_t j = 0;
+        auto parent_of = [&](std::size_t joint) -> Affine4 {
+            const std::int32_t p = parents[joint];
+            if (p < 0) return root4;
+            if (std::size_t(p) + 1 == joint) return previous;
+            return simd::load(out.models[std::size_t(p)]);
+        };
+        for (; j + 4 <= n; j += 4) {
+            Affine4 block[4];
+            compose4(local + j, block);
+#pragma GCC unroll 4
+            for (std::size_t i = 0; i < 4; ++i) {
+                previous = simd::multiply(parent_of(j + i), block[i]);
+                write(out, j + i, previous);
+            }
+        }
+        for (; j < n; ++j) {
+            previous = simd::multiply(parent_of(j), compose1(local[j]));
+            write(out, j, previous);
         }
         return true;
     }
     const auto first = std::size_t(from);
     const std::size_t last = std::min(n - 1, std::size_t(to));
     {
-        std::int32_t p = parents[first];
-        models[first] = detail::affine_multiply(p < 0 ? root : models[std::size_t(p)], detail::compose(locals[first]));
+        const std::int32_t p = parents[first];
+        write(out, first, simd::multiply(p < 0 ? root4 : simd::load(out.models[std::size_t(p)]), compose1(local[first])));
     }
     for (std::size_t j = first + 1; j <= last; ++j) {
         // Parents come before children, so an ancestor chain falls below `from` unless it meets it.
         std::int32_t a = parents[j];
         while (a > from) a = parents[std::size_t(a)];
         if (a != from) continue;
-        models[j] = detail::affine_multiply(models[std::size_t(parents[j])], detail::compose(locals[j]));
+        write(out, j, simd::multiply(simd::load(out.models[std::size_t(parents[j])]), compose1(local[j])));
     }
     return true;
 }

@@ -1,6 +1,7 @@
 #include <sinew/animation/palette.hpp>
 
 #include "affine.hpp"
+#include "simd4.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -51,11 +52,30 @@ bool PaletteJob::validate() const {
 bool PaletteJob::run() const {
     if (!validate()) return false;
     const std::size_t n = joints.size();
+    const glm::mat4* model = models.data();
+    const std::uint16_t* joint = joints.data();
+    const glm::mat4* inverse = inverse_bind.data();
+    // The two common requests get a loop of their own: nothing but the multiply and the store.
+    if (normals.empty() && rows.empty()) {
+        glm::mat4* out = palette.data();
+        for (std::size_t s = 0; s < n; ++s) simd::store(out[s], simd::multiply(simd::load(model[joint[s]]), simd::load(inverse[s])));
+        return true;
+    }
+    if (normals.empty() && palette.empty()) {
+        AffineRows* out = rows.data();
+        for (std::size_t s = 0; s < n; ++s)
+            simd::store_rows(&out[s].rows[0].x, simd::multiply(simd::load(model[joint[s]]), simd::load(inverse[s])));
+        return true;
+    }
     for (std::size_t s = 0; s < n; ++s) {
-        glm::mat4 m = detail::affine_multiply(models[joints[s]], inverse_bind[s]);
-        if (!palette.empty()) palette[s] = m;
-        if (!rows.empty()) rows[s] = to_rows(m);
-        if (!normals.empty()) normals[s] = normal_matrix(m);
+        const simd::Affine4 m = simd::multiply(simd::load(model[joint[s]]), simd::load(inverse[s]));
+        if (!palette.empty()) simd::store(palette[s], m);
+        if (!rows.empty()) simd::store_rows(&rows[s].rows[0].x, m);
+        if (!normals.empty()) {
+            glm::mat4 full;
+            simd::store(full, m);
+            normals[s] = normal_matrix(full);
+        }
     }
     return true;
 }

@@ -1,5 +1,7 @@
 #include <sinew/animation/sampling.hpp>
 
+#include "simd4.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -126,6 +128,72 @@ inline V sample(const TrackHeader& h, const float* all_times, const V* all_value
     return values[k];
 }
 
+// T, R and S linear on one time array with at least two keys: the sampler's common case.
+inline bool shared_linear(const TrackHeader* h) {
+    return h[0].first_time == h[1].first_time && h[0].first_time == h[2].first_time &&
+           h[0].key_count == h[1].key_count && h[0].key_count == h[2].key_count && h[0].key_count > 1 &&
+           h[0].interpolation == Interpolation::linear && h[1].interpolation == Interpolation::linear &&
+           h[2].interpolation == Interpolation::linear;
+}
+
+struct Key {
+    std::uint32_t k;  // times[k] <= t < times[k + 1]
+    float s;          // (t - times[k]) / (times[k + 1] - times[k]), 0 before the first key, 1 after the last
+};
+
+inline Key locate(const float* ts, std::uint32_t keys, float t, std::uint32_t cursor) {
+    if (t <= ts[0]) return {0, 0.0f};
+    if (t >= ts[keys - 1]) return {keys - 2, 1.0f};
+    const std::uint32_t k = find_key(ts, keys, t, cursor);
+    const float dt = ts[k + 1] - ts[k];
+    return {k, dt > 0.0f ? (t - ts[k]) / dt : 1.0f};
+}
+
+// slerp_shortest of 4 key pairs (q[i][0], q[i][1]) at s[i], one joint per lane, into
+// out[i].rotation. Eberly's polynomial with all 8 terms (the scalar version stops at 4 below
+// 16 degrees; both are at float precision). false, writing nothing, when a pair turns by more
+// than about 100 degrees (the polynomial's range): the caller takes the scalar path for those.
+// s == 1 gives the second key exactly, as the scalar path does.
+inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transform* out) {
+    using simd::f4;
+    using simd::i4;
+    f4 ax = simd::load4(&q[0][0].x), ay = simd::load4(&q[1][0].x), az = simd::load4(&q[2][0].x),
+       aw = simd::load4(&q[3][0].x);
+    f4 bx = simd::load4(&q[0][1].x), by = simd::load4(&q[1][1].x), bz = simd::load4(&q[2][1].x),
+       bw = simd::load4(&q[3][1].x);
+    simd::transpose(ax, ay, az, aw);
+    simd::transpose(bx, by, bz, bw);
+    f4 x = aw * bw + ax * bx + ay * by + az * bz;
+    const i4 negative = x < f4{};
+    const f4 sign = simd::select(negative, simd::splat(1.0f), simd::splat(-1.0f));
+    x *= sign;
+    const i4 wide = x < simd::splat(0.64f);
+    if (wide[0] | wide[1] | wide[2] | wide[3]) return false;
+    constexpr float mu = 1.90110745351730037f;
+    constexpr float u[8] = {1.f / (1 * 3), 1.f / (2 * 5), 1.f / (3 * 7),  1.f / (4 * 9),
+                            1.f / (5 * 11), 1.f / (6 * 13), 1.f / (7 * 15), mu / (8 * 17)};
+    constexpr float v[8] = {1.f / 3, 2.f / 5, 3.f / 7, 4.f / 9, 5.f / 11, 6.f / 13, 7.f / 15, mu * 8 / 17};
+    const f4 t = simd::load4(s);
+    const f4 one = simd::splat(1.0f);
+    const f4 xm1 = x - one, d = one - t, tt = t * t, dd = d * d;
+    f4 bt = one, bd = one;
+#pragma GCC unroll 8
+    for (int i = 7; i >= 0; --i) {
+        bt = one + (simd::splat(u[i]) * tt - simd::splat(v[i])) * xm1 * bt;
+        bd = one + (simd::splat(u[i]) * dd - simd::splat(v[i])) * xm1 * bd;
+    }
+    const f4 ct = sign * t * bt, cd = d * bd;
+    const i4 end = t == one;
+    f4 rx = simd::select(end, ax * cd + bx * ct, bx), ry = simd::select(end, ay * cd + by * ct, by),
+       rz = simd::select(end, az * cd + bz * ct, bz), rw = simd::select(end, aw * cd + bw * ct, bw);
+    simd::transpose(rx, ry, rz, rw);
+    simd::store4(&out[0].rotation.x, rx);
+    simd::store4(&out[1].rotation.x, ry);
+    simd::store4(&out[2].rotation.x, rz);
+    simd::store4(&out[3].rotation.x, rw);
+    return true;
+}
+
 }  // namespace
 
 bool SamplingJob::validate() const {
@@ -144,44 +212,56 @@ bool SamplingJob::run() const {
     const glm::vec3* scales = clip->scales().data();
     std::uint32_t* cursors = context->cursors().data();
     const std::size_t n = clip->joint_count();
-    for (std::size_t j = 0; j < n; ++j) {
+    Transform* out = output.data();
+    std::size_t j = 0;
+    while (j < n) {
         const TrackHeader* h = tracks + 3 * j;
         std::uint32_t* c = cursors + 3 * j;
-        const Transform& r = rest[j];
-        Transform& out = output[j];
-        // The usual case: T, R and S linear on one shared time array. One key search and one
-        // division serve all three.
-        if (h[0].first_time == h[1].first_time && h[0].first_time == h[2].first_time &&
-            h[0].key_count == h[1].key_count && h[0].key_count == h[2].key_count && h[0].key_count > 1 &&
-            h[0].interpolation == Interpolation::linear && h[1].interpolation == Interpolation::linear &&
-            h[2].interpolation == Interpolation::linear) {
-            const std::uint32_t keys = h[0].key_count;
-            const float* ts = times + h[0].first_time;
-            std::uint32_t k;
-            float s;
-            if (t <= ts[0]) {
-                k = 0;
-                s = 0.0f;
-            } else if (t >= ts[keys - 1]) {
-                k = keys - 2;
-                s = 1.0f;
-            } else {
-                k = find_key(ts, keys, t, c[0]);
-                float dt = ts[k + 1] - ts[k];
-                s = dt > 0.0f ? (t - ts[k]) / dt : 1.0f;
+        // The usual case, 4 joints at a time: T, R and S linear on one shared time array. One
+        // key search and one division serve a joint's three tracks; the 4 rotations are
+        // interpolated together, one joint per lane.
+        if (j + 4 <= n && shared_linear(h) && shared_linear(h + 3) && shared_linear(h + 6) && shared_linear(h + 9)) {
+            const glm::quat* r0[4];
+            float s[4];
+            for (int i = 0; i < 4; ++i) {
+                const TrackHeader* hi = h + 3 * i;
+                const Key key = locate(times + hi[0].first_time, hi[0].key_count, t, c[3 * i]);
+                c[3 * i] = c[3 * i + 1] = c[3 * i + 2] = key.k;
+                s[i] = key.s;
+                const simd::f4 si = simd::splat(key.s);
+                const float* tv = &translations[hi[0].first_value + key.k].x;
+                const float* sv = &scales[hi[2].first_value + key.k].x;
+                simd::f4 t0, t1, s0, s1;
+                simd::load_pair3(tv, t0, t1);
+                simd::load_pair3(sv, s0, s1);
+                simd::store3(&out[j + i].translation.x, t0 + (t1 - t0) * si);
+                simd::store3(&out[j + i].scale.x, s0 + (s1 - s0) * si);
+                r0[i] = rotations + hi[1].first_value + key.k;
             }
-            c[0] = c[1] = c[2] = k;
-            const glm::vec3* tv = translations + h[0].first_value + k;
-            const glm::quat* rv = rotations + h[1].first_value + k;
-            const glm::vec3* sv = scales + h[2].first_value + k;
-            out.translation = tv[0] + (tv[1] - tv[0]) * s;
-            out.rotation = s == 1.0f ? rv[1] : slerp_shortest(rv[0], rv[1], s);
-            out.scale = sv[0] + (sv[1] - sv[0]) * s;
+            if (!slerp4(r0, s, out + j))
+                for (int i = 0; i < 4; ++i)
+                    out[j + i].rotation = s[i] == 1.0f ? r0[i][1] : slerp_shortest(r0[i][0], r0[i][1], s[i]);
+            j += 4;
             continue;
         }
-        out.translation = sample(h[0], times, translations, c[0], t, r.translation);
-        out.rotation = sample(h[1], times, rotations, c[1], t, r.rotation);
-        out.scale = sample(h[2], times, scales, c[2], t, r.scale);
+        if (shared_linear(h)) {
+            const Key key = locate(times + h[0].first_time, h[0].key_count, t, c[0]);
+            c[0] = c[1] = c[2] = key.k;
+            const float s = key.s;
+            const glm::vec3* tv = translations + h[0].first_value + key.k;
+            const glm::quat* rv = rotations + h[1].first_value + key.k;
+            const glm::vec3* sv = scales + h[2].first_value + key.k;
+            out[j].translation = tv[0] + (tv[1] - tv[0]) * s;
+            out[j].rotation = s == 1.0f ? rv[1] : slerp_shortest(rv[0], rv[1], s);
+            out[j].scale = sv[0] + (sv[1] - sv[0]) * s;
+            ++j;
+            continue;
+        }
+        const Transform& r = rest[j];
+        out[j].translation = sample(h[0], times, translations, c[0], t, r.translation);
+        out[j].rotation = sample(h[1], times, rotations, c[1], t, r.rotation);
+        out[j].scale = sample(h[2], times, scales, c[2], t, r.scale);
+        ++j;
     }
     return true;
 }

@@ -1,5 +1,7 @@
 #include <sinew/animation/skinning.hpp>
 
+#include <sinew/animation/isa.hpp>
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -310,8 +312,7 @@ SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
 template <bool Normals>
 void skin_linear_dispatch(const LinearArgs& a) {
 #if SINEW_HAVE_AVX2
-    // libgcc reads CPUID (and whether the OS saves AVX state) once, at start-up.
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return skin_linear8<Normals>(a);
+    if (avx2_fma_active()) return skin_linear8<Normals>(a);
 #endif
     skin_linear4<Normals>(a);
 }

@@ -21,6 +21,7 @@
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -177,11 +178,17 @@ std::vector<glm::mat4> palette_at_half_second(const Setup& s) {
     return palette;
 }
 
-// One character's frame through sinew's jobs; false when a job refused its input.
+// One character's frame through sinew's jobs, the palette fused into local-to-model (the
+// bench mesh's slots are the skeleton's joints); false when a job refused its input.
+LocalToModelJob fused_job(const Setup& s, Character& c) {
+    LocalToModelJob job{&s.skeleton, c.locals, c.models};
+    job.inverse_bind = s.inverse_bind;
+    job.palette = c.palette;
+    return job;
+}
 bool sinew_step(const Setup& s, Character& c) {
     bool ok = SamplingJob{&s.clip, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.run();
-    ok &= LocalToModelJob{&s.skeleton, c.locals, c.models}.run();
-    ok &= PaletteJob{c.models, s.palette_joints, s.inverse_bind, c.palette, {}, {}}.run();
+    ok &= fused_job(s, c).run();
     return ok;
 }
 
@@ -311,7 +318,12 @@ struct BaselineCharacter {
     float time;
 };
 
-void baseline_step(const Setup& s, std::span<const std::int32_t> parents, BaselineCharacter& c) {
+// The tutorial code is flattened (every glm call inlined into it), so its speed does not hang
+// on how GCC's inliner happens to weigh this file: at -O2 it left glm's mat4 product out of
+// line in one build of this file and inlined it in another, a 4x difference in the baseline.
+#define SINEW_BASELINE __attribute__((flatten, noinline))
+
+SINEW_BASELINE void baseline_step(const Setup& s, std::span<const std::int32_t> parents, BaselineCharacter& c) {
     const float t = c.time;
     for (int j = 0; j < joint_count; ++j) {
         const Setup::Track& track = s.tracks[j];
@@ -330,7 +342,7 @@ void baseline_step(const Setup& s, std::span<const std::int32_t> parents, Baseli
     }
 }
 
-void baseline_skin(const Setup& s, std::span<const glm::mat4> palette, std::span<glm::vec3> out_p,
+SINEW_BASELINE void baseline_skin(const Setup& s, std::span<const glm::mat4> palette, std::span<glm::vec3> out_p,
                    std::span<glm::vec3> out_n) {
     for (int v = 0; v < vertex_count; ++v) {
         const glm::u16vec4 j = s.slots[v];
@@ -371,7 +383,7 @@ struct BaselineStages {
     float time;
 };
 
-void baseline_sample(const Setup& s, BaselineStages& c) {
+SINEW_BASELINE void baseline_sample(const Setup& s, BaselineStages& c) {
     const float t = c.time;
     for (int j = 0; j < joint_count; ++j) {
         const Setup::Track& track = s.tracks[j];
@@ -386,6 +398,14 @@ void baseline_sample(const Setup& s, BaselineStages& c) {
         glm::vec3 sc = glm::mix(track.scale[k].value, track.scale[k + 1].value, f);
         c.locals[j] = glm::translate(glm::mat4(1.0f), p) * glm::mat4_cast(r) * glm::scale(glm::mat4(1.0f), sc);
     }
+}
+
+SINEW_BASELINE void baseline_hierarchy(std::span<const std::int32_t> parents, BaselineStages& c) {
+    for (int j = 0; j < joint_count; ++j) c.globals[j] = parents[j] < 0 ? c.locals[j] : c.globals[parents[j]] * c.locals[j];
+}
+
+SINEW_BASELINE void baseline_palette(const Setup& s, BaselineStages& c) {
+    for (int j = 0; j < joint_count; ++j) c.palette[j] = c.globals[j] * s.inverse_bind[j];
 }
 
 template <int stage>
@@ -409,11 +429,10 @@ void BM_Baseline_Stage(benchmark::State& state) {
                 baseline_sample(s, c);
                 benchmark::DoNotOptimize(c.locals.data());
             } else if constexpr (stage == 1) {
-                for (int j = 0; j < joint_count; ++j)
-                    c.globals[j] = parents[j] < 0 ? c.locals[j] : c.globals[parents[j]] * c.locals[j];
+                baseline_hierarchy(parents, c);
                 benchmark::DoNotOptimize(c.globals.data());
             } else {
-                for (int j = 0; j < joint_count; ++j) c.palette[j] = c.globals[j] * s.inverse_bind[j];
+                baseline_palette(s, c);
                 benchmark::DoNotOptimize(c.palette.data());
             }
         }
@@ -521,6 +540,13 @@ bool check_agreement() {
             }
             baseline_step(s, s.skeleton.parents(), b);
             palette_error = std::max(palette_error, max_difference(c.palette, b.palette));
+            // The standalone palette job (mat4 and GPU rows) gives the fused pass's matrices.
+            std::vector<glm::mat4> alone(joint_count);
+            std::vector<AffineRows> rows(joint_count);
+            if (!PaletteJob{c.models, s.palette_joints, s.inverse_bind, alone, rows, {}}.run()) return false;
+            for (int j = 0; j < joint_count; ++j)
+                palette_error = std::max({palette_error, max_difference(std::span(alone).subspan(j, 1), std::span(c.palette).subspan(j, 1)),
+                                          max_difference(std::vector<glm::mat4>{from_rows(rows[j])}, std::span(c.palette).subspan(j, 1))});
         }
     }
     {
@@ -530,7 +556,7 @@ bool check_agreement() {
         c.models.resize(joint_count);
         c.palette.resize(joint_count);
         if (!SamplingJob{&s.clip, 0.0f, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.validate() ||
-            !LocalToModelJob{&s.skeleton, c.locals, c.models}.validate() ||
+            !fused_job(s, c).validate() || !LocalToModelJob{&s.skeleton, c.locals, c.models}.validate() ||
             !PaletteJob{c.models, s.palette_joints, s.inverse_bind, c.palette, {}, {}}.validate()) {
             std::fprintf(stderr, "check failed: a job's validate() refused the bench input\n");
             return false;

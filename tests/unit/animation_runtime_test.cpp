@@ -3,6 +3,7 @@
 #include <sinew/animation/clip.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/isa.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
@@ -499,9 +500,14 @@ void reference_linear_skinning(const SkinningCase& c, std::vector<glm::vec3>& p,
     }
 }
 
+// Both instruction sets on every machine: the baseline (SSE2) path forced, then the automatic
+// choice (AVX2 + FMA where the CPU has them, else the baseline again).
 TEST(Skinning, BlockedLinearMatchesTheReferenceAtEverySize) {
+    for (Isa isa : {Isa::baseline, Isa::automatic})
     for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 31, 333}) {
-        SCOPED_TRACE(n);
+        force_isa(isa);
+        ASSERT_EQ(avx2_fma_active(), isa == Isa::automatic && avx2_fma_available());
+        SCOPED_TRACE(testing::Message() << "n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
         const SkinningCase c = random_skinning_case(n, unsigned(100 + n));
         std::vector<glm::vec3> ref_p, ref_n;
         reference_linear_skinning(c, ref_p, ref_n);
@@ -526,6 +532,7 @@ TEST(Skinning, BlockedLinearMatchesTheReferenceAtEverySize) {
             EXPECT_EQ(in_place_n[v], out_n[v]);
         }
     }
+    force_isa(Isa::automatic);
 }
 
 TEST(Skinning, LinearEdgeCases) {
