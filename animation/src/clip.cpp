@@ -42,9 +42,12 @@ void Clip::check(std::size_t joint, const char* what, std::span<const float> tim
 }
 
 std::uint32_t Clip::add_times(std::size_t joint, std::span<const float> times) {
-    // Share the time array with a sibling track of the same joint when identical.
-    for (std::size_t c = 0; c < 3; ++c) {
-        const TrackHeader& other = tracks_[joint * 3 + c];
+    // Share the time array with a sibling track of the same joint, or a track of the joint
+    // before, when identical: imported clips usually key every joint at the same times, and
+    // the sampler then finds the key once for all joints that share it.
+    for (std::size_t c = 0; c < 6; ++c) {
+        if (c >= 3 && joint == 0) break;
+        const TrackHeader& other = tracks_[c < 3 ? joint * 3 + c : (joint - 1) * 3 + (c - 3)];
         if (other.key_count == times.size() && other.key_count &&
             std::equal(times.begin(), times.end(), times_.begin() + other.first_time))
             return other.first_time;

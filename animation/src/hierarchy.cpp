@@ -81,15 +81,16 @@ bool LocalToModelJob::validate() const {
     return locals.size() >= n && models.size() >= n;
 }
 
-bool LocalToModelJob::run() const {
-    if (!validate()) return false;
-    const std::int32_t* parents = skeleton->parents().data();
-    const std::size_t n = skeleton->size();
-    const Transform* local = locals.data();
-    const Outputs out{models.data(), inverse_bind.empty() ? nullptr : inverse_bind.data(),
-                      palette.empty() ? nullptr : palette.data(), rows.empty() ? nullptr : rows.data()};
-    const Affine4 root4 = simd::load(root);
-    if (from == Skeleton::no_parent) {
+namespace {
+
+SINEW_SIMD_INLINE void run_job(const LocalToModelJob& job) {
+    const std::int32_t* parents = job.skeleton->parents().data();
+    const std::size_t n = job.skeleton->size();
+    const Transform* local = job.locals.data();
+    const Outputs out{job.models.data(), job.inverse_bind.empty() ? nullptr : job.inverse_bind.data(),
+                      job.palette.empty() ? nullptr : job.palette.data(), job.rows.empty() ? nullptr : job.rows.data()};
+    const Affine4 root4 = simd::load(job.root);
+    if (job.from == Skeleton::no_parent) {
         // The previous joint's matrix stays in registers: in a chain it is the next one's parent.
         Affine4 previous = root4;
         std::size_t j = 0;
@@ -112,10 +113,11 @@ bool LocalToModelJob::run() const {
             previous = simd::multiply(parent_of(j), compose1(local[j]));
             write(out, j, previous);
         }
-        return true;
+        return;
     }
+    const std::int32_t from = job.from;
     const auto first = std::size_t(from);
-    const std::size_t last = std::min(n - 1, std::size_t(to));
+    const std::size_t last = std::min(n - 1, std::size_t(job.to));
     {
         const std::int32_t p = parents[first];
         write(out, first, simd::multiply(p < 0 ? root4 : simd::load(out.models[std::size_t(p)]), compose1(local[first])));
@@ -127,6 +129,13 @@ bool LocalToModelJob::run() const {
         if (a != from) continue;
         write(out, j, simd::multiply(simd::load(out.models[std::size_t(parents[j])]), compose1(local[j])));
     }
+}
+
+}  // namespace
+
+bool LocalToModelJob::run() const {
+    if (!validate()) return false;
+    run_job(*this);
     return true;
 }
 

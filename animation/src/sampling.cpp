@@ -2,6 +2,7 @@
 
 #include "simd4.hpp"
 
+
 #include <algorithm>
 #include <cmath>
 
@@ -150,8 +151,8 @@ inline Key locate(const float* ts, std::uint32_t keys, float t, std::uint32_t cu
 }
 
 // slerp_shortest of 4 key pairs (q[i][0], q[i][1]) at s[i], one joint per lane, into
-// out[i].rotation. Eberly's polynomial with all 8 terms (the scalar version stops at 4 below
-// 16 degrees; both are at float precision). false, writing nothing, when a pair turns by more
+// out[i].rotation. Eberly's polynomial, 4 terms when every lane turns by less than 16 degrees,
+// else all 8 (both at float precision). false, writing nothing, when a pair turns by more
 // than about 100 degrees (the polynomial's range): the caller takes the scalar path for those.
 // s == 1 gives the second key exactly, as the scalar path does.
 inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transform* out) {
@@ -177,10 +178,21 @@ inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transfor
     const f4 one = simd::splat(1.0f);
     const f4 xm1 = x - one, d = one - t, tt = t * t, dd = d * d;
     f4 bt = one, bd = one;
+    const i4 close = x > simd::splat(0.99f);
+    if (close[0] & close[1] & close[2] & close[3]) {
+        // Every lane turns by less than 16 degrees: 4 terms reach float precision, as in the
+        // scalar version (the same terms, so the same bits), and halve the dependency chain.
+#pragma GCC unroll 4
+        for (int i = 3; i >= 0; --i) {
+            bt = one + (simd::splat(u[i]) * tt - simd::splat(v[i])) * xm1 * bt;
+            bd = one + (simd::splat(u[i]) * dd - simd::splat(v[i])) * xm1 * bd;
+        }
+    } else {
 #pragma GCC unroll 8
-    for (int i = 7; i >= 0; --i) {
-        bt = one + (simd::splat(u[i]) * tt - simd::splat(v[i])) * xm1 * bt;
-        bd = one + (simd::splat(u[i]) * dd - simd::splat(v[i])) * xm1 * bd;
+        for (int i = 7; i >= 0; --i) {
+            bt = one + (simd::splat(u[i]) * tt - simd::splat(v[i])) * xm1 * bt;
+            bd = one + (simd::splat(u[i]) * dd - simd::splat(v[i])) * xm1 * bd;
+        }
     }
     const f4 ct = sign * t * bt, cd = d * bd;
     const i4 end = t == one;
@@ -202,17 +214,33 @@ bool SamplingJob::validate() const {
     return rest.size() >= n && output.size() >= n && context->cursors().size() == clip->track_count();
 }
 
-bool SamplingJob::run() const {
-    if (!validate()) return false;
-    const float t = wrap_time(time, clip->duration(), wrap);
-    const TrackHeader* tracks = clip->tracks().data();
-    const float* times = clip->times().data();
-    const glm::vec3* translations = clip->translations().data();
-    const glm::quat* rotations = clip->rotations().data();
-    const glm::vec3* scales = clip->scales().data();
-    std::uint32_t* cursors = context->cursors().data();
-    const std::size_t n = clip->joint_count();
-    Transform* out = output.data();
+namespace {
+
+SINEW_SIMD_INLINE void run_job(const SamplingJob& job) {
+    const float t = wrap_time(job.time, job.clip->duration(), job.wrap);
+    const TrackHeader* tracks = job.clip->tracks().data();
+    const float* times = job.clip->times().data();
+    const glm::vec3* translations = job.clip->translations().data();
+    const glm::quat* rotations = job.clip->rotations().data();
+    const glm::vec3* scales = job.clip->scales().data();
+    std::uint32_t* cursors = job.context->cursors().data();
+    const std::size_t n = job.clip->joint_count();
+    Transform* out = job.output.data();
+    // Joints keyed at the same times share one time array (Clip::add_times): their key and
+    // fraction are found once. The key is unique for a time (the last with times[k] <= t), so
+    // reusing it gives what a search would.
+    const float* last_times = nullptr;
+    std::uint32_t last_count = 0;
+    Key last_key{0, 0.0f};
+    auto key_for = [&](const TrackHeader& h, std::uint32_t cursor) {
+        const float* ts = times + h.first_time;
+        if (ts != last_times || h.key_count != last_count) {
+            last_key = locate(ts, h.key_count, t, cursor);
+            last_times = ts;
+            last_count = h.key_count;
+        }
+        return last_key;
+    };
     std::size_t j = 0;
     while (j < n) {
         const TrackHeader* h = tracks + 3 * j;
@@ -225,7 +253,7 @@ bool SamplingJob::run() const {
             float s[4];
             for (int i = 0; i < 4; ++i) {
                 const TrackHeader* hi = h + 3 * i;
-                const Key key = locate(times + hi[0].first_time, hi[0].key_count, t, c[3 * i]);
+                const Key key = key_for(hi[0], c[3 * i]);
                 c[3 * i] = c[3 * i + 1] = c[3 * i + 2] = key.k;
                 s[i] = key.s;
                 const simd::f4 si = simd::splat(key.s);
@@ -245,7 +273,7 @@ bool SamplingJob::run() const {
             continue;
         }
         if (shared_linear(h)) {
-            const Key key = locate(times + h[0].first_time, h[0].key_count, t, c[0]);
+            const Key key = key_for(h[0], c[0]);
             c[0] = c[1] = c[2] = key.k;
             const float s = key.s;
             const glm::vec3* tv = translations + h[0].first_value + key.k;
@@ -257,12 +285,19 @@ bool SamplingJob::run() const {
             ++j;
             continue;
         }
-        const Transform& r = rest[j];
+        const Transform& r = job.rest[j];
         out[j].translation = sample(h[0], times, translations, c[0], t, r.translation);
         out[j].rotation = sample(h[1], times, rotations, c[1], t, r.rotation);
         out[j].scale = sample(h[2], times, scales, c[2], t, r.scale);
         ++j;
     }
+}
+
+}  // namespace
+
+bool SamplingJob::run() const {
+    if (!validate()) return false;
+    run_job(*this);
     return true;
 }
 

@@ -18,15 +18,10 @@ typedef std::int32_t i4 __attribute__((vector_size(16)));
 
 #define SINEW_SIMD_INLINE inline __attribute__((always_inline))
 
+
 SINEW_SIMD_INLINE f4 load4(const float* p) {
     f4 v;
     std::memcpy(&v, p, sizeof v);
-    return v;
-}
-// Three floats and a zero (never reads past p[2]).
-SINEW_SIMD_INLINE f4 load3(const float* p) {
-    f4 v{};
-    std::memcpy(&v, p, 3 * sizeof(float));
     return v;
 }
 // Two consecutive vec3 (6 floats from p) as (p[0..2], junk) and (p[3..5], junk): two loads

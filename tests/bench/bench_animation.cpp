@@ -267,6 +267,23 @@ void BM_Sinew_Stage_LocalToModel(benchmark::State& state) {
     if (!ok) state.SkipWithError("LocalToModelJob::run() returned false");
 }
 
+// Local-to-model with the palette fused into it: what the chain runs after sampling.
+void BM_Sinew_Stage_FusedHierarchyPalette(benchmark::State& state) {
+    const Setup& s = setup();
+    std::vector<Character> crowd = make_crowd(s, int(state.range(0)));
+    bool ok = true;
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (Character& c : crowd) {
+            ok &= fused_job(s, c).run();
+            benchmark::DoNotOptimize(c.palette.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    report_per_joint(state, int(crowd.size()), allocations.load() - before);
+    if (!ok) state.SkipWithError("LocalToModelJob::run() (fused palette) returned false");
+}
+
 void BM_Sinew_Stage_Palette(benchmark::State& state) {
     const Setup& s = setup();
     std::vector<Character> crowd = make_crowd(s, int(state.range(0)));
@@ -469,6 +486,7 @@ BENCHMARK(BM_Baseline_Stage_LocalToModel)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Sinew_Stage_LocalToModel)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Baseline_Stage_Palette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Sinew_Stage_Palette)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Sinew_Stage_FusedHierarchyPalette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Baseline_Skinning);
 BENCHMARK(BM_Sinew_Skinning);
 

@@ -3,11 +3,12 @@
 //
 // Memory layout (chosen for the sampler): all key times of all tracks live in one float array,
 // values in one array per kind (vec3 translations, quat rotations, vec3 scales); a track is a
-// 16-byte header {first time, first value, key count, interpolation}. Tracks of one joint whose
-// times are identical share one time array, which is the usual case for imported files. A
-// linear key costs 12 (vec3) or 16 (quat) bytes of value plus 4 bytes of time, or 4/3 bytes of
-// time when T, R and S share their times: 14.67 bytes per key on average in that case, 17.33
-// otherwise. Cubic keys store in-tangent, value, out-tangent (3x the value bytes).
+// 16-byte header {first time, first value, key count, interpolation}. Tracks of one joint, or
+// of a joint and the one before it, whose times are identical share one time array, which is
+// the usual case for imported files. A linear key costs 12 (vec3) or 16 (quat) bytes of value
+// plus 4 bytes of time, or 4/3 bytes of time when T, R and S share their times: 14.67 bytes per
+// key on average in that case, 13.33 plus a little when every joint shares them, 17.33 when
+// nothing is shared. Cubic keys store in-tangent, value, out-tangent (3x the value bytes).
 #include <sinew/animation/float_track.hpp>
 #include <sinew/animation/interpolation.hpp>
 #include <sinew/animation/transform.hpp>
