@@ -20,7 +20,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -216,12 +215,18 @@ struct Frame {
 
 }  // namespace
 
-TEST(NoFrameAllocation, CounterSeesOneAllocation) {
+// The counter itself: two allocations, kept through volatile pointers so that the compiler
+// may not elide the new/delete pairs.
+TEST(NoFrameAllocation, CounterSeesEachAllocation) {
+    static int* volatile one;
+    static int* volatile four;
     allocations = 0;
     counting = true;
-    auto p = std::make_unique<int>(3);
-    auto q = std::unique_ptr<int[]>(new (std::nothrow) int[4]);
+    one = new int(3);
+    four = new (std::nothrow) int[4];
     counting = false;
+    delete one;
+    delete[] four;
     EXPECT_EQ(allocations.load(), 2);
 }
 
