@@ -1,8 +1,9 @@
 // No per-frame allocation in the runtime jobs: every operator new of this test binary is
 // counted (plain, array, aligned and nothrow forms), and a window of warm frames over
-// sampling, blending, cross-fade, local-to-model (whole and a joint range), the palette (every
-// output), dual quaternions, skinning (both methods, with and without normals) and the
-// Animator must count zero. One allocation fails the test, which checks its own counter first.
+// sampling, blending, cross-fade, local-to-model (whole, a joint range, the palette fused), the
+// palette job (every output), dual quaternions, skinning (both methods, with and without
+// normals) and the Animator must count zero. One allocation fails the test, which checks its
+// own counter first.
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/blending.hpp>
 #include <sinew/animation/clip.hpp>
@@ -188,6 +189,11 @@ struct Frame {
         range.to = 20;
         ok &= range.run();
         ok &= PaletteJob{models, mesh.joints, mesh.inverse_bind, palette, rows, normals}.run();
+        LocalToModelJob fused{&model.skeleton, faded.joints, models};  // the palette in the same pass
+        fused.inverse_bind = mesh.inverse_bind;  // the mesh's slots are the skeleton's joints
+        fused.palette = palette;
+        fused.rows = rows;
+        ok &= fused.run();
         ok &= to_dual_quaternions(palette, dqs);
         SkinningJob skin{SkinningMethod::linear, palette, {}, mesh.joint_slots, mesh.weights, mesh.positions,
                          mesh.normals, out_p, out_n};
