@@ -1,13 +1,16 @@
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/blending.hpp>
+#include <sinew/animation/error.hpp>
 #include <sinew/animation/hierarchy.hpp>
 
 #include <algorithm>
+#include <string>
 
 namespace sinew::animation {
 
-Animator::Animator(const Model& model)
+Animator::Animator(const Model& model, std::span<const MotionTrack> motions)
     : model_(&model),
+      motions_(motions),
       base_(model.skeleton),
       target_(model.skeleton),
       layer_(model.skeleton),
@@ -16,6 +19,9 @@ Animator::Animator(const Model& model)
       layer_mask_(model.skeleton.size()),
       below_mask_(model.skeleton.size()),
       models_(model.skeleton.size(), glm::mat4(1.0f)) {
+    if (motions.size() > model.clips.size())
+        throw Error("animator: " + std::to_string(motions.size()) + " motion tracks for " +
+                    std::to_string(model.clips.size()) + " clips");
     // One context per clip and slot, so switching clips never allocates in update().
     contexts_.resize(model.clips.size() * 3);
     for (std::size_t slot = 0; slot < 3; ++slot)
@@ -73,6 +79,46 @@ void Animator::update(const AnimatorInput& input) {
     hierarchy.locals = result_.joints;
     hierarchy.models = models_;
     hierarchy.run();
+}
+
+Motion Animator::root_motion(const AnimatorInput& from, const AnimatorInput& to) const {
+    const bool fading = to.fade_duration > 0.0f && to.target.clip >= 0;
+    const bool layered = to.layer.clip >= 0 && to.layer_mask.size() == result_.size();
+    // What played in `from`: its inactive slots hold nothing.
+    const ClipPlayback none{};
+    const bool was_fading = from.fade_duration > 0.0f && from.target.clip >= 0;
+    const bool was_layered = from.layer.clip >= 0 && from.layer_mask.size() == result_.size();
+    const ClipPlayback* previous[] = {&from.base, was_fading ? &from.target : &none, was_layered ? &from.layer : &none};
+    const ClipPlayback* current[] = {&to.base, &to.target, &to.layer};
+    const float fade = fading ? crossfade_weight(to.fade_elapsed, to.fade_duration) : 0.0f;
+    Motion motions[3];
+    float weights[3] = {fading ? 1.0f - fade : 1.0f, fade, 0.0f};
+    for (std::size_t slot = 0; slot < 3; ++slot) {
+        if ((slot == 1 && !fading) || (slot == 2 && !layered)) continue;
+        const ClipPlayback& now = *current[slot];
+        const MotionTrack* track = now.clip >= 0 && std::size_t(now.clip) < motions_.size() &&
+                                           !motions_[std::size_t(now.clip)].times().empty()
+                                       ? &motions_[std::size_t(now.clip)]
+                                       : nullptr;
+        if (slot == 2) {
+            // The layer's share where the motion is taken from; the skeleton's root without one.
+            const auto j = std::size_t(track && track->joint() >= 0 ? track->joint() : 0);
+            const float layer = j < to.layer_mask.size() ? std::clamp(to.layer_mask[j] * to.layer_weight, 0.0f, 1.0f) : 0.0f;
+            weights[0] *= 1.0f - layer;
+            weights[1] *= 1.0f - layer;
+            weights[2] = layer;
+        }
+        if (!track) continue;  // stands still, with its weight
+        // The same clip in the same slot first, then in any other.
+        const ClipPlayback* before = previous[slot]->clip == now.clip ? previous[slot] : nullptr;
+        for (std::size_t other = 0; other < 3 && !before; ++other)
+            if (previous[other]->clip == now.clip) before = previous[other];
+        if (!before || before->clip < 0) continue;
+        RootMotionJob{track, double(before->time), double(now.time), now.wrap, &motions[slot]}.run();
+    }
+    Motion out;
+    MotionBlendJob{motions, weights, &out}.run();
+    return out;
 }
 
 }  // namespace sinew::animation

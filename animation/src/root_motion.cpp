@@ -55,9 +55,9 @@ glm::mat4 to_matrix(const Motion& m) {
 }
 
 MotionTrack::MotionTrack(std::string name, float duration, std::vector<float> times,
-                         std::vector<glm::vec3> translations, std::vector<float> yaws)
+                         std::vector<glm::vec3> translations, std::vector<float> yaws, std::int32_t joint)
     : name_(std::move(name)), duration_(duration), times_(std::move(times)), translations_(std::move(translations)),
-      yaws_(std::move(yaws)) {
+      yaws_(std::move(yaws)), joint_(joint) {
     auto where = [&] { return "motion track '" + name_ + "'"; };
     if (!std::isfinite(duration) || duration < 0.0f)
         throw Error(where() + ": duration " + std::to_string(duration) + " is not a finite number >= 0");
@@ -169,7 +169,7 @@ MotionTrack extract_root_motion(Clip& clip, const Skeleton& skeleton, const Moti
         if (!new_rotations.empty() && glm::dot(q, new_rotations.back()) < 0.0f) q = -q;
         new_rotations.push_back(q);
     }
-    MotionTrack track(clip.name(), d, times, std::move(translations), std::move(yaws));
+    MotionTrack track(clip.name(), d, times, std::move(translations), std::move(yaws), settings.joint);
     clip.set_translation(j, times, new_translations);
     clip.set_rotation(j, times, new_rotations);
     return track;

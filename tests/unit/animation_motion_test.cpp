@@ -3,6 +3,7 @@
 #include "motion_helpers.hpp"
 
 #include <sinew/demo/character.hpp>
+#include <sinew/animation/animator.hpp>
 #include <sinew/animation/blending.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/animation/float_track.hpp>
@@ -645,6 +646,112 @@ TEST(RootMotion, BlendsByWeightLikeThePose) {
     const float none[] = {0.0f, 0.0f};
     ASSERT_TRUE((MotionBlendJob{motions, none, &out}.run()));
     EXPECT_EQ(out.translation, glm::vec3(0.0f));
+}
+
+// Two walks of the Walker skeleton, a straight one and a turning one, with their motion taken
+// out, and a third clip without motion: what an Animator blends.
+struct TwoWalks {
+    Model model;
+    std::vector<MotionTrack> motions;
+    TwoWalks() {
+        Walker straight(1.2f, 0.0f), turning(0.6f, 0.8f);
+        model = straight.model;
+        Clip turn = turning.model.clips[0];
+        motions.push_back(extract_root_motion(model.clips[0], model.skeleton, "hips"));
+        motions.push_back(extract_root_motion(turn, model.skeleton, "hips"));
+        model.clips.push_back(std::move(turn));
+        model.clips.push_back(Clip("stand", 1.0f, 3));
+    }
+    Motion delta(std::size_t clip, double from, double to) const {
+        Motion m;
+        EXPECT_TRUE((RootMotionJob{&motions[clip], from, to, Wrap::loop, &m}.run()));
+        return m;
+    }
+};
+
+AnimatorInput playing(int clip, float time) {
+    AnimatorInput in;
+    in.base = {clip, time, Wrap::loop};
+    return in;
+}
+
+TEST(AnimatorRootMotion, OneClipMovesByItsTrackAndTenLoopsAreTenStrides) {
+    const TwoWalks w;
+    const Animator animator(w.model, w.motions);
+    const Motion m = animator.root_motion(playing(0, 0.2f), playing(0, 0.7f));
+    const Motion want = w.delta(0, 0.2, 0.7);
+    expect_near(m.translation, want.translation, 1e-6f);
+    // Frame by frame over ten loops: ten strides, and no frame moves more than its share.
+    Motion sum;
+    float largest = 0.0f;
+    for (int frame = 0; frame < 600; ++frame) {
+        const Motion step = animator.root_motion(playing(0, float(frame) / 60.0f), playing(0, float(frame + 1) / 60.0f));
+        largest = std::max(largest, glm::length(step.translation));
+        sum = compose(sum, step);
+    }
+    EXPECT_NEAR(sum.translation.z, 10.0f * w.motions[0].cycle().translation.z, 1e-3f);
+    EXPECT_LT(largest, 1.5f * 1.2f / 60.0f);
+    // A clip that was not playing before has not moved yet; the rest pose stands still.
+    EXPECT_EQ(animator.root_motion(playing(1, 0.3f), playing(0, 0.5f)).translation, glm::vec3(0.0f));
+    EXPECT_EQ(animator.root_motion(playing(-1, 0.0f), playing(-1, 0.5f)).translation, glm::vec3(0.0f));
+    // Played backward, the motion reverses.
+    const Motion back = animator.root_motion(playing(0, 0.7f), playing(0, 0.2f));
+    expect_near(compose(m, back).translation, glm::vec3(0.0f), 1e-6f);
+}
+
+TEST(AnimatorRootMotion, ACrossFadeBlendsLikeThePoseAndItsEndKeepsTheTargetMoving) {
+    const TwoWalks w;
+    const Animator animator(w.model, w.motions);
+    AnimatorInput from, to;
+    from.base = {0, 1.40f, Wrap::loop};
+    from.target = {1, 0.10f, Wrap::loop};
+    from.fade_elapsed = 0.20f;
+    from.fade_duration = 0.5f;
+    to = from;
+    to.base.time = 1.45f;
+    to.target.time = 0.15f;
+    to.fade_elapsed = 0.25f;
+    const float fade = crossfade_weight(0.25f, 0.5f);
+    const Motion a = w.delta(0, 1.40, 1.45), b = w.delta(1, 0.10, 0.15);
+    const Motion m = animator.root_motion(from, to);
+    expect_near(m.translation, (1.0f - fade) * a.translation + fade * b.translation, 1e-6f);
+    EXPECT_NEAR(m.yaw, (1.0f - fade) * a.yaw + fade * b.yaw, 1e-6f);
+    EXPECT_GT(fade, 0.1f);
+    EXPECT_LT(fade, 0.9f);
+    // The fade ends: the target becomes the base and goes on from where it was.
+    const AnimatorInput after = playing(1, 0.20f);
+    const Motion end = animator.root_motion(to, after), want = w.delta(1, 0.15, 0.20);
+    expect_near(end.translation, want.translation, 1e-6f);
+    EXPECT_NEAR(end.yaw, want.yaw, 1e-6f);
+    // Into a clip without motion: it stands still with its weight.
+    AnimatorInput stop = to;
+    stop.target.clip = 2;
+    from.target.clip = 2;
+    const Motion slowing = animator.root_motion(from, stop);
+    expect_near(slowing.translation, (1.0f - fade) * a.translation, 1e-6f);
+}
+
+TEST(AnimatorRootMotion, AMaskedLayerMovesByItsMaskAtTheMotionJoint) {
+    const TwoWalks w;
+    const Animator animator(w.model, w.motions);
+    std::vector<float> mask{0.0f, 0.8f, 0.0f};  // the hips, where both motions are taken from
+    AnimatorInput from = playing(0, 0.3f), to = playing(0, 0.35f);
+    from.layer = {1, 0.6f, Wrap::loop};
+    to.layer = {1, 0.65f, Wrap::loop};
+    from.layer_mask = to.layer_mask = mask;
+    from.layer_weight = to.layer_weight = 0.5f;
+    const float share = 0.8f * 0.5f;
+    const Motion a = w.delta(0, 0.30, 0.35), b = w.delta(1, 0.60, 0.65);
+    const Motion m = animator.root_motion(from, to);
+    expect_near(m.translation, (1.0f - share) * a.translation + share * b.translation, 1e-6f);
+    EXPECT_NEAR(m.yaw, (1.0f - share) * a.yaw + share * b.yaw, 1e-6f);
+    // Masked out at the hips: the layer moves nothing however much it moves the arms.
+    mask = {1.0f, 0.0f, 1.0f};
+    expect_near(animator.root_motion(from, to).translation, a.translation, 1e-6f);
+    // More tracks than clips is a mistake.
+    std::vector<MotionTrack> too_many(w.motions);
+    too_many.resize(4);
+    expect_error([&] { Animator(w.model, too_many); }, "4 motion tracks for 3 clips");
 }
 
 TEST(RootMotion, BadInputNamesTheProblem) {

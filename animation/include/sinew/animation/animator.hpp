@@ -5,6 +5,7 @@
 // fancier composes the jobs (sampling, blending, hierarchy) directly.
 #include <sinew/animation/model.hpp>
 #include <sinew/animation/pose.hpp>
+#include <sinew/animation/root_motion.hpp>
 #include <sinew/animation/sampling.hpp>
 
 #include <span>
@@ -33,10 +34,23 @@ struct AnimatorInput {
 
 class Animator {
 public:
-    explicit Animator(const Model& model);
+    // `motions`: the root motion of each clip, in Model::clips order (shorter: the clips past
+    // its end have none; a default MotionTrack: none), kept alive by the caller like the model.
+    // More tracks than clips throws sinew::Error.
+    explicit Animator(const Model& model, std::span<const MotionTrack> motions = {});
 
     // Samples, blends and runs local-to-model. Clips out of range read as the rest pose.
     void update(const AnimatorInput& input);
+
+    // The root motion from `from` to `to` (say the last frame's input and this one's), blended
+    // the way update(to) blends the pose: each clip playing in `to` moves by its track from the
+    // time it had in `from` (in any slot: a fade that ends moves its target into the base) to
+    // its time in `to`, weighted as in `to` (cross-fade 1 - w and w; a layer its mask at the
+    // track's joint times layer_weight, the rest 1 minus that), the clips without motion
+    // counting as standing still. A clip not playing in `from` has not moved yet. Times are
+    // playback times: growing across loops (the wrap adds each loop's travel), smaller for a
+    // clip played backward. No allocation, no throw.
+    Motion root_motion(const AnimatorInput& from, const AnimatorInput& to) const;
     std::span<const Transform> locals() const { return result_.joints; }
     std::span<const glm::mat4> models() const { return models_; }
 
@@ -44,6 +58,7 @@ private:
     void sample(const ClipPlayback& playback, std::size_t slot, Pose& out);
 
     const Model* model_;
+    std::span<const MotionTrack> motions_;
     std::vector<SamplingContext> contexts_;  // per slot (base, target, layer): bound lazily
     Pose base_, target_, layer_, blended_, result_;
     std::vector<float> layer_mask_, below_mask_;

@@ -32,11 +32,14 @@ class MotionTrack {
 public:
     MotionTrack() = default;
     // Times finite, non-decreasing, from 0 to `duration`; values finite; the first key no
-    // motion (it is subtracted otherwise). Throws sinew::Error naming the track and the key.
+    // motion (it is subtracted otherwise). `joint` is the joint the motion was taken from (-1:
+    // the skeleton's root); a masked layer's share of the motion is its mask there. Throws
+    // sinew::Error naming the track and the key.
     MotionTrack(std::string name, float duration, std::vector<float> times, std::vector<glm::vec3> translations,
-                std::vector<float> yaws);
+                std::vector<float> yaws, std::int32_t joint = -1);
 
     const std::string& name() const { return name_; }
+    std::int32_t joint() const { return joint_; }
     float duration() const { return duration_; }
     std::span<const float> times() const { return times_; }
     std::span<const glm::vec3> translations() const { return translations_; }
@@ -56,6 +59,7 @@ private:
     std::vector<float> times_;
     std::vector<glm::vec3> translations_;
     std::vector<float> yaws_;
+    std::int32_t joint_ = -1;
 };
 
 // What to extract. Model space, +Y up; by default the horizontal translation and the yaw.
