@@ -8,6 +8,7 @@
 #include <sinew/engine/geometry.hpp>
 #include <sinew/import/load.hpp>
 
+#include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -84,6 +85,26 @@ raster::Image checker(int size, int cells) {
     return image;
 }
 
+// With --motion (the demo only): the walk's root motion for the clip named "walk".
+std::vector<animation::MotionTrack> scene_motions(const animation::Model& model, const SceneOptions& options) {
+    std::vector<animation::MotionTrack> motions;
+    if (!options.motion) return motions;
+    motions.resize(model.clips.size());
+    for (std::size_t c = 0; c < model.clips.size(); ++c)
+        if (model.clips[c].name() == "walk") motions[c] = demo::make_walk_motion();
+    return motions;
+}
+
+// The demo's procedural turn, in radians a second: straight over the step, then a quarter turn
+// left between 3.6 s and 5.6 s, easing in and out over 0.4 s (a smooth step, whose ramps add
+// half their length each), then straight again.
+float turn_rate(double t) {
+    constexpr double begin = 3.6, end = 5.6, ease = 0.4;
+    const double in = std::clamp((t - begin) / ease, 0.0, 1.0), out = std::clamp((end - t) / ease, 0.0, 1.0);
+    const double s = std::min(in, out);
+    return float(glm::half_pi<double>() / (end - begin - ease) * s * s * (3.0 - 2.0 * s));
+}
+
 }  // namespace
 
 Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, const SceneOptions& options)
@@ -91,7 +112,8 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       clip_(find_clip(model_, options.clip)),
       bounds_(samples::animated_bounds(model_, clip_)),
       camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
-      animator_(model_),
+      motions_(scene_motions(model_, options)),
+      animator_(model_, motions_),
       skinned_(context, model_),
       palettes_(engine::make_palettes(model_)),
       box_(engine::upload(engine::make_cube())),
@@ -131,10 +153,8 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
     }
     if (options.motion) {
         motion_ = true;
-        walk_motion_ = demo::make_walk_motion();
-        // The walk starts behind the step, crosses it and goes on: six seconds of path.
+        // The walk starts behind the step, crosses it, turns left and goes on.
         start_ = glm::vec3(0.0f, 0.0f, -1.7f);
-        const float travel = 6.0f * walk_motion_.cycle().translation.z;
         renderer::StaticMesh step;
         step.mesh = &box_;
         step.material.color = {0.62f, 0.66f, 0.74f, 1.0f};
@@ -164,11 +184,6 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
         look_weights_ = {0.15f, 0.2f, 0.35f, 1.0f};
         locals_.resize(sk.size());
         models_.resize(sk.size());
-        // The ground and the shadowed scene reach along the whole path.
-        animation::Aabb path = animation::Aabb{bounds_.min + start_, bounds_.max + start_};
-        path.add(animation::Aabb{bounds_.min + start_ + glm::vec3(0, 0, travel), bounds_.max + start_ + glm::vec3(0, 0, travel)});
-        path.add(glm::vec3(0.0f, 2.2f, start_.z + travel + 2.5f));
-        scene_bounds_.add(path);
     }
     renderer::StaticMesh ground;
     ground.mesh = &ground_;
@@ -182,6 +197,19 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
     scene_bounds_.min = bounds_.min;
     scene_bounds_.max = bounds_.max;
     for (const auto& m : statics_) scene_bounds_.add(m.bounds);
+    if (motion_) {
+        // The shadowed scene reaches along the first eight seconds of the path: the character's
+        // box turned any way about its feet at each place, and the look target ahead of it.
+        const glm::vec3 reach(glm::length(glm::vec2(std::max(-bounds_.min.x, bounds_.max.x),
+                                                    std::max(-bounds_.min.z, bounds_.max.z))));
+        for (int k = 0; k <= 32; ++k) {
+            const glm::mat4 world = glm::translate(glm::mat4(1.0f), start_) * animation::to_matrix(path(0.25f * float(k)));
+            const glm::vec3 at(world[3]);
+            scene_bounds_.add(shadows::Aabb{at + glm::vec3(-reach.x, bounds_.min.y, -reach.z),
+                                            at + glm::vec3(reach.x, bounds_.max.y, reach.z)});
+            scene_bounds_.add(glm::vec3(world * glm::vec4(0.0f, 2.2f, 2.5f, 1.0f)));
+        }
+    }
     if (options.cascades > 0) {
         // The shadowed range: the camera's, but not past where the scene ends.
         camera_.far_plane = std::min(camera_.far_plane, glm::length(camera_.position - center) + radius * 45.0f);
@@ -190,24 +218,57 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
 }
 
 // The height of what is under a world point: the ground (y = 0 under the demo) or the top of a
-// closed box low enough to step on.
+// closed box low enough to step on, reached over 15 cm each side of the box's border (a smooth
+// step of the distance inside its footprint), so a foot that crosses the border rises or sinks
+// with its motion instead of jumping by the box's height in a frame. The demo's walk is
+// sinusoidal: its feet still move while down, and cross the border that way too. Measured on
+// the --motion path at 60 frames a second, the largest move of an ankle in a frame is 6.7 cm
+// (a swinging foot moves 5.4 cm on flat ground); with a hard border it was 12.7 cm, and with
+// 6 cm and 10 cm each side about 10 cm and 7.6 cm.
 float Scene::ground_height(glm::vec3 p) const {
+    constexpr float edge = 0.15f;
     float height = 0.0f;
     for (std::size_t i = 0; i < statics_.size(); ++i) {
         const auto& m = statics_[i];
-        if (!m.closed || i == marker_ || m.bounds.empty()) continue;
+        if (!m.closed || i == marker_ || m.bounds.empty() || m.bounds.max.y > 0.4f) continue;
         const auto& b = m.bounds;
-        if (p.x >= b.min.x && p.x <= b.max.x && p.z >= b.min.z && p.z <= b.max.z && b.max.y <= 0.4f)
-            height = std::max(height, b.max.y);
+        const float inside = std::min({p.x - b.min.x, b.max.x - p.x, p.z - b.min.z, b.max.z - p.z});
+        const float s = std::clamp((inside + edge) / (2.0f * edge), 0.0f, 1.0f);
+        height = std::max(height, b.max.y * s * s * (3.0f - 2.0f * s));
     }
     return height;
 }
 
+animation::Motion Scene::path(float seconds) {
+    const double h = 1.0 / 60.0;
+    // Only the walk travels (and turns); any other clip stands where it starts.
+    const bool walking = clip_ >= 0 && std::size_t(clip_) < motions_.size() && !motions_[std::size_t(clip_)].times().empty();
+    if (!walking) return {};
+    // One step: the walk's root motion through the animator, turned by the procedural yaw,
+    // half before and half after the step so the path bends evenly.
+    auto step = [&](double a, double b) {
+        animation::AnimatorInput from, to;
+        from.base = {clip_, float(a), animation::Wrap::loop};
+        to.base = {clip_, float(b), animation::Wrap::loop};
+        const float half = 0.5f * turn_rate(0.5 * (a + b)) * float(b - a);
+        return animation::compose(animation::Motion{glm::vec3(0.0f), half},
+                                  animation::compose(animator_.root_motion(from, to), animation::Motion{glm::vec3(0.0f), half}));
+    };
+    const double t = std::max(0.0, double(seconds));
+    if (double(path_steps_) * h > t) {
+        path_steps_ = 0;
+        path_ = {};
+    }
+    while (double(path_steps_ + 1) * h <= t) {
+        path_ = animation::compose(path_, step(double(path_steps_) * h, double(path_steps_ + 1) * h));
+        ++path_steps_;
+    }
+    return animation::compose(path_, step(double(path_steps_) * h, t));
+}
+
 void Scene::apply_motion(float seconds) {
     const animation::Skeleton& sk = model_.skeleton;
-    const bool walking = clip_ >= 0 && model_.clips[std::size_t(clip_)].name() == "walk";
-    const animation::Motion moved = walking ? walk_motion_.at(seconds) : animation::Motion{};
-    world_ = glm::translate(glm::mat4(1.0f), start_) * animation::to_matrix(moved);
+    world_ = glm::translate(glm::mat4(1.0f), start_) * animation::to_matrix(path(seconds));
     const auto locals = animator_.locals();
     const auto models = animator_.models();
     std::copy(locals.begin(), locals.end(), locals_.begin());
@@ -221,8 +282,8 @@ void Scene::apply_motion(float seconds) {
     if (foot_placement_) animation::FootPlacementJob{&sk, pelvis_, legs_, 0.0f, {0, 0, 1}, 1.0f, locals_, models_}.run();
     // The target wanders in front of the character, left and right, up and down.
     const glm::vec3 position(world_[3]);
-    look_target_ = position + glm::vec3(1.4f * std::sin(0.9f * seconds), 1.45f + 0.35f * std::sin(1.7f * seconds + 1.0f), 2.2f);
-    const glm::vec3 target_model(glm::inverse(world_) * glm::vec4(look_target_, 1.0f));
+    const glm::vec3 target_model(1.4f * std::sin(0.9f * seconds), 1.45f + 0.35f * std::sin(1.7f * seconds + 1.0f), 2.2f);
+    look_target_ = glm::vec3(world_ * glm::vec4(target_model, 1.0f));
     if (look_at_)
         animation::AimChainJob{&sk, look_chain_, look_weights_, target_model, {0, 0, 1}, {0, 0.08f, 0.1f}, {0, 1, 0},
                                {0, 1, 0}, 0.0f, locals_, models_}
@@ -271,9 +332,13 @@ void Scene::configure_shadows(const renderer::ShadowSettings& settings) {
     if (renderer_.has_shadows()) renderer_.configure(settings);
 }
 
-void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
+void Scene::animate(const animation::AnimatorInput& input) {
     animator_.update(input);
     if (motion_) apply_motion(input.base.time);
+}
+
+void Scene::draw(const animation::AnimatorInput& input, int width, int height) {
+    animate(input);
     engine::compute_palettes(model_, joint_models(), palettes_);
     const renderer::Character character{&skinned_, &palettes_, world_, true, true, {}, joint_models()};
     renderer::Frame frame;

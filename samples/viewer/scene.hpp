@@ -62,6 +62,9 @@ public:
     void draw(float seconds, int width, int height);  // into the bound framebuffer
     // The same with a full animator input (cross-fades, layers), for the interactive viewer.
     void draw(const animation::AnimatorInput& input, int width, int height);
+    // What draw() does before it renders: the pose (and with --motion the character's place,
+    // its feet, its look and the camera) for that input.
+    void animate(const animation::AnimatorInput& input);
     // With --motion the camera follows the character: `camera` is then taken relative to it.
     void set_camera(const engine::Camera& camera) { camera_ = base_camera_ = camera; }
     void set_skeleton_visible(bool visible);
@@ -105,6 +108,7 @@ private:
     Bounds bounds_;
     engine::Camera camera_;
     glm::vec3 light_position_{0.0f};
+    std::vector<animation::MotionTrack> motions_;  // per clip; with --motion the walk's
     animation::Animator animator_;
     engine::SkinnedModel skinned_;
     engine::ModelPalettes palettes_;
@@ -119,10 +123,15 @@ private:
     // --motion: root motion, foot placement and look-at on top of the animator's pose.
     void apply_motion(float seconds);
     float ground_height(glm::vec3 world) const;
+    // Where the walk has taken the character by `seconds` (root motion and the turn).
+    animation::Motion path(float seconds);
     bool motion_ = false;
     bool foot_placement_ = true, look_at_ = true;
-    animation::MotionTrack walk_motion_;
     glm::vec3 start_{0.0f};
+    // The path integrated on a fixed 1/60 s grid, so a frame's place does not depend on which
+    // frames came before: the last grid point reached and the motion up to it.
+    int path_steps_ = 0;
+    animation::Motion path_{};
     engine::Camera base_camera_;
     glm::mat4 world_{1.0f};
     glm::vec3 look_target_{0.0f};

@@ -40,6 +40,11 @@ target_compile_definitions(motion_command_tests PRIVATE
   SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
 gtest_discover_tests(motion_command_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "render;motion" TIMEOUT 300)
 
+# The --motion demo scene itself (issue 14): the path, the turn, the feet on the step.
+add_executable(motion_scene_tests motion_scene_tests.cpp)
+target_link_libraries(motion_scene_tests PRIVATE sinew_scene sinew::platform GTest::gtest_main)
+gtest_discover_tests(motion_scene_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "render;motion" TIMEOUT 300)
+
 # 09_lightmaps and `sinew bake` (issue 16): frames, the baked/real-time agreement, the cache, bad input.
 add_executable(lightmap_render_tests lightmap_sample_tests.cpp process.cpp)
 target_link_libraries(lightmap_render_tests PRIVATE sinew::engine sinew_tooling GTest::gtest_main GTest::gmock)
