@@ -156,11 +156,11 @@ glm::quat rotation(glm::vec3 axis, float degrees) { return glm::angleAxis(glm::r
 
 using PoseFunction = std::function<void(float phase, std::array<glm::quat, joint_count>& r, glm::vec3& hips_offset)>;
 
-// Samples a pose function at 30 keys per second into linear tracks; rotation tracks only for
-// joints the function moves, translation only for the hips.
-Clip bake(const char* name, float duration, const PoseFunction& pose) {
+// Samples a pose function at `rate` keys per second into linear tracks; rotation tracks only
+// for joints the function moves, translation only for the hips.
+Clip bake(const char* name, float duration, const PoseFunction& pose, float rate = 30.0f) {
     Clip clip(name, duration, joint_count);
-    const int keys = int(std::lround(duration * 30.0f)) + 1;
+    const int keys = int(std::lround(duration * rate)) + 1;
     const auto n = static_cast<std::size_t>(keys);
     std::vector<float> times(n);
     std::vector<std::array<glm::quat, joint_count>> rotations(n);
@@ -186,25 +186,71 @@ Clip bake(const char* name, float duration, const PoseFunction& pose) {
     return clip;
 }
 
+// The walk's feet: each is down, flat, for half the cycle from its touchdown (the left at
+// 0.05 s, the right at 0.55 s), moving back at the body's speed (stride / 2 in half a second),
+// so with the walk's root motion (make_walk_motion) a foot that is down stays where it landed.
+// In the swing it comes forward on a cubic whose ends keep that speed, lifted by up to 7 cm.
+// Model space, the ankle's height and its Z.
+constexpr float half_stride = 0.3487f;  // how far a foot moves back while down
+constexpr float ankle_height = 0.08f;   // the ankle above the ground at rest (see joint_specs)
+
+struct FootTarget {
+    float y, z;
+    float toe_down;  // degrees of toe-down pitch in the swing
+};
+
+FootTarget foot_path(float cycle, float touchdown) {
+    const float u = cycle - touchdown - std::floor(cycle - touchdown);  // 0 at touchdown
+    if (u < 0.5f) {
+        const float s = u / 0.5f;
+        return {ankle_height, half_stride * (0.5f - s), 0.0f};
+    }
+    const float v = (u - 0.5f) / 0.5f, v2 = v * v, v3 = v2 * v;
+    // Hermite from -L/2 to +L/2 with dz/dv = -L at both ends (the stance's speed).
+    const float z = (2 * v3 - 3 * v2 + 1) * -0.5f * half_stride + (v3 - 2 * v2 + v) * -half_stride +
+                    (-2 * v3 + 3 * v2) * 0.5f * half_stride + (v3 - v2) * -half_stride;
+    const float lift = std::sin(glm::pi<float>() * v);
+    return {ankle_height + 0.07f * lift * lift, z, 12.0f * lift};
+}
+
+// A leg of the demo in its sagittal plane: thigh and knee angles (degrees about +X, a positive
+// turn swings a hanging limb back) that put the ankle at (y, z) from a hip socket at (hip_y, 0),
+// the knee bending forward; a target beyond reach straightens the leg toward it.
+void leg_angles(float hip_y, float y, float z, float& thigh, float& knee) {
+    constexpr float a = 0.44f, b = 0.42f;  // thigh and shin (joint_specs)
+    const float dy = y - hip_y, dz = z;
+    const float d = std::min(std::sqrt(dy * dy + dz * dz), 0.9999f * (a + b));
+    const float line = std::atan2(-dz, -dy);  // the hip-to-ankle line's swing
+    const float at_hip = std::acos(std::clamp((a * a + d * d - b * b) / (2 * a * d), -1.0f, 1.0f));
+    const float at_knee = std::acos(std::clamp((a * a + b * b - d * d) / (2 * a * b), -1.0f, 1.0f));
+    thigh = glm::degrees(line - at_hip);
+    knee = glm::degrees(glm::pi<float>() - at_knee);
+}
+
 void walk(float p, std::array<glm::quat, joint_count>& r, glm::vec3& hips_offset) {
-    const float s = std::sin(p), c = std::cos(p);
+    const float cycle = p / glm::two_pi<float>();
     const glm::vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
-    // A positive turn about +X swings a hanging limb backwards (towards -Z).
-    r[l_thigh] = rotation(x, -28.0f * s);
-    r[r_thigh] = rotation(x, 28.0f * s);
-    r[l_shin] = rotation(x, 8.0f + 32.0f * std::max(0.0f, std::sin(p - 0.8f)));
-    r[r_shin] = rotation(x, 8.0f + 32.0f * std::max(0.0f, std::sin(p + glm::pi<float>() - 0.8f)));
-    r[l_foot] = rotation(x, -10.0f * s);
-    r[r_foot] = rotation(x, 10.0f * s);
+    // The hips lowest when both feet are down, highest over the standing foot (1.8 cm).
+    hips_offset = {0.0f, -0.026f - 0.009f * std::cos(2.0f * glm::two_pi<float>() * (cycle - 0.05f)), 0.0f};
+    const float hip_y = joint_specs[hips].offset.y + hips_offset.y + joint_specs[l_thigh].offset.y;
+    const int thighs[] = {l_thigh, r_thigh}, shins[] = {l_shin, r_shin}, feet[] = {l_foot, r_foot};
+    const float touchdowns[] = {0.05f, 0.55f};
+    for (int i = 0; i < 2; ++i) {
+        const FootTarget t = foot_path(cycle, touchdowns[i]);
+        float thigh = 0.0f, knee = 0.0f;
+        leg_angles(hip_y, t.y, t.z, thigh, knee);
+        r[std::size_t(thighs[i])] = rotation(x, thigh);
+        r[std::size_t(shins[i])] = rotation(x, knee);
+        r[std::size_t(feet[i])] = rotation(x, t.toe_down - thigh - knee);  // flat while down
+    }
+    // Arms and chest against the legs: the left arm back when the left foot lands.
+    const float s = std::cos(glm::two_pi<float>() * (cycle - 0.05f));
     r[l_upper_arm] = rotation(x, 22.0f * s) * rotation(z, 6.0f);
     r[r_upper_arm] = rotation(x, -22.0f * s) * rotation(z, -6.0f);
     r[l_forearm] = rotation(x, -18.0f - 10.0f * s);
     r[r_forearm] = rotation(x, -18.0f + 10.0f * s);
-    r[hips] = rotation(y, 6.0f * s);
-    r[chest] = rotation(y, -9.0f * s) * rotation(x, 4.0f);
-    r[head] = rotation(y, 3.0f * s);
-    hips_offset = {0.0f, 0.025f * std::cos(2.0f * p) - 0.02f, 0.0f};
-    (void)c;
+    r[chest] = rotation(y, 9.0f * s) * rotation(x, 4.0f);
+    r[head] = rotation(y, -3.0f * s);
 }
 
 void idle(float p, std::array<glm::quat, joint_count>& r, glm::vec3& hips_offset) {
@@ -290,7 +336,9 @@ Model make_character() {
     Model model;
     model.source = "demo character";
     model.skeleton = Skeleton(std::move(names), std::move(parents), std::move(rest), std::move(inverse_bind));
-    model.clips.push_back(bake("walk", 1.0f, walk));
+    // 60 keys a second: a key at each touchdown and lift (0.05 s, 0.55 s), so the feet that are
+    // down move back exactly as the walk's motion moves the body.
+    model.clips.push_back(bake("walk", 1.0f, walk, 60.0f));
     // Footsteps: a foot's contact track is 1 from its touchdown (the ankle's lowest point, at
     // 0.047 s for the left foot and 0.547 s for the right, authored as 0.05 and 0.55) until the
     // other foot's. The rising edges are the footstep events.
@@ -319,9 +367,10 @@ std::vector<float> upper_body_mask(const Skeleton& skeleton) {
 }
 
 MotionTrack make_walk_motion() {
-    // The walk is in place: while a foot is in contact (0.05 s to 0.55 s) its ankle moves back
-    // by 0.3487 along -Z, so the body moves forward by twice that per loop, evenly.
-    constexpr float stride = 2.0f * 0.3487f;
+    // The walk is in place: while a foot is down (the left from 0.05 s to 0.55 s, the right the
+    // other half) its ankle moves back along -Z by half_stride at a constant speed, so the body
+    // moves forward by twice that per loop, evenly, and a foot that is down stays put.
+    constexpr float stride = 2.0f * half_stride;
     return MotionTrack("walk", 1.0f, {0.0f, 1.0f}, {glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, stride)}, {0.0f, 0.0f});
 }
 

@@ -219,12 +219,11 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
 
 // The height of what is under a world point: the ground (y = 0 under the demo) or the top of a
 // closed box low enough to step on, reached over 15 cm each side of the box's border (a smooth
-// step of the distance inside its footprint), so a foot that crosses the border rises or sinks
-// with its motion instead of jumping by the box's height in a frame. The demo's walk is
-// sinusoidal: its feet still move while down, and cross the border that way too. Measured on
-// the --motion path at 60 frames a second, the largest move of an ankle in a frame is 6.7 cm
-// (a swinging foot moves 5.4 cm on flat ground); with a hard border it was 12.7 cm, and with
-// 6 cm and 10 cm each side about 10 cm and 7.6 cm.
+// step of the distance inside its footprint), so a swinging foot that crosses the border rises
+// or sinks with its motion instead of jumping by the box's height in a frame. Measured on the
+// --motion path at 60 frames a second, the largest move of an ankle in a frame: 4.3 cm (3.5 cm
+// for a swinging foot on flat ground); with a hard border 15 cm, with 6 cm and 10 cm each side
+// 6.8 cm and 5.1 cm.
 float Scene::ground_height(glm::vec3 p) const {
     constexpr float edge = 0.15f;
     float height = 0.0f;

@@ -117,8 +117,8 @@ TEST(MotionScene, TheFeetArePlantedOnTheStepAndNeverJump) {
     // On the step the feet stand on its top: their planted height above it, within 1 cm.
     EXPECT_NEAR(step_low - step_top, flat_low, 0.01f);
     // A foot moves with the walk: over the step and in the turn never more in a 60th of a
-    // second than 1.3 times a swinging foot on flat ground (5.4 cm; 6.7 cm measured, the rise
-    // onto the step added); over a hard edge a foot jumped by the step's height (12.7 cm).
+    // second than 1.3 times a swinging foot on flat ground (3.5 cm; 4.3 cm measured, the rise
+    // onto the step added); over a hard edge a foot jumped by the step's height (15 cm).
     EXPECT_GT(flat_move, 0.03f);
-    EXPECT_LT(largest_move, 1.3f * flat_move);
+    EXPECT_LT(largest_move, 1.3f * flat_move) << "on flat ground " << flat_move;
 }

@@ -14,6 +14,7 @@
 #include <glm/gtc/constants.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <string>
@@ -771,7 +772,7 @@ TEST(RootMotion, BadInputNamesTheProblem) {
     EXPECT_FALSE((RootMotionJob{nullptr, 0.0, 1.0, Wrap::loop, &m}.run()));
 }
 
-TEST(RootMotion, TheDemoWalkMovesAsFarAsItsPlantedFeetSlide) {
+TEST(RootMotion, TheDemoWalkMovesAsFarAsItsFeetGoBackAndADownFootStaysPut) {
     const MotionTrack motion = sinew::demo::make_walk_motion();
     // While in contact (between the footstep events), each ankle slides back along -Z.
     const Clip& walk = demo().clips[0];
@@ -789,6 +790,17 @@ TEST(RootMotion, TheDemoWalkMovesAsFarAsItsPlantedFeetSlide) {
         const float lift = down->time + 0.5f;
         slide += joint_model(demo(), walk, joint(foot), down->time)[3].z -
                  joint_model(demo(), walk, joint(foot), lift > 1.0f ? lift - 1.0f : lift)[3].z;
+        // Carried by the walk's motion, a foot that is down stays where it landed (the ankle
+        // within 1 mm), at 240 samples a second.
+        glm::vec3 low(1e9f), high(-1e9f);
+        for (int i = 0; i <= 120; ++i) {
+            const float t = down->time + 0.5f * float(i) / 120.0f;
+            const glm::vec3 ankle(joint_model(demo(), walk, joint(foot), t > 1.0f ? t - 1.0f : t)[3]);
+            const glm::vec3 world = ankle + motion.at(t).translation;
+            low = glm::min(low, world);
+            high = glm::max(high, world);
+        }
+        EXPECT_LT(glm::length(high - low), 1e-3f) << foot << " slides by " << glm::length(high - low) << " m while down";
     }
     EXPECT_NEAR(motion.cycle().translation.z, slide, 1e-3f);
     expect_near(motion.at(3.0).translation, {0, 0, 3.0f * slide}, 3e-3f);
@@ -932,16 +944,16 @@ TEST(TrackTriggering, TheDemoFootstepsFallOnEachFootsLowestPoint) {
     for (const char* foot : {"l_foot", "r_foot"}) {
         const FloatTrack* contact = walk.find_float_track(foot[0] == 'l' ? "left_foot_contact" : "right_foot_contact");
         ASSERT_NE(contact, nullptr);
-        // The ankle's lowest point over one loop, to a millisecond.
-        float lowest = 1e9f, when = 0.0f;
-        for (int i = 0; i < 1000; ++i) {
-            const float t = float(i) / 1000.0f;
-            const float y = joint_model(demo(), walk, joint(foot), t)[3].y;
-            if (y < lowest) {
-                lowest = y;
-                when = t;
-            }
-        }
+        // When the ankle reaches its lowest height over one loop (a foot that is down is flat:
+        // the first millisecond within 0.5 mm of the lowest), after being more than 1 cm above.
+        std::vector<float> heights(1000);
+        for (int i = 0; i < 1000; ++i) heights[std::size_t(i)] = joint_model(demo(), walk, joint(foot), float(i) / 1000.0f)[3].y;
+        const float lowest = *std::min_element(heights.begin(), heights.end());
+        float when = -1.0f;
+        for (int i = 0; i < 2000 && when < 0.0f; ++i)
+            if (heights[std::size_t(i % 1000)] <= lowest + 5e-4f && heights[std::size_t((i + 999) % 1000)] > lowest + 5e-4f &&
+                *std::max_element(heights.begin(), heights.end()) > lowest + 0.01f)
+                when = float(i % 1000) / 1000.0f;
         const auto e = edges_of(*contact, 0.0f, 1.0f);
         int steps = 0;
         for (const auto& edge : e) {
