@@ -44,18 +44,6 @@ bool to_dual_quaternions(std::span<const glm::mat4> palette, std::span<DualQuat>
     return true;
 }
 
-bool SkinningJob::validate() const {
-    std::size_t n = positions.size();
-    if (out_positions.size() < n || joint_slots.size() < n || weights.size() < n) return false;
-    if (!normals.empty() && (normals.size() < n || out_normals.size() < n)) return false;
-    std::size_t slots = method == SkinningMethod::linear ? palette.size() : dual_quaternions.size();
-    if (slots == 0) return false;
-    for (std::size_t v = 0; v < n; ++v)
-        for (int i = 0; i < 4; ++i)
-            if (joint_slots[v][i] >= slots) return false;
-    return true;
-}
-
 namespace {
 
 // ---- linear blend, a block of 4 or 8 vertices at a time ----
@@ -153,15 +141,40 @@ SINEW_INLINE void store_xyz(float* p, const f8& x, const f8& y, const f8& z) {
 }
 #endif
 
-// Position and unit normal from the blended matrices e[row][column], one vertex per lane.
-// recip(len2, out) sets out = 1 / sqrt(len2) lane by lane (the caller's instruction set).
-template <bool Normals, class V, class I, class Recip>
-SINEW_INLINE void transform_block(const V (&e)[3][4], const float* pos, const float* nrm, float* out_p, float* out_n,
-                                  Recip recip) {
+SINEW_INLINE void loadv(const float* p, f4& v) { v = load4(p); }
+SINEW_INLINE void storev(float* p, const f4& v) { std::memcpy(p, &v, sizeof v); }
+#if SINEW_HAVE_AVX2
+SINEW_INLINE void loadv(const float* p, f8& v) { v = load8(p); }
+SINEW_INLINE void storev(float* p, const f8& v) { std::memcpy(p, &v, sizeof v); }
+#endif
+
+// One block's vertex data, packed: 3 floats a position, normal and tangent, the tangents'
+// handedness apart (1 float a vertex). Normals and tangents are null when not skinned.
+struct BlockIo {
+    const float* pos;
+    const float* nrm;
+    const float* tan;
+    const float* tan_w;
+    float* out_p;
+    float* out_n;
+    float* out_t;
+    float* out_tw;
+};
+
+// Position, unit normal and unit tangent from the blended matrices e[row][column], one vertex
+// per lane. recip(len2, out) sets out = 1 / sqrt(len2) lane by lane (the caller's
+// instruction set).
+template <bool Normals, bool Tangents, class V, class I, class Recip>
+SINEW_INLINE void transform_block(const V (&e)[3][4], const BlockIo& io, Recip recip) {
+    static_assert(Normals || !Tangents);
     V px, py, pz;
-    load_xyz(pos, px, py, pz);
-    V nx, ny, nz;
-    if constexpr (Normals) load_xyz(nrm, nx, ny, nz);
+    load_xyz(io.pos, px, py, pz);
+    V nx, ny, nz, tx, ty, tz, tw;
+    if constexpr (Normals) load_xyz(io.nrm, nx, ny, nz);
+    if constexpr (Tangents) {
+        load_xyz(io.tan, tx, ty, tz);
+        loadv(io.tan_w, tw);
+    }
     const V qx = e[0][0] * px + e[0][1] * py + e[0][2] * pz + e[0][3];
     const V qy = e[1][0] * px + e[1][1] * py + e[1][2] * pz + e[1][3];
     const V qz = e[2][0] * px + e[2][1] * py + e[2][2] * pz + e[2][3];
@@ -184,35 +197,52 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const float* pos, const fl
         // 0 for a zero (or NaN) length; a mirrored blend (det < 0) flips the cofactor's
         // normal, so flip it back.
         const V zero{};
-        const V scale = V((I(len2 > zero) & I(inv)) ^ (I(det < zero) & (I{} + INT32_MIN)));
-        store_xyz(out_n, rx * scale, ry * scale, rz * scale);
+        const I mirrored = I(det < zero) & (I{} + INT32_MIN);  // the sign bit where det < 0
+        const V scale = V((I(len2 > zero) & I(inv)) ^ mirrored);
+        store_xyz(io.out_n, rx * scale, ry * scale, rz * scale);
+        if constexpr (Tangents) {
+            // Like positions (the blended 3x3), normalised. The skinned frame stays
+            // orthogonal (n'.t' = n.t), and a mirror turns cross(n', t') against the skinned
+            // bitangent: the handedness flips with det's sign.
+            const V ux = e[0][0] * tx + e[0][1] * ty + e[0][2] * tz;
+            const V uy = e[1][0] * tx + e[1][1] * ty + e[1][2] * tz;
+            const V uz = e[2][0] * tx + e[2][1] * ty + e[2][2] * tz;
+            const V tlen2 = ux * ux + uy * uy + uz * uz;
+            V tinv;
+            recip(tlen2, tinv);
+            const V tscale = V(I(tlen2 > zero) & I(tinv));
+            store_xyz(io.out_t, ux * tscale, uy * tscale, uz * tscale);
+            storev(io.out_tw, V(I(tw) ^ mirrored));
+        }
     }
-    store_xyz(out_p, qx, qy, qz);
+    store_xyz(io.out_p, qx, qy, qz);
 }
 
-// A block reads all of its input before it writes, so in-place skinning works.
-template <bool Normals>
+// A block reads all of its input before it writes, so in-place skinning works. K influences
+// a vertex (4 or 8; fewer are padded with zero weights).
+template <int K, bool Normals, bool Tangents>
 SINEW_INLINE void skin_block4(const float* pal, std::uint32_t last, const std::uint16_t* slots, const float* weights,
-                              const float* pos, const float* nrm, float* out_p, float* out_n) {
+                              const BlockIo& io) {
     f4 blended[4][4];  // [vertex][column]
 #pragma GCC unroll 4
     for (int k = 0; k < 4; ++k) {
-        const std::uint16_t* s = slots + 4 * k;
+        const std::uint16_t* s = slots + K * k;
         const float* m0 = pal + 16 * std::min<std::uint32_t>(s[0], last);
-        const float* m1 = pal + 16 * std::min<std::uint32_t>(s[1], last);
-        const float* m2 = pal + 16 * std::min<std::uint32_t>(s[2], last);
-        const float* m3 = pal + 16 * std::min<std::uint32_t>(s[3], last);
-        const f4 w0 = splat(weights[4 * k]), w1 = splat(weights[4 * k + 1]), w2 = splat(weights[4 * k + 2]),
-                 w3 = splat(weights[4 * k + 3]);
+        const f4 w0 = splat(weights[K * k]);
 #pragma GCC unroll 4
-        for (int c = 0; c < 4; ++c)
-            blended[k][c] = load4(m0 + 4 * c) * w0 + load4(m1 + 4 * c) * w1 + load4(m2 + 4 * c) * w2 +
-                            load4(m3 + 4 * c) * w3;
+        for (int c = 0; c < 4; ++c) blended[k][c] = load4(m0 + 4 * c) * w0;
+#pragma GCC unroll 8
+        for (int i = 1; i < K; ++i) {
+            const float* m = pal + 16 * std::min<std::uint32_t>(s[i], last);
+            const f4 w = splat(weights[K * k + i]);
+#pragma GCC unroll 4
+            for (int c = 0; c < 4; ++c) blended[k][c] += load4(m + 4 * c) * w;
+        }
     }
     f4 e[3][4];
     for (int c = 0; c < 4; ++c)
         transpose3(blended[0][c], blended[1][c], blended[2][c], blended[3][c], e[0][c], e[1][c], e[2][c]);
-    transform_block<Normals, f4, i4>(e, pos, nrm, out_p, out_n, [](const f4& len2, f4& inv) {
+    transform_block<Normals, Tangents, f4, i4>(e, io, [](const f4& len2, f4& inv) {
 #if defined(__SSE__)
         inv = splat(1.0f) / f4(_mm_sqrt_ps(len2));
 #else
@@ -223,22 +253,25 @@ SINEW_INLINE void skin_block4(const float* pal, std::uint32_t last, const std::u
 
 #if SINEW_HAVE_AVX2
 // 8 vertices; a vertex's blended columns as two 8-float vectors, c0|c1 and c2|c3.
-template <bool Normals>
+template <int K, bool Normals, bool Tangents>
 SINEW_INLINE SINEW_AVX2 void skin_block8(const float* pal, std::uint32_t last, const std::uint16_t* slots,
-                                         const float* weights, const float* pos, const float* nrm, float* out_p,
-                                         float* out_n) {
+                                         const float* weights, const BlockIo& io) {
     f8 blended[2][8];  // [column pair][vertex]
 #pragma GCC unroll 8
     for (int k = 0; k < 8; ++k) {
-        const std::uint16_t* s = slots + 4 * k;
+        const std::uint16_t* s = slots + K * k;
         const float* m0 = pal + 16 * std::min<std::uint32_t>(s[0], last);
-        const float* m1 = pal + 16 * std::min<std::uint32_t>(s[1], last);
-        const float* m2 = pal + 16 * std::min<std::uint32_t>(s[2], last);
-        const float* m3 = pal + 16 * std::min<std::uint32_t>(s[3], last);
-        const f8 w0 = f8{} + weights[4 * k], w1 = f8{} + weights[4 * k + 1], w2 = f8{} + weights[4 * k + 2],
-                 w3 = f8{} + weights[4 * k + 3];
-        blended[0][k] = load8(m0) * w0 + load8(m1) * w1 + load8(m2) * w2 + load8(m3) * w3;
-        blended[1][k] = load8(m0 + 8) * w0 + load8(m1 + 8) * w1 + load8(m2 + 8) * w2 + load8(m3 + 8) * w3;
+        const f8 w0 = f8{} + weights[K * k];
+        f8 lo = load8(m0) * w0, hi = load8(m0 + 8) * w0;
+#pragma GCC unroll 8
+        for (int i = 1; i < K; ++i) {
+            const float* m = pal + 16 * std::min<std::uint32_t>(s[i], last);
+            const f8 w = f8{} + weights[K * k + i];
+            lo += load8(m) * w;
+            hi += load8(m + 8) * w;
+        }
+        blended[0][k] = lo;
+        blended[1][k] = hi;
     }
     f8 e[3][4];
     for (int pair = 0; pair < 2; ++pair) {
@@ -251,101 +284,204 @@ SINEW_INLINE SINEW_AVX2 void skin_block8(const float* pal, std::uint32_t last, c
             e[row][2 * pair + 1] = high_lanes(a[row], b[row]);
         }
     }
-    transform_block<Normals, f8, i8>(e, pos, nrm, out_p, out_n, [](const f8& len2, f8& inv) SINEW_AVX2 {
+    transform_block<Normals, Tangents, f8, i8>(e, io, [](const f8& len2, f8& inv) SINEW_AVX2 {
         inv = (f8{} + 1.0f) / f8(_mm256_sqrt_ps(len2));
     });
 }
 #endif
 
-struct LinearArgs {
-    const float* palette;  // 16 floats a slot
-    std::uint32_t last;    // highest slot
-    const std::uint16_t* slots;
-    const float* weights;
-    const float* positions;
-    const float* normals;  // null: positions only
-    float* out_positions;
-    float* out_normals;
+// Both layouts, resolved: byte pointers and byte strides.
+struct Layout {
+    int influences;
+    const unsigned char *slots, *weights, *pos, *nrm, *tan;
+    unsigned char *out_p, *out_n, *out_t;
+    std::size_t slots_stride, weights_stride, pos_stride, nrm_stride, tan_stride, out_p_stride, out_n_stride,
+        out_t_stride;
     std::size_t count;
 };
 
-// block(slots, weights, positions, normals, out positions, out normals) skins `width`
-// vertices; the last 1 to width - 1 go through a padded block, so that they get the same
-// arithmetic.
-template <int width, bool Normals, class Block>
-SINEW_INLINE void skin_blocks(const LinearArgs& args, Block block) {
-    const LinearArgs a = args;  // a copy: the output stores could alias `args`, not locals
-    const std::size_t full = a.count - a.count % width;
-    for (std::size_t v = 0; v < full; v += width)
-        block(a.slots + 4 * v, a.weights + 4 * v, a.positions + 3 * v, Normals ? a.normals + 3 * v : nullptr,
-              a.out_positions + 3 * v, Normals ? a.out_normals + 3 * v : nullptr);
-    const std::size_t rest = a.count - full;
-    if (rest == 0) return;
-    std::uint16_t slots[4 * width];
-    float weights[4 * width], pos[3 * width], nrm[3 * width], out_p[3 * width], out_n[3 * width];
-    for (std::size_t k = 0; k < std::size_t(width); ++k) {
-        const std::size_t v = full + std::min(k, rest - 1);
-        std::memcpy(slots + 4 * k, a.slots + 4 * v, 4 * sizeof(std::uint16_t));
-        std::memcpy(weights + 4 * k, a.weights + 4 * v, 4 * sizeof(float));
-        std::memcpy(pos + 3 * k, a.positions + 3 * v, 3 * sizeof(float));
-        if (Normals) std::memcpy(nrm + 3 * k, a.normals + 3 * v, 3 * sizeof(float));
+Layout layout_of(const SkinningJob& job) {
+    Layout l{};
+    const SkinningStreams& s = job.streams;
+    if (s.positions) {
+        const std::size_t k = std::size_t(s.influences);
+        auto stride = [](std::size_t given, std::size_t element) { return given ? given : element; };
+        l.influences = s.influences;
+        l.slots = reinterpret_cast<const unsigned char*>(s.joint_slots);
+        l.weights = reinterpret_cast<const unsigned char*>(s.weights);
+        l.pos = reinterpret_cast<const unsigned char*>(s.positions);
+        l.nrm = reinterpret_cast<const unsigned char*>(s.normals);
+        l.tan = s.normals ? reinterpret_cast<const unsigned char*>(s.tangents) : nullptr;
+        l.out_p = reinterpret_cast<unsigned char*>(s.out_positions);
+        l.out_n = l.nrm ? reinterpret_cast<unsigned char*>(s.out_normals) : nullptr;
+        l.out_t = l.tan ? reinterpret_cast<unsigned char*>(s.out_tangents) : nullptr;
+        l.slots_stride = stride(s.joint_slots_stride, 2 * k);
+        l.weights_stride = stride(s.weights_stride, 4 * k);
+        l.pos_stride = stride(s.positions_stride, 12);
+        l.nrm_stride = stride(s.normals_stride, 12);
+        l.tan_stride = stride(s.tangents_stride, 16);
+        l.out_p_stride = stride(s.out_positions_stride, 12);
+        l.out_n_stride = stride(s.out_normals_stride, 12);
+        l.out_t_stride = stride(s.out_tangents_stride, 16);
+        l.count = s.vertex_count;
+        return l;
     }
-    block(slots, weights, pos, nrm, out_p, out_n);
-    std::memcpy(a.out_positions + 3 * full, out_p, 3 * rest * sizeof(float));
-    if (Normals) std::memcpy(a.out_normals + 3 * full, out_n, 3 * rest * sizeof(float));
-}
-
-template <bool Normals>
-void skin_linear4(const LinearArgs& a) {
-    skin_blocks<4, Normals>(a, [&](const std::uint16_t* s, const float* w, const float* p, const float* n, float* op,
-                                   float* on) { skin_block4<Normals>(a.palette, a.last, s, w, p, n, op, on); });
-}
-
-#if SINEW_HAVE_AVX2
-template <bool Normals>
-SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
-    skin_blocks<8, Normals>(a, [&](const std::uint16_t* s, const float* w, const float* p, const float* n, float* op,
-                                   float* on) SINEW_AVX2 { skin_block8<Normals>(a.palette, a.last, s, w, p, n, op, on); });
-}
-#endif
-
-template <bool Normals>
-void skin_linear_dispatch(const LinearArgs& a) {
-#if SINEW_HAVE_AVX2
-    if (avx2_fma_active()) return skin_linear8<Normals>(a);
-#endif
-    skin_linear4<Normals>(a);
-}
-
-void skin_linear(const SkinningJob& job) {
     static_assert(sizeof(glm::u16vec4) == 8 && sizeof(glm::vec4) == 16 && sizeof(glm::vec3) == 12 &&
                   sizeof(glm::mat4) == 64);
+    const std::size_t n = job.positions.size();
     const bool with_normals = !job.normals.empty();
-    const LinearArgs a{&job.palette[0][0][0],
-                       std::uint32_t(job.palette.size() - 1),
-                       &job.joint_slots[0].x,
-                       &job.weights[0].x,
-                       &job.positions[0].x,
-                       with_normals ? &job.normals[0].x : nullptr,
-                       &job.out_positions[0].x,
-                       with_normals ? &job.out_normals[0].x : nullptr,
-                       job.positions.size()};
-    if (with_normals)
-        skin_linear_dispatch<true>(a);
-    else
-        skin_linear_dispatch<false>(a);
+    l.influences = 4;
+    if (n != 0) {
+        l.slots = reinterpret_cast<const unsigned char*>(&job.joint_slots[0].x);
+        l.weights = reinterpret_cast<const unsigned char*>(&job.weights[0].x);
+        l.pos = reinterpret_cast<const unsigned char*>(&job.positions[0].x);
+        l.out_p = reinterpret_cast<unsigned char*>(&job.out_positions[0].x);
+        if (with_normals) {
+            l.nrm = reinterpret_cast<const unsigned char*>(&job.normals[0].x);
+            l.out_n = reinterpret_cast<unsigned char*>(&job.out_normals[0].x);
+        }
+    }
+    l.slots_stride = 8;
+    l.weights_stride = 16;
+    l.pos_stride = l.nrm_stride = l.out_p_stride = l.out_n_stride = 12;
+    l.tan_stride = l.out_t_stride = 16;
+    l.count = n;
+    return l;
 }
 
-void skin_dual_quaternion(const SkinningJob& job) {
-    const std::size_t n = job.positions.size();
+struct LinearArgs {
+    const float* palette;  // 16 floats a slot
+    std::uint32_t last;    // highest slot
+    Layout l;
+};
+
+// Packed already: the blocks read and write the caller's arrays directly.
+bool packed(const Layout& l, int K) {
+    return l.influences == K && l.slots_stride == 2 * std::size_t(K) && l.weights_stride == 4 * std::size_t(K) &&
+           l.pos_stride == 12 && l.out_p_stride == 12 && (!l.nrm || (l.nrm_stride == 12 && l.out_n_stride == 12)) &&
+           !l.tan;
+}
+
+// block(slots, weights, io) skins `width` vertices of K influences. The packed layout goes
+// straight through but for its last 1 to width - 1 vertices; other layouts (strides, other
+// influence counts, tangents) are gathered a block at a time into packed arrays and scattered
+// back. Short blocks are padded with copies of the last vertex, so that every vertex gets the
+// same arithmetic.
+template <int width, int K, bool Normals, bool Tangents, class Block>
+SINEW_INLINE void skin_blocks(const LinearArgs& args, Block block) {
+    const Layout l = args.l;  // a copy: the output stores could alias `args`, not locals
+    std::size_t v = 0;
+    if (packed(l, K)) {
+        const std::size_t full = l.count - l.count % width;
+        for (; v < full; v += width) {
+            const BlockIo io{reinterpret_cast<const float*>(l.pos + 12 * v),
+                             Normals ? reinterpret_cast<const float*>(l.nrm + 12 * v) : nullptr,
+                             nullptr,
+                             nullptr,
+                             reinterpret_cast<float*>(l.out_p + 12 * v),
+                             Normals ? reinterpret_cast<float*>(l.out_n + 12 * v) : nullptr,
+                             nullptr,
+                             nullptr};
+            block(reinterpret_cast<const std::uint16_t*>(l.slots + 2 * K * v),
+                  reinterpret_cast<const float*>(l.weights + 4 * K * v), io);
+        }
+    }
+    const std::size_t k_in = std::size_t(l.influences);
+    std::uint16_t slots[K * width];
+    float weights[K * width], pos[3 * width], nrm[3 * width], tan[3 * width], tan_w[width];
+    float out_p[3 * width], out_n[3 * width], out_t[3 * width], out_tw[width];
+    const BlockIo io{pos, nrm, tan, tan_w, out_p, out_n, out_t, out_tw};
+    for (; v < l.count; v += width) {
+        const std::size_t rest = std::min<std::size_t>(width, l.count - v);
+        for (std::size_t k = 0; k < std::size_t(width); ++k) {
+            const std::size_t u = v + std::min(k, rest - 1);
+            std::memcpy(slots + K * k, l.slots + l.slots_stride * u, k_in * sizeof(std::uint16_t));
+            std::memcpy(weights + K * k, l.weights + l.weights_stride * u, k_in * sizeof(float));
+            for (std::size_t i = k_in; i < std::size_t(K); ++i) {  // padding: the first slot, weight 0
+                slots[K * k + i] = slots[K * k];
+                weights[K * k + i] = 0.0f;
+            }
+            std::memcpy(pos + 3 * k, l.pos + l.pos_stride * u, 3 * sizeof(float));
+            if (Normals) std::memcpy(nrm + 3 * k, l.nrm + l.nrm_stride * u, 3 * sizeof(float));
+            if (Tangents) {
+                std::memcpy(tan + 3 * k, l.tan + l.tan_stride * u, 3 * sizeof(float));
+                std::memcpy(tan_w + k, l.tan + l.tan_stride * u + 12, sizeof(float));
+            }
+        }
+        block(slots, weights, io);
+        for (std::size_t k = 0; k < rest; ++k) {
+            std::memcpy(l.out_p + l.out_p_stride * (v + k), out_p + 3 * k, 3 * sizeof(float));
+            if (Normals) std::memcpy(l.out_n + l.out_n_stride * (v + k), out_n + 3 * k, 3 * sizeof(float));
+            if (Tangents) {
+                std::memcpy(l.out_t + l.out_t_stride * (v + k), out_t + 3 * k, 3 * sizeof(float));
+                std::memcpy(l.out_t + l.out_t_stride * (v + k) + 12, out_tw + k, sizeof(float));
+            }
+        }
+    }
+}
+
+template <int K, bool Normals, bool Tangents>
+void skin_linear4(const LinearArgs& a) {
+    skin_blocks<4, K, Normals, Tangents>(a, [&](const std::uint16_t* s, const float* w, const BlockIo& io) {
+        skin_block4<K, Normals, Tangents>(a.palette, a.last, s, w, io);
+    });
+}
+
+#if SINEW_HAVE_AVX2
+template <int K, bool Normals, bool Tangents>
+SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
+    skin_blocks<8, K, Normals, Tangents>(a, [&](const std::uint16_t* s, const float* w, const BlockIo& io) SINEW_AVX2 {
+        skin_block8<K, Normals, Tangents>(a.palette, a.last, s, w, io);
+    });
+}
+#endif
+
+template <int K, bool Normals, bool Tangents>
+void skin_linear_dispatch(const LinearArgs& a) {
+#if SINEW_HAVE_AVX2
+    if (avx2_fma_active()) return skin_linear8<K, Normals, Tangents>(a);
+#endif
+    skin_linear4<K, Normals, Tangents>(a);
+}
+
+template <int K>
+void skin_linear_k(const LinearArgs& a) {
+    if (a.l.tan)
+        skin_linear_dispatch<K, true, true>(a);
+    else if (a.l.nrm)
+        skin_linear_dispatch<K, true, false>(a);
+    else
+        skin_linear_dispatch<K, false, false>(a);
+}
+
+void skin_linear(const SkinningJob& job, const Layout& l) {
+    const LinearArgs a{&job.palette[0][0][0], std::uint32_t(job.palette.size() - 1), l};
+    // 1 to 4 influences run as 4 (padded with zero weights), 5 to 8 as 8.
+    if (l.influences <= 4)
+        skin_linear_k<4>(a);
+    else
+        skin_linear_k<8>(a);
+}
+
+void skin_dual_quaternion(const SkinningJob& job, const Layout& l) {
     const std::uint32_t last = std::uint32_t(job.dual_quaternions.size() - 1);
-    const bool with_normals = !job.normals.empty();
-    for (std::size_t v = 0; v < n; ++v) {
-        const glm::u16vec4 s = job.joint_slots[v];
-        const glm::vec4 w = job.weights[v];
-        const DualQuat& d0 = job.dual_quaternions[std::min<std::uint32_t>(s.x, last)];
-        glm::quat real = d0.real * w.x, dual = d0.dual * w.x;
-        for (int i = 1; i < 4; ++i) {
+    const int k_in = l.influences;
+    for (std::size_t v = 0; v < l.count; ++v) {
+        std::uint16_t s[8];
+        float w[8];
+        std::memcpy(s, l.slots + l.slots_stride * v, std::size_t(k_in) * sizeof(std::uint16_t));
+        std::memcpy(w, l.weights + l.weights_stride * v, std::size_t(k_in) * sizeof(float));
+        glm::vec3 p, n, t;
+        float handedness = 1.0f;
+        std::memcpy(&p, l.pos + l.pos_stride * v, sizeof p);
+        if (l.nrm) std::memcpy(&n, l.nrm + l.nrm_stride * v, sizeof n);
+        if (l.tan) {
+            std::memcpy(&t, l.tan + l.tan_stride * v, sizeof t);
+            std::memcpy(&handedness, l.tan + l.tan_stride * v + 12, sizeof handedness);
+        }
+        const DualQuat& d0 = job.dual_quaternions[std::min<std::uint32_t>(s[0], last)];
+        glm::quat real = d0.real * w[0], dual = d0.dual * w[0];
+        for (int i = 1; i < k_in; ++i) {
             if (w[i] == 0.0f) continue;
             const DualQuat& d = job.dual_quaternions[std::min<std::uint32_t>(s[i], last)];
             // Antipodal quaternions: blend along the short way round.
@@ -362,26 +498,81 @@ void skin_dual_quaternion(const SkinningJob& job) {
         real = real / len;
         dual = dual / len;
         // Translation t = 2 * dual * conjugate(real), after removing dual's part along real.
-        glm::quat t = dual * glm::conjugate(real) * 2.0f;
-        const glm::vec3 p = job.positions[v];
-        job.out_positions[v] = real * p + glm::vec3(t.x, t.y, t.z);
-        if (with_normals) job.out_normals[v] = glm::normalize(real * job.normals[v]);
+        const glm::quat tr = dual * glm::conjugate(real) * 2.0f;
+        const glm::vec3 out_p = real * p + glm::vec3(tr.x, tr.y, tr.z);
+        std::memcpy(l.out_p + l.out_p_stride * v, &out_p, sizeof out_p);
+        if (l.nrm) {
+            const glm::vec3 out_n = glm::normalize(real * n);
+            std::memcpy(l.out_n + l.out_n_stride * v, &out_n, sizeof out_n);
+        }
+        if (l.tan) {
+            const glm::vec3 out_t = glm::normalize(real * t);
+            std::memcpy(l.out_t + l.out_t_stride * v, &out_t, sizeof out_t);
+            std::memcpy(l.out_t + l.out_t_stride * v + 12, &handedness, sizeof handedness);
+        }
     }
+}
+
+// The checks run() makes (no slot scan); nullptr when fine.
+const char* shape_problem(const SkinningJob& job) {
+    const std::size_t slots = job.method == SkinningMethod::linear ? job.palette.size() : job.dual_quaternions.size();
+    if (slots == 0)
+        return job.method == SkinningMethod::linear ? "SkinningJob: linear skinning needs a palette"
+                                                    : "SkinningJob: dual-quaternion skinning needs dual_quaternions";
+    const SkinningStreams& s = job.streams;
+    if (!s.positions) {
+        const std::size_t n = job.positions.size();
+        if (job.out_positions.size() < n) return "SkinningJob: out_positions is shorter than positions";
+        if (job.joint_slots.size() < n || job.weights.size() < n)
+            return "SkinningJob: joint_slots or weights is shorter than positions";
+        if (!job.normals.empty() && (job.normals.size() < n || job.out_normals.size() < n))
+            return "SkinningJob: normals or out_normals is shorter than positions";
+        return nullptr;
+    }
+    if (s.influences < 1 || s.influences > 8) return "SkinningJob: streams.influences must be 1 to 8";
+    const std::size_t k = std::size_t(s.influences);
+    auto small = [](std::size_t stride, std::size_t element) { return stride != 0 && stride < element; };
+    if (small(s.joint_slots_stride, 2 * k)) return "SkinningJob: joint_slots_stride is smaller than influences slots";
+    if (small(s.weights_stride, 4 * k)) return "SkinningJob: weights_stride is smaller than influences weights";
+    if (small(s.positions_stride, 12) || small(s.out_positions_stride, 12))
+        return "SkinningJob: a positions stride is smaller than 3 floats";
+    if (s.normals && (small(s.normals_stride, 12) || small(s.out_normals_stride, 12)))
+        return "SkinningJob: a normals stride is smaller than 3 floats";
+    if (s.tangents && (small(s.tangents_stride, 16) || small(s.out_tangents_stride, 16)))
+        return "SkinningJob: a tangents stride is smaller than 4 floats";
+    if (s.vertex_count != 0) {
+        if (!s.joint_slots || !s.weights) return "SkinningJob: streams.joint_slots or streams.weights is missing";
+        if (!s.out_positions) return "SkinningJob: streams.out_positions is missing";
+        if (s.normals && !s.out_normals) return "SkinningJob: streams.out_normals is missing";
+        if (s.tangents && !s.normals) return "SkinningJob: tangents need normals";
+        if (s.tangents && !s.out_tangents) return "SkinningJob: streams.out_tangents is missing";
+    }
+    return nullptr;
 }
 
 }  // namespace
 
-bool SkinningJob::run() const {
-    std::size_t n = positions.size();
-    if (out_positions.size() < n || joint_slots.size() < n || weights.size() < n) return false;
-    if (!normals.empty() && (normals.size() < n || out_normals.size() < n)) return false;
-    if (method == SkinningMethod::linear) {
-        if (palette.empty()) return false;
-        if (n != 0) skin_linear(*this);
-    } else {
-        if (dual_quaternions.empty()) return false;
-        skin_dual_quaternion(*this);
+const char* SkinningJob::problem() const {
+    if (const char* p = shape_problem(*this)) return p;
+    const std::size_t slots = method == SkinningMethod::linear ? palette.size() : dual_quaternions.size();
+    const Layout l = layout_of(*this);
+    for (std::size_t v = 0; v < l.count; ++v) {
+        std::uint16_t s[8];
+        std::memcpy(s, l.slots + l.slots_stride * v, std::size_t(l.influences) * sizeof(std::uint16_t));
+        for (int i = 0; i < l.influences; ++i)
+            if (s[i] >= slots) return "SkinningJob: a joint slot is outside the palette";
     }
+    return nullptr;
+}
+
+bool SkinningJob::run() const {
+    if (shape_problem(*this)) return false;
+    const Layout l = layout_of(*this);
+    if (l.count == 0) return true;
+    if (method == SkinningMethod::linear)
+        skin_linear(*this, l);
+    else
+        skin_dual_quaternion(*this, l);
     return true;
 }
 

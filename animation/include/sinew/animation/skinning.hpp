@@ -1,10 +1,11 @@
 #pragma once
-// CPU skinning: 4 joints and 4 weights per vertex, linear blend or dual quaternions.
+// CPU skinning: 1 to 8 joints and weights per vertex, linear blend or dual quaternions.
 // It is the reference the GPU path is checked against.
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_precision.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -26,13 +27,51 @@ struct DualQuat {
 // No allocation, no throw; out.size() must be >= palette.size().
 bool to_dual_quaternions(std::span<const glm::mat4> palette, std::span<DualQuat> out);
 
-// Skins positions, and normals when `normals` is not empty. Weights must sum to 1, slots index
-// the palette. Linear: normals go through the inverse transpose of the blended matrix (its
-// cofactor, sign-corrected; exact for any scale). Dual quaternion: through the blended
-// rotation. Normals come out unit length. Slots out of range are clamped to the last entry
-// by run() (validate() reports them). Outputs may be the inputs' memory (in place). Linear
-// runs 4 vertices at a time, 8 where the CPU has AVX2 and FMA (picked at run time; the
-// results agree to float rounding). No allocation, no throw.
+// Vertex data for SkinningJob::streams: any number of influences from 1 to 8 and interleaved
+// buffers. Each stream is a pointer to the first vertex's element and a stride in bytes from
+// one vertex to the next (0: tightly packed, the element's own size; any other stride must
+// be at least the element's size). Elements: `influences` std::uint16_t slots, `influences`
+// float weights, positions and normals 3 floats, tangents 4 floats (xyz, then w the
+// handedness, +1 or -1). Normals and tangents are optional (tangents need normals); outputs
+// have the same layout rules and may be the inputs' memory (in place).
+struct SkinningStreams {
+    std::size_t vertex_count = 0;
+    int influences = 4;  // 1..8 per vertex
+    const std::uint16_t* joint_slots = nullptr;
+    std::size_t joint_slots_stride = 0;
+    const float* weights = nullptr;
+    std::size_t weights_stride = 0;
+    const float* positions = nullptr;
+    std::size_t positions_stride = 0;
+    const float* normals = nullptr;  // optional
+    std::size_t normals_stride = 0;
+    const float* tangents = nullptr;  // optional, needs normals
+    std::size_t tangents_stride = 0;
+    float* out_positions = nullptr;
+    std::size_t out_positions_stride = 0;
+    float* out_normals = nullptr;  // needed with normals
+    std::size_t out_normals_stride = 0;
+    float* out_tangents = nullptr;  // needed with tangents
+    std::size_t out_tangents_stride = 0;
+};
+
+// Skins positions, and normals when there are normals, and tangents when there are tangents.
+// Weights must sum to 1, slots index the palette. Linear: normals go through the inverse
+// transpose of the blended matrix (its cofactor, sign-corrected; exact for any scale),
+// tangents through the blended 3x3 like positions; a blend that mirrors (negative
+// determinant) flips each tangent's handedness w, so that w * cross(normal, tangent) still
+// points along the skinned bitangent. Dual quaternion: normals and tangents through the
+// blended rotation (handedness kept). Normals and tangents come out unit length (0 for a
+// degenerate blend). Slots out of range are clamped to the last entry by run() (validate()
+// reports them). Outputs may be the inputs' memory (in place). Linear runs 4 vertices at a
+// time, 8 where the CPU has AVX2 and FMA (picked at run time; the results agree to float
+// rounding). No allocation, no throw.
+//
+// Two ways to describe the vertices. The span members are the common layout (4 influences,
+// packed glm arrays, what Model meshes hold); when `streams.positions` is set, the spans other
+// than the palettes are ignored and `streams` describes the vertices (1 to 8 influences,
+// strides, tangents). The packed 4-influence layout without tangents is the fastest; the
+// positions-only path (no normals) is cheaper still.
 struct SkinningJob {
     SkinningMethod method = SkinningMethod::linear;
     std::span<const glm::mat4> palette;            // linear: per palette slot (PaletteJob)
@@ -43,9 +82,14 @@ struct SkinningJob {
     std::span<const glm::vec3> normals;            // per vertex, in (optional)
     std::span<glm::vec3> out_positions;            // per vertex
     std::span<glm::vec3> out_normals;              // per vertex, needed with normals
+    SkinningStreams streams{};                     // the general layout, used when its positions are set
 
-    bool validate() const;  // sizes agree and every slot is in range (reads all slots)
-    bool run() const;       // checks sizes only
+    // What is wrong with the input, or nullptr: no palette for the method, spans too short,
+    // an influence count outside 1..8, a stride smaller than its element, a missing stream
+    // (output, normals with tangents), a slot outside the palette (reads every slot).
+    const char* problem() const;
+    bool validate() const { return problem() == nullptr; }
+    // false (outputs untouched) on any problem but slots out of range (those are clamped).
+    bool run() const;
 };
-
 }  // namespace sinew::animation
