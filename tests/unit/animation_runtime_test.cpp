@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace sinew::animation;
@@ -549,6 +550,212 @@ TEST(Skinning, LinearEdgeCases) {
     ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, p, n, out_p, out_n}.run()));
     EXPECT_EQ(out_n[0], glm::vec3(0.0f));
     EXPECT_EQ(out_p[0], glm::vec3(0.0f));
+}
+
+// The strided layout: an interleaved vertex (position, normal, tangent with handedness, a
+// colour the job must not touch) and an interleaved influence record of 8 slots and weights,
+// of which the first `influences` are used. Any count 1..8, both instruction sets, against
+// a vertex-at-a-time reference.
+struct Vertex {
+    glm::vec3 position, normal;
+    glm::vec4 tangent;
+    float colour;
+};
+struct Influences {
+    std::uint16_t slots[8];
+    float weights[8];
+};
+
+SkinningStreams streams_of(int k, std::vector<Vertex>& in, const std::vector<Influences>& inf, std::vector<Vertex>& out,
+                           bool normals, bool tangents) {
+    SkinningStreams s;
+    s.vertex_count = in.size();
+    s.influences = k;
+    s.joint_slots = inf[0].slots;
+    s.joint_slots_stride = sizeof(Influences);
+    s.weights = inf[0].weights;
+    s.weights_stride = sizeof(Influences);
+    s.positions = &in[0].position.x;
+    s.positions_stride = sizeof(Vertex);
+    s.out_positions = &out[0].position.x;
+    s.out_positions_stride = sizeof(Vertex);
+    if (normals) {
+        s.normals = &in[0].normal.x;
+        s.normals_stride = sizeof(Vertex);
+        s.out_normals = &out[0].normal.x;
+        s.out_normals_stride = sizeof(Vertex);
+    }
+    if (tangents) {
+        s.tangents = &in[0].tangent.x;
+        s.tangents_stride = sizeof(Vertex);
+        s.out_tangents = &out[0].tangent.x;
+        s.out_tangents_stride = sizeof(Vertex);
+    }
+    return s;
+}
+
+TEST(Skinning, StreamsOfOneToEightInfluencesMatchTheReference) {
+    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (int k = 1; k <= 8; ++k)
+    for (int n : {1, 7, 9, 37}) {
+        force_isa(isa);
+        SCOPED_TRACE(testing::Message() << "k=" << k << " n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        const SkinningCase c = random_skinning_case(8, 7);  // its palette: plain 0..7, mirrored 8..11
+        std::mt19937 rng(unsigned(1000 * k + n));
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
+        std::vector<Vertex> in(n), out(n), only_p(n);
+        std::vector<Influences> inf(n);
+        for (int v = 0; v < n; ++v) {
+            const int base = v % 3 == 0 ? 8 : 0, count = v % 3 == 0 ? 4 : 8;
+            float total = 0.0f;
+            for (int i = 0; i < 8; ++i) {
+                inf[v].slots[i] = i < k ? std::uint16_t(base + int(rng() % unsigned(count))) : std::uint16_t(999);
+                inf[v].weights[i] = i < k ? w01(rng) : 100.0f;  // unused entries are garbage
+                if (i < k) total += inf[v].weights[i];
+            }
+            for (int i = 0; i < k; ++i) inf[v].weights[i] /= total;
+            const glm::vec3 nrm = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0.01f));
+            const glm::vec3 t = glm::normalize(glm::cross(nrm, glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0.3f)));
+            in[v] = {{3 * u(rng), 3 * u(rng), 3 * u(rng)}, nrm, glm::vec4(t, v % 2 ? 1.0f : -1.0f), float(v)};
+            out[v].colour = only_p[v].colour = -1.0f;
+        }
+        SkinningJob job{SkinningMethod::linear, c.palette, {}, {}, {}, {}, {}, {}, {}, streams_of(k, in, inf, out, true, true)};
+        ASSERT_EQ(job.problem(), nullptr);
+        ASSERT_TRUE(job.run());
+        SkinningJob positions_only{SkinningMethod::linear, c.palette, {}, {}, {}, {}, {}, {}, {},
+                                   streams_of(k, in, inf, only_p, false, false)};
+        ASSERT_TRUE(positions_only.run());
+        for (int v = 0; v < n; ++v) {
+            SCOPED_TRACE(v);
+            glm::mat4 m(0.0f);
+            for (int i = 0; i < k; ++i) m += c.palette[inf[v].slots[i]] * inf[v].weights[i];
+            const glm::mat3 a(m);
+            const float sign = glm::determinant(a) < 0.0f ? -1.0f : 1.0f;
+            const glm::vec3 p = glm::vec3(m * glm::vec4(in[v].position, 1.0f));
+            const glm::vec3 nrm = glm::normalize(glm::transpose(glm::inverse(a)) * in[v].normal);
+            const glm::vec3 t = glm::normalize(a * glm::vec3(in[v].tangent));
+            expect_near(out[v].position, p, 1e-5f * (1.0f + glm::length(p)));
+            expect_near(out[v].normal, nrm, 2e-5f);
+            expect_near(glm::vec3(out[v].tangent), t, 2e-5f);
+            EXPECT_NEAR(glm::length(out[v].normal), 1.0f, 1e-6f);
+            EXPECT_NEAR(glm::length(glm::vec3(out[v].tangent)), 1.0f, 1e-6f);
+            EXPECT_EQ(out[v].tangent.w, in[v].tangent.w * sign);
+            // The frame's bitangent, w * cross(n', t'), still points along the skinned one.
+            const glm::vec3 bitangent = a * (in[v].tangent.w * glm::cross(in[v].normal, glm::vec3(in[v].tangent)));
+            EXPECT_GT(glm::dot(out[v].tangent.w * glm::cross(out[v].normal, glm::vec3(out[v].tangent)), bitangent), 0.0f);
+            EXPECT_EQ(out[v].colour, -1.0f);  // between the streams: untouched
+            EXPECT_EQ(only_p[v].position, out[v].position);
+            EXPECT_EQ(only_p[v].normal, glm::vec3(0.0f));
+        }
+        // In place, through the interleaved buffer itself.
+        std::vector<Vertex> same = in;
+        ASSERT_TRUE((SkinningJob{SkinningMethod::linear, c.palette, {}, {}, {}, {}, {}, {}, {},
+                                 streams_of(k, same, inf, same, true, true)}.run()));
+        for (int v = 0; v < n; ++v) {
+            EXPECT_EQ(same[v].position, out[v].position);
+            EXPECT_EQ(same[v].normal, out[v].normal);
+            EXPECT_EQ(same[v].tangent, out[v].tangent);
+            EXPECT_EQ(same[v].colour, float(v));
+        }
+        // Four influences: the same numbers as the span layout.
+        if (k == 4) {
+            std::vector<glm::u16vec4> slots(n);
+            std::vector<glm::vec4> weights(n);
+            std::vector<glm::vec3> pos(n), nrm(n), op(n), on(n);
+            for (int v = 0; v < n; ++v) {
+                slots[v] = {inf[v].slots[0], inf[v].slots[1], inf[v].slots[2], inf[v].slots[3]};
+                weights[v] = {inf[v].weights[0], inf[v].weights[1], inf[v].weights[2], inf[v].weights[3]};
+                pos[v] = in[v].position;
+                nrm[v] = in[v].normal;
+            }
+            ASSERT_TRUE((SkinningJob{SkinningMethod::linear, c.palette, {}, slots, weights, pos, nrm, op, on}.run()));
+            for (int v = 0; v < n; ++v) {
+                EXPECT_EQ(op[v], out[v].position);
+                EXPECT_EQ(on[v], out[v].normal);
+            }
+        }
+    }
+    force_isa(Isa::automatic);
+}
+
+TEST(Skinning, AMirrorFlipsTheTangentHandedness) {
+    // Mirror in x: n = z, t = x, w = +1 (bitangent y). Skinned: n' = z, t' = -x, and the
+    // bitangent stays y = w' * cross(z, -x), so w' = -1.
+    std::vector<glm::mat4> palette{glm::scale(glm::mat4(1.0f), {-1, 1, 1})};
+    std::vector<DualQuat> dqs(1);
+    std::vector<Vertex> in{{{1, 2, 3}, {0, 0, 1}, {1, 0, 0, 1}, 0.0f}}, out(1);
+    std::vector<Influences> inf(1, Influences{{0}, {1.0f}});
+    ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {},
+                             streams_of(1, in, inf, out, true, true)}.run()));
+    expect_near(out[0].position, {-1, 2, 3});
+    expect_near(out[0].normal, {0, 0, 1});
+    expect_near(glm::vec3(out[0].tangent), {-1, 0, 0});
+    EXPECT_EQ(out[0].tangent.w, -1.0f);
+    // Dual quaternions are rigid: the handedness is kept.
+    palette[0] = glm::rotate(glm::mat4(1.0f), pi / 2, {0, 0, 1});
+    ASSERT_TRUE(to_dual_quaternions(palette, dqs));
+    ASSERT_TRUE((SkinningJob{SkinningMethod::dual_quaternion, {}, dqs, {}, {}, {}, {}, {}, {},
+                             streams_of(1, in, inf, out, true, true)}.run()));
+    expect_near(out[0].position, {-2, 1, 3});
+    expect_near(glm::vec3(out[0].tangent), {0, 1, 0});
+    EXPECT_EQ(out[0].tangent.w, 1.0f);
+}
+
+TEST(Skinning, BadStreamsAreOneClearError) {
+    std::vector<glm::mat4> palette{glm::mat4(1.0f)};
+    std::vector<Vertex> in(3), out(3);
+    std::vector<Influences> inf(3, Influences{{0}, {1.0f}});
+    for (auto& v : out) v.position = glm::vec3(7.0f);
+    auto refused = [&](SkinningStreams s, const char* what) {
+        SCOPED_TRACE(what);
+        const SkinningJob job{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}, s};
+        ASSERT_NE(job.problem(), nullptr);
+        EXPECT_NE(std::string(job.problem()).find(what), std::string::npos) << job.problem();
+        EXPECT_FALSE(job.validate());
+        EXPECT_FALSE(job.run());
+        for (auto& v : out) EXPECT_EQ(v.position, glm::vec3(7.0f));  // untouched
+    };
+    const SkinningStreams good = streams_of(4, in, inf, out, true, true);
+    ASSERT_EQ((SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}, good}.problem()), nullptr);
+    SkinningStreams s = good;
+    s.influences = 0;
+    refused(s, "influences must be 1 to 8");
+    s.influences = 9;
+    refused(s, "influences must be 1 to 8");
+    s = good;
+    s.joint_slots_stride = 6;  // 3 slots, 4 needed
+    refused(s, "joint_slots_stride");
+    s = good;
+    s.weights_stride = 12;
+    refused(s, "weights_stride");
+    s = good;
+    s.out_positions_stride = 8;
+    refused(s, "positions stride");
+    s = good;
+    s.normals_stride = 4;
+    refused(s, "normals stride");
+    s = good;
+    s.tangents_stride = 12;
+    refused(s, "tangents stride");
+    s = good;
+    s.normals = nullptr;
+    refused(s, "tangents need normals");
+    s = good;
+    s.out_positions = nullptr;
+    refused(s, "out_positions is missing");
+    s = good;
+    inf[1].slots[2] = 1;  // outside the one-entry palette: validate() says so, run() clamps
+    const SkinningJob clamped{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}, s};
+    ASSERT_NE(clamped.problem(), nullptr);
+    EXPECT_NE(std::string(clamped.problem()).find("outside the palette"), std::string::npos);
+    EXPECT_TRUE(clamped.run());
+    // The span layout says what is wrong too.
+    std::vector<glm::u16vec4> slots(1);
+    std::vector<glm::vec4> weights(1, glm::vec4(1, 0, 0, 0));
+    std::vector<glm::vec3> p(2), op(2);
+    EXPECT_NE(std::string((SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, p, {}, op, {}}.problem())),
+              "");
+    EXPECT_FALSE((SkinningJob{SkinningMethod::linear, {}, {}, slots, weights, p, {}, op, {}}.run()));
 }
 
 TEST(ModelPose, BindPoseOfAHandBuiltModel) {
