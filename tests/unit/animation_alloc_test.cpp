@@ -149,6 +149,11 @@ struct Frame {
     std::vector<glm::mat3> normals;
     std::vector<DualQuat> dqs;
     std::vector<glm::vec3> out_p, out_n;
+    // The strided layout: an interleaved vertex of 12 floats (position, normal, tangent, 2
+    // spare) and 8 influences a vertex (the mesh's 4, then 4 of weight 0).
+    std::vector<float> interleaved, interleaved_out;
+    std::vector<std::uint16_t> slots8;
+    std::vector<float> weights8;
     Animator animator;
 
     explicit Frame(const Model& m)
@@ -171,6 +176,46 @@ struct Frame {
           out_n(m.meshes[0].vertex_count()),
           animator(m) {
         for (int j = 0; j < joints; ++j) mask[std::size_t(j)] = j < 12 ? 1.0f : 0.25f;
+        const SkinnedMesh& mesh = m.meshes[0];
+        const std::size_t n = mesh.vertex_count();
+        interleaved.assign(12 * n, 0.0f);
+        interleaved_out.assign(12 * n, 0.0f);
+        slots8.assign(8 * n, 0);
+        weights8.assign(8 * n, 0.0f);
+        for (std::size_t v = 0; v < n; ++v) {
+            for (int i = 0; i < 3; ++i) {
+                interleaved[12 * v + std::size_t(i)] = mesh.positions[v][i];
+                interleaved[12 * v + 3 + std::size_t(i)] = mesh.normals[v][i];
+            }
+            interleaved[12 * v + 6] = 1.0f;  // a tangent along x (not orthogonal: fine here)
+            interleaved[12 * v + 9] = 1.0f;
+            for (int i = 0; i < 4; ++i) {
+                slots8[8 * v + std::size_t(i)] = mesh.joint_slots[v][i];
+                weights8[8 * v + std::size_t(i)] = mesh.weights[v][i];
+            }
+        }
+    }
+
+    SkinningStreams streams(bool with_normals, bool with_tangents) {
+        SkinningStreams s;
+        s.vertex_count = model.meshes[0].vertex_count();
+        s.influences = 8;
+        s.joint_slots = slots8.data();
+        s.weights = weights8.data();
+        s.positions = interleaved.data();
+        s.out_positions = interleaved_out.data();
+        s.positions_stride = s.out_positions_stride = 12 * sizeof(float);
+        if (with_normals) {
+            s.normals = interleaved.data() + 3;
+            s.out_normals = interleaved_out.data() + 3;
+            s.normals_stride = s.out_normals_stride = 12 * sizeof(float);
+        }
+        if (with_tangents) {
+            s.tangents = interleaved.data() + 6;
+            s.out_tangents = interleaved_out.data() + 6;
+            s.tangents_stride = s.out_tangents_stride = 12 * sizeof(float);
+        }
+        return s;
     }
 
     bool operator()(float t) {
@@ -204,6 +249,14 @@ struct Frame {
         skin.dual_quaternions = dqs;
         skin.normals = mesh.normals;
         ok &= skin.run();
+        for (const bool tangents : {false, true}) {  // strided, 8 influences, and positions only
+            SkinningJob strided{SkinningMethod::linear, palette, dqs, {}, {}, {}, {}, {}, {}, streams(true, tangents)};
+            ok &= strided.validate();
+            ok &= strided.run();
+            strided.method = SkinningMethod::dual_quaternion;
+            ok &= strided.run();
+        }
+        ok &= SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}, streams(false, false)}.run();
         AnimatorInput input;
         input.base = {0, t, Wrap::loop};
         input.target = {1, 2.0f * t, Wrap::loop};
