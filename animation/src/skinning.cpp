@@ -387,19 +387,29 @@ SINEW_INLINE void skin_blocks(const LinearArgs& args, Block block) {
         }
     }
     const std::size_t k_in = std::size_t(l.influences);
+    // Influences already K a vertex, packed: read in place (the last block excepted).
+    const bool direct_influences = l.influences == K && l.slots_stride == 2 * std::size_t(K) &&
+                                   l.weights_stride == 4 * std::size_t(K);
     std::uint16_t slots[K * width];
     float weights[K * width], pos[3 * width], nrm[3 * width], tan[3 * width], tan_w[width];
     float out_p[3 * width], out_n[3 * width], out_t[3 * width], out_tw[width];
     const BlockIo io{pos, nrm, tan, tan_w, out_p, out_n, out_t, out_tw};
     for (; v < l.count; v += width) {
         const std::size_t rest = std::min<std::size_t>(width, l.count - v);
+        const bool direct = direct_influences && rest == std::size_t(width);
         for (std::size_t k = 0; k < std::size_t(width); ++k) {
             const std::size_t u = v + std::min(k, rest - 1);
-            std::memcpy(slots + K * k, l.slots + l.slots_stride * u, k_in * sizeof(std::uint16_t));
-            std::memcpy(weights + K * k, l.weights + l.weights_stride * u, k_in * sizeof(float));
-            for (std::size_t i = k_in; i < std::size_t(K); ++i) {  // padding: the first slot, weight 0
-                slots[K * k + i] = slots[K * k];
-                weights[K * k + i] = 0.0f;
+            if (!direct) {
+                const unsigned char* s = l.slots + l.slots_stride * u;
+                const unsigned char* w = l.weights + l.weights_stride * u;
+                for (std::size_t i = 0; i < k_in; ++i) {  // fixed-size copies: no memcpy calls
+                    std::memcpy(slots + K * k + i, s + 2 * i, sizeof(std::uint16_t));
+                    std::memcpy(weights + K * k + i, w + 4 * i, sizeof(float));
+                }
+                for (std::size_t i = k_in; i < std::size_t(K); ++i) {  // padding: the first slot, weight 0
+                    slots[K * k + i] = slots[K * k];
+                    weights[K * k + i] = 0.0f;
+                }
             }
             std::memcpy(pos + 3 * k, l.pos + l.pos_stride * u, 3 * sizeof(float));
             if (Normals) std::memcpy(nrm + 3 * k, l.nrm + l.nrm_stride * u, 3 * sizeof(float));
@@ -408,7 +418,23 @@ SINEW_INLINE void skin_blocks(const LinearArgs& args, Block block) {
                 std::memcpy(tan_w + k, l.tan + l.tan_stride * u + 12, sizeof(float));
             }
         }
-        block(slots, weights, io);
+        if (direct)
+            block(reinterpret_cast<const std::uint16_t*>(l.slots + 2 * K * v),
+                  reinterpret_cast<const float*>(l.weights + 4 * K * v), io);
+        else
+            block(slots, weights, io);
+        if (rest == std::size_t(width)) {
+#pragma GCC unroll 8
+            for (std::size_t k = 0; k < std::size_t(width); ++k) {
+                std::memcpy(l.out_p + l.out_p_stride * (v + k), out_p + 3 * k, 3 * sizeof(float));
+                if (Normals) std::memcpy(l.out_n + l.out_n_stride * (v + k), out_n + 3 * k, 3 * sizeof(float));
+                if (Tangents) {
+                    std::memcpy(l.out_t + l.out_t_stride * (v + k), out_t + 3 * k, 3 * sizeof(float));
+                    std::memcpy(l.out_t + l.out_t_stride * (v + k) + 12, out_tw + k, sizeof(float));
+                }
+            }
+            continue;
+        }
         for (std::size_t k = 0; k < rest; ++k) {
             std::memcpy(l.out_p + l.out_p_stride * (v + k), out_p + 3 * k, 3 * sizeof(float));
             if (Normals) std::memcpy(l.out_n + l.out_n_stride * (v + k), out_n + 3 * k, 3 * sizeof(float));

@@ -478,6 +478,149 @@ void BM_Baseline_Skinning(benchmark::State& state) {
     state.counters["allocs_per_iter"] = double(after - before) / double(state.iterations());
 }
 
+// ---- skinning variants: positions only, tangents, 8 influences, interleaved buffers ----
+
+// The bench mesh as a game engine lays it out: an interleaved vertex (position, normal,
+// tangent with handedness) and, for 8 influences, the 4 of the bench mesh at half weight
+// plus 4 neighbouring joints at the other half.
+struct InterleavedVertex {
+    glm::vec3 position, normal;
+    glm::vec4 tangent;
+};
+struct Wide {
+    std::vector<InterleavedVertex> vertices;
+    std::vector<std::uint16_t> slots8;  // 8 a vertex
+    std::vector<float> weights8;
+};
+
+const Wide& wide() {
+    static const Wide w = [] {
+        const Setup& s = setup();
+        Wide w;
+        for (int v = 0; v < vertex_count; ++v) {
+            const glm::vec3 n = s.normals[v];
+            const glm::vec3 t = glm::normalize(glm::cross(n, glm::vec3(0.3f, 1.0f, 0.2f)));
+            w.vertices.push_back({s.positions[v], n, glm::vec4(t, v % 2 ? 1.0f : -1.0f)});
+            for (int i = 0; i < 8; ++i) {
+                const int j = s.slots[v][i % 4];
+                w.slots8.push_back(std::uint16_t(i < 4 ? j : (j + 1) % joint_count));
+                w.weights8.push_back(0.5f * s.weights[v][i % 4]);
+            }
+        }
+        return w;
+    }();
+    return w;
+}
+
+SkinningStreams wide_streams(int influences, const Wide& w, std::vector<InterleavedVertex>& out, bool normals,
+                             bool tangents) {
+    SkinningStreams st;
+    st.vertex_count = std::size_t(vertex_count);
+    st.influences = influences;
+    if (influences == 4) {  // the bench mesh's own packed u16vec4 / vec4
+        st.joint_slots = &setup().slots[0].x;
+        st.weights = &setup().weights[0].x;
+    } else {
+        st.joint_slots = w.slots8.data();
+        st.weights = w.weights8.data();
+    }
+    st.positions = &w.vertices[0].position.x;
+    st.out_positions = &out[0].position.x;
+    st.positions_stride = st.out_positions_stride = sizeof(InterleavedVertex);
+    if (normals) {
+        st.normals = &w.vertices[0].normal.x;
+        st.out_normals = &out[0].normal.x;
+        st.normals_stride = st.out_normals_stride = sizeof(InterleavedVertex);
+    }
+    if (tangents) {
+        st.tangents = &w.vertices[0].tangent.x;
+        st.out_tangents = &out[0].tangent.x;
+        st.tangents_stride = st.out_tangents_stride = sizeof(InterleavedVertex);
+    }
+    return st;
+}
+
+// The tutorial loop for the variants: Normals 0 positions only, 1 with normals, 2 with
+// tangents too (through the blended mat3, handedness copied); `influences` 4 or 8.
+template <int influences, int normals>
+SINEW_BASELINE void baseline_skin_wide(const Wide& w, std::span<const glm::mat4> palette,
+                                       std::span<InterleavedVertex> out) {
+    const Setup& s = setup();
+    for (int v = 0; v < vertex_count; ++v) {
+        glm::mat4 skin;
+        if constexpr (influences == 4) {
+            const glm::u16vec4 j = s.slots[v];
+            const glm::vec4 wt = s.weights[v];
+            skin = palette[j.x] * wt.x + palette[j.y] * wt.y + palette[j.z] * wt.z + palette[j.w] * wt.w;
+        } else {
+            skin = palette[w.slots8[8 * v]] * w.weights8[8 * v];
+            for (int i = 1; i < 8; ++i) skin += palette[w.slots8[8 * v + i]] * w.weights8[8 * v + i];
+        }
+        const InterleavedVertex& in = w.vertices[v];
+        out[v].position = glm::vec3(skin * glm::vec4(in.position, 1.0f));
+        if constexpr (normals >= 1) out[v].normal = glm::normalize(glm::mat3(skin) * in.normal);
+        if constexpr (normals >= 2)
+            out[v].tangent = glm::vec4(glm::normalize(glm::mat3(skin) * glm::vec3(in.tangent)), in.tangent.w);
+    }
+}
+
+void report_skinning(benchmark::State& state, std::size_t allocs) {
+    state.counters["ns_per_vertex"] = benchmark::Counter(double(vertex_count), benchmark::Counter::kIsIterationInvariantRate |
+                                                                                  benchmark::Counter::kInvert);
+    state.counters["allocs_per_iter"] = double(allocs) / double(state.iterations());
+}
+
+template <int influences, int normals>
+void BM_Baseline_SkinningWide(benchmark::State& state) {
+    const std::vector<glm::mat4> palette = palette_at_half_second(setup());
+    const Wide& w = wide();
+    std::vector<InterleavedVertex> out(vertex_count);
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        baseline_skin_wide<influences, normals>(w, palette, out);
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    report_skinning(state, allocations.load() - before);
+}
+
+// Layout 0: the span members (packed); 1: streams over the interleaved vertex.
+template <int influences, int normals, int layout>
+void BM_Sinew_SkinningWide(benchmark::State& state) {
+    const Setup& s = setup();
+    const std::vector<glm::mat4> palette = palette_at_half_second(s);
+    const Wide& w = wide();
+    std::vector<InterleavedVertex> out(vertex_count);
+    std::vector<glm::vec3> out_p(vertex_count);
+    SkinningJob job{SkinningMethod::linear, palette, {}, s.slots, s.weights, s.positions, {}, out_p, {}};
+    if (layout == 1) job.streams = wide_streams(influences, w, out, normals >= 1, normals >= 2);
+    if (!job.validate()) return state.SkipWithError(job.problem());
+    bool ok = true;
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        ok &= job.run();
+        benchmark::DoNotOptimize(out.data());
+        benchmark::DoNotOptimize(out_p.data());
+        benchmark::ClobberMemory();
+    }
+    report_skinning(state, allocations.load() - before);
+    if (!ok) state.SkipWithError("SkinningJob::run() returned false");
+}
+
+// Positions only (span layout) and the strided variants; the tutorial's loop for each.
+BENCHMARK(BM_Baseline_SkinningWide<4, 0>)->Name("BM_Baseline_Skinning_PositionsOnly");
+BENCHMARK(BM_Sinew_SkinningWide<4, 0, 0>)->Name("BM_Sinew_Skinning_PositionsOnly");
+BENCHMARK(BM_Baseline_SkinningWide<4, 1>)->Name("BM_Baseline_Skinning_Interleaved");
+BENCHMARK(BM_Sinew_SkinningWide<4, 1, 1>)->Name("BM_Sinew_Skinning_Interleaved");
+BENCHMARK(BM_Baseline_SkinningWide<4, 2>)->Name("BM_Baseline_Skinning_Tangents");
+BENCHMARK(BM_Sinew_SkinningWide<4, 2, 1>)->Name("BM_Sinew_Skinning_Tangents");
+BENCHMARK(BM_Baseline_SkinningWide<8, 0>)->Name("BM_Baseline_Skinning8_PositionsOnly");
+BENCHMARK(BM_Sinew_SkinningWide<8, 0, 1>)->Name("BM_Sinew_Skinning8_PositionsOnly");
+BENCHMARK(BM_Baseline_SkinningWide<8, 1>)->Name("BM_Baseline_Skinning8");
+BENCHMARK(BM_Sinew_SkinningWide<8, 1, 1>)->Name("BM_Sinew_Skinning8");
+BENCHMARK(BM_Baseline_SkinningWide<8, 2>)->Name("BM_Baseline_Skinning8_Tangents");
+BENCHMARK(BM_Sinew_SkinningWide<8, 2, 1>)->Name("BM_Sinew_Skinning8_Tangents");
+
 BENCHMARK(BM_Baseline_SampleHierarchyPalette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Sinew_SampleHierarchyPalette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Baseline_Stage_Sample)->Arg(1)->Arg(1000);
@@ -618,6 +761,50 @@ bool check_agreement() {
         std::fprintf(stderr, "check failed: skinning is off by more than %.0e\n", double(tolerance));
         ok = false;
     }
+    // The strided variants against the tutorial loop (positions and tangents), the exact
+    // inverse transpose (normals) and the sign of the blend's determinant (handedness).
+    const Wide& w = wide();
+    for (int influences : {4, 8}) {
+        std::vector<InterleavedVertex> got(vertex_count), want(vertex_count);
+        SkinningJob strided{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {},
+                            wide_streams(influences, w, got, true, true)};
+        if (!strided.validate() || !strided.run()) {
+            std::fprintf(stderr, "check failed: the strided SkinningJob refused the bench input: %s\n",
+                         strided.problem() ? strided.problem() : "run() returned false");
+            return false;
+        }
+        if (influences == 4)
+            baseline_skin_wide<4, 2>(w, palette, want);
+        else
+            baseline_skin_wide<8, 2>(w, palette, want);
+        float p_err = 0.0f, n_err = 0.0f, t_err = 0.0f;
+        for (int v = 0; v < vertex_count; ++v) {
+            glm::dmat3 blended(0.0);
+            for (int i = 0; i < influences; ++i) {
+                const int j = influences == 4 ? s.slots[v][i] : w.slots8[8 * v + i];
+                const double wt = influences == 4 ? s.weights[v][i] : w.weights8[8 * v + i];
+                blended += glm::dmat3(glm::mat3(palette[j])) * wt;
+            }
+            const glm::dvec3 exact = glm::normalize(glm::transpose(glm::inverse(blended)) * glm::dvec3(w.vertices[v].normal));
+            for (int k = 0; k < 3; ++k) {
+                p_err = std::max(p_err, std::abs(got[v].position[k] - want[v].position[k]));
+                n_err = std::max(n_err, float(std::abs(double(got[v].normal[k]) - exact[k])));
+                t_err = std::max(t_err, std::abs(got[v].tangent[k] - want[v].tangent[k]));
+            }
+            // A few bench blends fold over (det < 0, no mirror in the palette): there the
+            // handedness flips with the normal, which the tutorial loop does not do.
+            const double det = glm::determinant(blended);
+            if (got[v].tangent.w != (det < 0.0 ? -want[v].tangent.w : want[v].tangent.w) && std::abs(det) > 1e-6)
+                t_err = 1.0f;
+        }
+        std::printf("check: strided skinning, %d influences with tangents: positions %.2e, normals vs exact %.2e, "
+                    "tangents %.2e\n",
+                    influences, double(p_err), double(n_err), double(t_err));
+        if (!(p_err <= tolerance && n_err <= tolerance && t_err <= tolerance)) {
+            std::fprintf(stderr, "check failed: strided skinning is off by more than %.0e\n", double(tolerance));
+            ok = false;
+        }
+    }
     return ok;
 }
 
@@ -641,6 +828,9 @@ int main(int argc, char** argv) {
                         std::string("BM_Sinew_Stage_") + stage + "/" + n,
                         (std::string("  stage ") + stage + ", " + n + (n[1] ? " characters" : " character")).c_str());
     print_ratio(reporter, "BM_Baseline_Skinning", "BM_Sinew_Skinning", "skinning 10,000 vertices");
+    for (const char* variant : {"_PositionsOnly", "_Interleaved", "_Tangents", "8_PositionsOnly", "8", "8_Tangents"})
+        print_ratio(reporter, std::string("BM_Baseline_Skinning") + variant, std::string("BM_Sinew_Skinning") + variant,
+                    (std::string("  skinning") + variant).c_str());
     std::printf("clip: %zu key bytes + %zu header bytes for %zu keys = %.2f bytes per key\n", setup().clip.key_bytes(),
                 setup().clip.header_bytes(), std::size_t(3 * joint_count * key_count),
                 double(setup().clip.key_bytes()) / double(3 * joint_count * key_count));
