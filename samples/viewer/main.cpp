@@ -20,7 +20,9 @@ constexpr Command commands[] = {
      "        [--threads N] --out DIR  (DIR/lightmap.exr and lightmap.png)"},
     {"cascades", sinew::viewer::cascades_command,
      "cascades [--near N --far F --count M --lambda L --fov DEG --aspect A --light-dir X,Y,Z --resolution R "
-     "--splits S0,..,SM --unstable] [--json] [--diagram OUT.png]  (camera at the origin looking down -Z)"},
+     "--splits S0,..,SM --unstable]\n"
+     "        [--bounds X0,Y0,Z0,X1,Y1,Z1] [--depth-fit] [--size WxH] [--demo [--time T]] [--json] [--diagram OUT.png]\n"
+     "        [--report DIR]  (camera at the origin looking down -Z, or the demo scene's)"},
     {"compare", sinew::viewer::compare_command,
      "compare A.png B.png [--fail T] [--fail-percent P] [--hard-fail H] [--diff OUT.png]"},
     {"contact-sheet", sinew::viewer::contact_sheet_command, "contact-sheet OUT.png IMAGE... [--columns N] [--cell WIDTH]"},

@@ -74,6 +74,7 @@ public:
     engine::Camera camera() const { return camera_; }
     const animation::Model& model() const { return model_; }
     const Bounds& bounds() const { return bounds_; }
+    const shadows::Aabb& scene_bounds() const { return scene_bounds_; }  // what casts or receives
     int clip() const { return clip_; }
     // The pose of the last draw: model-space joint matrices (after foot placement and look-at
     // with --motion).

@@ -196,3 +196,175 @@ TEST(CascadeReport, DiagramDrawsEveryCascadeInItsColour) {
 }
 
 }  // namespace
+
+namespace {
+
+// ---- The split report --------------------------------------------------------------------
+
+CascadeReportInput report_input(float near_plane, float far_plane, int count, float lambda) {
+    CascadeReportInput in;
+    in.camera.near_plane = near_plane;
+    in.camera.far_plane = far_plane;
+    in.camera.aspect = 1.7777778f;
+    in.settings.count = count;
+    in.settings.lambda = lambda;
+    in.light_direction = {-0.4f, -1.0f, -0.3f};
+    return in;
+}
+
+int pixels_of(const sinew::raster::Image& image, glm::vec3 color) {
+    const glm::vec3 c = glm::round(glm::clamp(color, 0.0f, 1.0f) * 255.0f);
+    int found = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const auto* p = image.pixel(x, y);
+            found += std::abs(p[0] - c.r) < 2 && std::abs(p[1] - c.g) < 2 && std::abs(p[2] - c.b) < 2;
+        }
+    return found;
+}
+
+TEST(CascadeSplitReport, CurvesFollowTheCascades) {
+    const CascadeReportInput in = report_input(0.1f, 1000.0f, 4, 0.9f);
+    const CascadeReport report = cascade_report(in);
+    ASSERT_EQ(report.set.count, 4);
+    ASSERT_EQ(report.curves.size(), 3u) << "chosen, lambda 0, lambda 1 (no bounds: no depth-fitted curve)";
+    EXPECT_NEAR(report.curves[1].set.splits[1], 0.1f + (1000.0f - 0.1f) / 4, 1e-2f) << "lambda 0 is uniform";
+    EXPECT_NEAR(report.curves[2].set.splits[1], 0.1f * std::pow(10000.0f, 0.25f), 1e-3f) << "lambda 1 is logarithmic";
+    for (int i = 0; i < 4; ++i) {
+        const Cascade& c = report.set.cascades[std::size_t(i)];
+        const float mid = 0.5f * (c.near + c.far);
+        EXPECT_FLOAT_EQ(texel_size_at(report.set, mid), c.texel_world_size) << i;
+        // Within a cascade the texels stay, the pixels grow with distance: the ratio rises.
+        EXPECT_LT(texels_per_pixel_at(report.set, in.camera, 720, c.near + 0.01f * (c.far - c.near)),
+                  texels_per_pixel_at(report.set, in.camera, 720, c.far - 0.01f * (c.far - c.near)));
+    }
+    const float d = 10.0f, pixel = 2.0f * d * std::tan(glm::radians(30.0f)) / 720.0f;
+    EXPECT_NEAR(texels_per_pixel_at(report.set, in.camera, 720, d), pixel / texel_size_at(report.set, d), 1e-6f);
+    EXPECT_EQ(texel_size_at(report.set, 0.05f), 0.0f) << "before the near plane: no cascade";
+    EXPECT_EQ(texel_size_at(report.set, 2000.0f), 0.0f);
+    EXPECT_EQ(report.json, cascades_json(report.set));
+}
+
+TEST(CascadeSplitReport, PicturesAndPageHoldWhatTheySay) {
+    CascadeReportInput in = report_input(0.5f, 60.0f, 4, 0.75f);
+    in.scene_bounds = {{-10.0f, 0.0f, -70.0f}, {10.0f, 4.0f, 2.0f}};
+    const CascadeReport report = cascade_report(in);
+    ASSERT_EQ(report.curves.size(), 4u) << "with bounds, the depth-fitted curve too";
+    for (const auto* image : {&report.top_view, &report.side_view, &report.texel_plot, &report.aliasing_plot,
+                              &report.top_view_near, &report.side_view_near})
+        EXPECT_FALSE(image->empty());
+    // Each cascade's colour in the top view (split plane, label, legend swatch) and the plot.
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_GT(pixels_of(report.top_view, cascade_colors[std::size_t(i)]), 200) << i;
+        EXPECT_GT(pixels_of(report.texel_plot, cascade_colors[std::size_t(i)]), 20) << i;
+    }
+    // The page names every picture and the JSON, and lists each cascade's numbers.
+    for (const char* name : {report_top_view, report_side_view, report_texel_plot, report_aliasing_plot,
+                             report_top_view_near, report_side_view_near, report_json})
+        EXPECT_NE(report.html.find(std::string("\"") + name + "\""), std::string::npos) << name;
+    for (int i = 0; i < 4; ++i) EXPECT_NE(report.html.find("C" + std::to_string(i) + "</td>"), std::string::npos);
+    EXPECT_NE(report.html.find("Depth-fitted"), std::string::npos);
+    // Invalid input: an empty report.
+    in.settings.count = 0;
+    EXPECT_EQ(cascade_report(in).set.count, 0);
+    EXPECT_TRUE(cascade_report(in).html.empty());
+}
+
+// ---- Depth-fitted splits -----------------------------------------------------------------
+
+TEST(CascadeDepthFit, SplitsCoverWhatTheBoundsHoldInView) {
+    CascadeCamera camera;  // at the origin looking down -Z
+    camera.near_plane = 0.1f;
+    camera.far_plane = 500.0f;
+    camera.aspect = 1.5f;
+    // A box from 3 to 40 in front of the camera, wider than the view.
+    const Aabb box{{-100.0f, -100.0f, -40.0f}, {100.0f, 100.0f, -3.0f}};
+    float lo = 0, hi = 0;
+    ASSERT_TRUE(view_depth_range(camera, box, lo, hi));
+    EXPECT_NEAR(lo, 3.0f, 0.05f) << "within the rounding slack (1e-4 of the box)";
+    EXPECT_NEAR(hi, 40.0f, 0.05f);
+    // Cut by the frustum: a box off to the side reaches only as deep as the view holds it.
+    const Aabb side{{20.0f, -1.0f, -100.0f}, {30.0f, 1.0f, -1.0f}};
+    ASSERT_TRUE(view_depth_range(camera, side, lo, hi));
+    const float tan_x = std::tan(glm::radians(30.0f)) * 1.5f;
+    EXPECT_NEAR(lo, 20.0f / tan_x, 0.05f) << "the first depth where the view's edge reaches x = 20";
+    EXPECT_NEAR(hi, 100.0f, 0.05f);
+    EXPECT_FALSE(view_depth_range(camera, Aabb{{-1, -1, 1}, {1, 1, 5}}, lo, hi)) << "behind the camera";
+    EXPECT_FALSE(view_depth_range(camera, Aabb{}, lo, hi));
+
+    CascadeSettings s;
+    s.count = 4;
+    s.lambda = 0.75f;
+    s.depth_fit = true;
+    const CascadeSet fitted = compute_cascades(s, camera, {0, -1, 0}, box);
+    ASSERT_EQ(fitted.count, 4);
+    EXPECT_NEAR(fitted.splits[0], 3.0f, 0.05f);
+    EXPECT_NEAR(fitted.splits[4], 40.0f, 0.05f);
+    s.depth_fit = false;
+    const CascadeSet plain = compute_cascades(s, camera, {0, -1, 0}, box);
+    // The same texels over a twelfth of the range: every cascade sharper.
+    for (int i = 0; i < 4; ++i)
+        EXPECT_LT(fitted.cascades[std::size_t(i)].texel_world_size, plain.cascades[std::size_t(i)].texel_world_size) << i;
+    // Without bounds there is nothing to fit to: no cascades.
+    s.depth_fit = true;
+    EXPECT_EQ(compute_cascades(s, camera, {0, -1, 0}, Aabb{}).count, 0);
+    // Bounds that miss the view: the camera's own range.
+    const CascadeSet missed = compute_cascades(s, camera, {0, -1, 0}, Aabb{{-1, -1, 1}, {1, 1, 5}});
+    ASSERT_EQ(missed.count, 4);
+    EXPECT_FLOAT_EQ(missed.splits[0], 0.1f);
+    EXPECT_FLOAT_EQ(missed.splits[4], 500.0f);
+}
+
+}  // namespace
+
+#ifdef SINEW_COMMAND
+namespace {
+
+TEST(CascadeSplitReport, CommandWritesTheFolder) {
+    const auto binary = sinew_binary();
+    ASSERT_TRUE(std::filesystem::exists(binary)) << "no " << binary;
+    const std::filesystem::path dir = std::filesystem::path(SINEW_TEST_OUT) / "cascades_report";
+    std::filesystem::remove_all(dir);
+    int status = 0;
+    const std::string out = run(binary.string() + " cascades --near 0.1 --far 1000 --count 4 --lambda 0.9 --bounds "
+                                                  "-50,-10,-900,50,10,-5 --depth-fit --report " + dir.string(), status);
+    ASSERT_EQ(status, 0) << out;
+    for (const char* name : {report_page, report_top_view, report_side_view, report_texel_plot, report_aliasing_plot,
+                             report_top_view_near, report_side_view_near, report_json})
+        EXPECT_GT(std::filesystem::file_size(dir / name), 100u) << name;
+    // The JSON beside the page is the cascades the command printed.
+    std::FILE* f = std::fopen((dir / report_json).c_str(), "rb");
+    ASSERT_NE(f, nullptr);
+    std::string json(std::size_t(std::filesystem::file_size(dir / report_json)), '\0');
+    EXPECT_EQ(std::fread(json.data(), 1, json.size(), f), json.size());
+    std::fclose(f);
+    const Json parsed = Reader(json).document();
+    EXPECT_GT(parsed["splits"][0].number(), 4.9) << "depth-fitted: the bounds start 5 in front of the camera";
+    EXPECT_LT(parsed["splits"][4].number(), 900.5);
+}
+
+TEST(CascadeSplitReport, CommandRejectsBadInputAndWritesNothing) {
+    const auto binary = sinew_binary();
+    ASSERT_TRUE(std::filesystem::exists(binary)) << "no " << binary;
+    const std::filesystem::path base = std::filesystem::path(SINEW_TEST_OUT) / "cascades_report_bad";
+    std::filesystem::remove_all(base);
+    std::filesystem::create_directories(base);
+    { std::FILE* f = std::fopen((base / "file").c_str(), "wb"); ASSERT_NE(f, nullptr); std::fclose(f); }
+    const std::string under_file = (base / "file" / "report").string();
+    for (const std::string args : {"--report " + under_file, "--report " + (base / "file").string(),
+                                   std::string("--depth-fit"), std::string("--bounds 1,2,3 --report x"),
+                                   std::string("--bounds 0,0,0,-1,1,1"), std::string("--time 1"),
+                                   std::string("--demo --near 1"), std::string("--splits 1,2,3,4,5 --depth-fit --bounds 0,0,0,1,1,1")}) {
+        int status = 0;
+        const std::string err = run(binary.string() + " cascades " + args + " 2>&1 >/dev/null", status);
+        EXPECT_NE(status, 0) << args;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+        EXPECT_EQ(err.rfind("sinew cascades: ", 0), 0u) << err;
+    }
+    // Nothing was made: the folder holds the one file it had.
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(base), std::filesystem::directory_iterator{}), 1);
+    EXPECT_FALSE(std::filesystem::exists("x"));
+}
+
+}  // namespace
+#endif  // SINEW_COMMAND

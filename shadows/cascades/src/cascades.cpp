@@ -96,11 +96,11 @@ bool clip_segment(glm::vec3 a, glm::vec3 b, std::span<const Plane> planes, glm::
     return true;
 }
 
-// The light-view x, y bounds of a frustum slice cut to a box. The cut is convex and each of its
-// vertices lies on an edge of one of the two, so the edges of each clipped to the other give
-// them all. False when the two do not meet.
-bool slice_box_bounds(const std::array<glm::vec3, 8>& corners, const Aabb& box, const glm::mat4& light_view,
-                      glm::vec2& lo, glm::vec2& hi) {
+// Calls add(p) for every vertex of a frustum slice cut to a box (world points). The cut is
+// convex and each of its vertices lies on an edge of one of the two, so the edges of each
+// clipped to the other give them all. False when the two do not meet.
+template <class Add>
+bool slice_box_cut(const std::array<glm::vec3, 8>& corners, const Aabb& box, Add&& add) {
     // Slice corners go round the near face then the far one; Aabb::corners() count in binary.
     static constexpr int slice_edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
                                                {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
@@ -124,15 +124,7 @@ bool slice_box_bounds(const std::array<glm::vec3, 8>& corners, const Aabb& box, 
         // A hair outward too, so an edge lying in a face is not lost to rounding.
         slice_planes[f] = {n, -glm::dot(n, a) + slack.x};
     }
-    lo = glm::vec2(std::numeric_limits<float>::infinity());
-    hi = -lo;
     bool any = false;
-    const auto add = [&](glm::vec3 p) {
-        const glm::vec2 l(transform_point(light_view, p));
-        lo = glm::min(lo, l);
-        hi = glm::max(hi, l);
-        any = true;
-    };
     const auto box_corners = Aabb{bmin, bmax}.corners();
     glm::vec3 a, b;
     for (int e = 0; e < 12; ++e) {
@@ -140,14 +132,28 @@ bool slice_box_bounds(const std::array<glm::vec3, 8>& corners, const Aabb& box, 
                          a, b)) {
             add(a);
             add(b);
+            any = true;
         }
         if (clip_segment(box_corners[std::size_t(box_edges[e][0])], box_corners[std::size_t(box_edges[e][1])],
                          slice_planes, a, b)) {
             add(a);
             add(b);
+            any = true;
         }
     }
     return any;
+}
+
+// The light-view x, y bounds of a frustum slice cut to a box; false when the two do not meet.
+bool slice_box_bounds(const std::array<glm::vec3, 8>& corners, const Aabb& box, const glm::mat4& light_view,
+                      glm::vec2& lo, glm::vec2& hi) {
+    lo = glm::vec2(std::numeric_limits<float>::infinity());
+    hi = -lo;
+    return slice_box_cut(corners, box, [&](glm::vec3 p) {
+        const glm::vec2 l(transform_point(light_view, p));
+        lo = glm::min(lo, l);
+        hi = glm::max(hi, l);
+    });
 }
 
 }  // namespace
@@ -178,6 +184,23 @@ std::string CascadeSettings::validate() const {
                        ") must be greater than split " + std::to_string(i - 1);
     }
     return {};
+}
+
+bool view_depth_range(const CascadeCamera& camera, const Aabb& scene_bounds, float& lo, float& hi) {
+    if (scene_bounds.empty() || !camera.validate().empty()) return false;
+    const CameraFrame frame = camera_frame(camera);
+    float depth_lo = std::numeric_limits<float>::infinity(), depth_hi = -depth_lo;
+    const bool any = slice_box_cut(slice_corners(frame, camera.near_plane, camera.far_plane), scene_bounds,
+                                   [&](glm::vec3 p) {
+                                       const float d = glm::dot(p - frame.position, frame.forward);
+                                       depth_lo = std::min(depth_lo, d);
+                                       depth_hi = std::max(depth_hi, d);
+                                   });
+    if (!any) return false;
+    // The cut is padded by a hair for rounding: keep it inside near..far.
+    lo = std::clamp(depth_lo, camera.near_plane, camera.far_plane);
+    hi = std::clamp(depth_hi, camera.near_plane, camera.far_plane);
+    return true;
 }
 
 void practical_splits(float near_plane, float far_plane, float lambda, std::span<float> out) {
@@ -216,10 +239,19 @@ CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera
     set.light_direction = length > 1e-12f ? light_direction / length : glm::vec3(0, -1, 0);
 
     const std::span<float> splits(set.splits.data(), std::size_t(set.count) + 1);
-    if (settings.use_split_override)
+    if (settings.use_split_override) {
         std::copy_n(settings.split_override.begin(), splits.size(), splits.begin());
-    else
+    } else if (settings.depth_fit) {
+        if (scene_bounds.empty()) return CascadeSet{};
+        float lo = camera.near_plane, hi = camera.far_plane;
+        view_depth_range(camera, scene_bounds, lo, hi);
+        // A range of at least a thousandth of far, so the splits stay strictly increasing.
+        hi = std::max(hi, std::min(camera.far_plane, lo + camera.far_plane * 1e-3f));
+        lo = std::min(lo, hi - camera.far_plane * 1e-3f);
+        practical_splits(std::max(lo, camera.near_plane), hi, settings.lambda, splits);
+    } else {
         practical_splits(camera.near_plane, camera.far_plane, settings.lambda, splits);
+    }
 
     const CameraFrame frame = camera_frame(camera);
     const glm::mat4 rotation = light_rotation(set.light_direction);

@@ -51,6 +51,11 @@ struct CascadeSettings {
     // practical scheme (strictly increasing, splits[0] > 0); the camera's near/far are ignored.
     bool use_split_override = false;
     std::array<float, max_cascades + 1> split_override{};
+    // Depth-fitted splits (in the spirit of sample distribution shadow maps): the practical
+    // scheme over the view depths the scene bounds actually cover this frame (the bounds cut to
+    // the camera frustum, view_depth_range) instead of the camera's near..far. Needs scene
+    // bounds (compute_cascades gives count 0 without them); ignored with use_split_override.
+    bool depth_fit = false;
 
     // Empty when usable, else one line saying what is wrong ("cascades: count 9 is outside 1..8").
     std::string validate() const;
@@ -95,6 +100,11 @@ struct CascadeSet {
     std::span<const float> split_distances() const { return {splits.data(), std::size_t(count) + 1}; }
 };
 
+// The view depths (min, max) of the scene bounds cut to the camera frustum between its near
+// and far planes: the depth range a frame can hold receivers in. False when the bounds are empty
+// or miss the frustum (lo, hi untouched).
+bool view_depth_range(const CascadeCamera& camera, const Aabb& scene_bounds, float& lo, float& hi);
+
 // C_i = lambda n (f/n)^(i/m) + (1 - lambda)(n + (f - n) i/m), i = 0..m; out.size() == m + 1.
 void practical_splits(float near_plane, float far_plane, float lambda, std::span<float> out);
 
@@ -110,7 +120,8 @@ std::array<glm::vec3, 8> frustum_slice_corners(const CascadeCamera& camera, floa
 // reaches toward the light far enough to include the casters, so one outside a slice still
 // shadows it, and culling cuts each slice to the bounds (the sky and the ground's underside
 // receive nothing). Empty bounds: no cut. Call validate() on the settings first; invalid
-// settings give count 0.
+// settings give count 0, and so do depth-fitted ones without bounds. Bounds that miss the
+// frustum leave depth-fitted splits on the camera's near..far.
 CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera& camera, glm::vec3 light_direction,
                             const Aabb& scene_bounds = {});
 
