@@ -36,6 +36,11 @@ void main() {
 #ifdef SINEW_SHOW_CASCADES
     tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade_read(view_depth)), 0.55);
 #endif
+#ifdef SINEW_SHOW_TEXEL_DENSITY
+    int density_cascade = shadow_cascade_read(view_depth);
+    vec3 density = density_cascade < 0 ? vec3(0.6) : shadow_density_color(shadow_texels_per_pixel(density_cascade));
+    tint = mix(vec3(1.0), density, 0.7);
+#endif
 #endif
     fragColor = vec4(base.rgb * (uAmbient + direct) * tint + uEmissive, base.a);
 }

@@ -17,6 +17,13 @@ float shadow_visibility_single() {
     vec3 t = s.xyz / (s.w > 0.0 ? s.w : 1.0);
 #if SINEW_SHADOW_PCF_RADIUS == 0
     float visibility = texture(uShadowMapSingle, t);
+#elif SINEW_SHADOW_PCF_RADIUS == 1
+    // As shadow.glsl: a 3x3-texel tent from four bilinear compares half a texel off centre.
+    float h = 0.5 * uShadowSingleTexelSize;
+    float visibility = 0.25 * (texture(uShadowMapSingle, vec3(t.xy + vec2(-h, -h), t.z)) +
+                               texture(uShadowMapSingle, vec3(t.xy + vec2(h, -h), t.z)) +
+                               texture(uShadowMapSingle, vec3(t.xy + vec2(-h, h), t.z)) +
+                               texture(uShadowMapSingle, vec3(t.xy + vec2(h, h), t.z)));
 #else
     float sum = 0.0;
     for (int y = -SINEW_SHADOW_PCF_RADIUS; y <= SINEW_SHADOW_PCF_RADIUS; ++y) {

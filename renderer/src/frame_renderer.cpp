@@ -5,6 +5,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace sinew::renderer {
 
@@ -12,6 +13,12 @@ std::string ShadowSettings::validate() const {
     if (cascades < 0 || cascades > shadows::max_cascades)
         return "shadows: " + std::to_string(cascades) + " cascades is outside 0.." + std::to_string(shadows::max_cascades);
     if (cascades == 0) return {};
+    if (!(pcss_light_size >= 0.0f) || !std::isfinite(pcss_light_size))
+        return "shadows: PCSS light size " + std::to_string(pcss_light_size) + " must be positive and finite (0: off)";
+    if (cache_interval < 1)
+        return "shadows: cache interval " + std::to_string(cache_interval) + " must be 1 (every frame) or more";
+    if (!(cache_margin >= 0.0f && cache_margin <= 1.0f))
+        return "shadows: cache margin " + std::to_string(cache_margin) + " is outside 0..1";
     if (pcf_radius < 0 || pcf_radius > shadows::max_pcf_radius)
         return "shadows: PCF radius " + std::to_string(pcf_radius) + " is outside 0.." +
                std::to_string(shadows::max_pcf_radius);
@@ -25,6 +32,7 @@ shadows::CascadeSettings ShadowSettings::cascade_settings() const {
     s.resolution = resolution;
     s.stable = stable;
     s.blend_band = blend_band;
+    s.far_margin = cache_interval > 1 ? cache_margin : 0.0f;
     return s;
 }
 
@@ -130,7 +138,8 @@ FrameRenderer::~FrameRenderer() = default;
 
 void FrameRenderer::configure(const ShadowSettings& next) {
     if (const auto problem = next.validate(); !problem.empty()) throw Error(problem);
-    const bool rebuild = next.cascades != settings_.cascades || next.pcf_radius != settings_.pcf_radius;
+    const bool rebuild = next.cascades != settings_.cascades || next.pcf_radius != settings_.pcf_radius ||
+                         (next.pcss_light_size > 0.0f) != (settings_.pcss_light_size > 0.0f);
     if (next.cascades == 0) {
         maps_.reset();
     } else if (!maps_ || next.cascades != maps_->layers() || next.resolution != maps_->resolution()) {
@@ -141,18 +150,21 @@ void FrameRenderer::configure(const ShadowSettings& next) {
     }
     settings_ = next;
     if (next.cascades == 0) set_ = {};
+    kept_valid_ = {};  // whatever the maps hold was drawn for other settings
     if (rebuild) lit_.clear();
 }
 
 void FrameRenderer::set_view(const View& next) {
-    if (next.cascade_tint != view_.cascade_tint) lit_.clear();
+    if (next.cascade_tint != view_.cascade_tint || next.texel_density != view_.texel_density) lit_.clear();
     view_ = next;
 }
 
 std::string FrameRenderer::lit_defines(bool shadowed) const {
     if (!shadowed || settings_.cascades == 0) return {};
     return shadows::shadow_defines(settings_.pcf_radius, settings_.cascades) +
-           (view_.cascade_tint ? "#define SINEW_SHOW_CASCADES 1\n" : "");
+           (settings_.pcss_light_size > 0.0f ? "#define SINEW_SHADOW_PCSS 1\n" : "") +
+           (view_.cascade_tint ? "#define SINEW_SHOW_CASCADES 1\n" : "") +
+           (view_.texel_density ? "#define SINEW_SHOW_TEXEL_DENSITY 1\n" : "");
 }
 
 FrameRenderer::Lit& FrameRenderer::lit_program(int max_joints, bool shadowed) {
@@ -207,18 +219,124 @@ void FrameRenderer::render(const Frame& frame) {
         }
         const shadows::CascadeCamera camera = shadows::cascade_camera(frame.camera, aspect);
         set_ = shadows::compute_cascades(settings_.cascade_settings(), camera, frame.light.direction, bounds);
-        depth_pass(frame);
+        depth_pass(frame, choose_layers(frame));
     }
     lit_pass(frame);
 }
 
-void FrameRenderer::depth_pass(const Frame& frame) {
+namespace {
+
+// Does the kept cascade's light box still hold the sphere of this frame's slice, with
+// margin_texels around it for what a lookup reads beside its pixel (kernel, normal offset)?
+bool holds(const shadows::Cascade& kept, const shadows::Cascade& now, float margin_texels) {
+    const glm::vec3 p = glm::vec3(kept.light_view * glm::vec4(now.sphere_center, 1.0f));
+    const float r = now.sphere_radius + margin_texels * kept.texel_world_size;
+    return p.x - r >= kept.box_min.x && p.x + r <= kept.box_max.x && p.y - r >= kept.box_min.y &&
+           p.y + r <= kept.box_max.y && p.z - now.sphere_radius >= kept.box_min.z && p.z + now.sphere_radius <= kept.box_max.z;
+}
+
+// The cascade with its receivers' rectangle widened by `by` (light-view units, within the box):
+// where the receivers can be while the camera moves the slice by up to that much, so a kept map
+// holds every caster they need.
+shadows::Cascade widened(shadows::Cascade c, float by) {
+    if (c.receiver_min.x > c.receiver_max.x) return c;  // nothing receives
+    c.receiver_min = glm::max(c.receiver_min - by, glm::vec2(c.box_min));
+    c.receiver_max = glm::min(c.receiver_max + by, glm::vec2(c.box_max));
+    return c;
+}
+
+// Do this frame's receivers (its own light view) lie inside the kept cascade's (widened) ones?
+// The two light views differ by a translation alone.
+bool receivers_inside(const shadows::Cascade& kept, const shadows::Cascade& now) {
+    if (now.receiver_min.x > now.receiver_max.x) return true;  // nothing receives now
+    if (kept.receiver_min.x > kept.receiver_max.x) return false;
+    const glm::vec2 shift(glm::vec3(kept.light_view * glm::inverse(now.light_view)[3]));
+    return glm::all(glm::greaterThanEqual(now.receiver_min + shift, kept.receiver_min)) &&
+           glm::all(glm::lessThanEqual(now.receiver_max + shift, kept.receiver_max));
+}
+
+}  // namespace
+
+// Which layers to draw this frame: all without caching; with it the near cascade, and each far
+// one whose kept map is too old, no longer holds its slice, was drawn under another light, or
+// has a caster that moved. The kept ones replace this frame's fit in set_ (the lit pass reads
+// them with the matrices they were drawn with).
+unsigned FrameRenderer::choose_layers(const Frame& frame) {
+    const unsigned all = (1u << set_.count) - 1u;
+    if (settings_.cache_interval <= 1) {
+        for (int i = 0; i < set_.count; ++i) stats_[std::size_t(i)].age = 0;
+        return all;
+    }
+    const bool same_light = set_.light_space == kept_light_space_;
+    // Texels a lookup reads beside its pixel: the bilinear tap, the kernel, the normal offset.
+    const float reach = 2.0f + float(settings_.pcf_radius) + settings_.bias.normal_offset_texels;
+    kept_light_space_ = set_.light_space;
+    unsigned layers = 1u;  // the near cascade, always
+    for (int i = 1; i < set_.count; ++i) {
+        shadows::Cascade& now = set_.cascades[std::size_t(i)];
+        const shadows::Cascade tight = now;
+        now = widened(now, settings_.cache_margin * now.sphere_radius);
+        // The boxes of the casters in the kept map (or in this frame's fit, when drawing anew).
+        const shadows::Cascade& region = kept_valid_[std::size_t(i)] ? kept_[std::size_t(i)] : now;
+        casters_now_.clear();
+        for (const StaticMesh& m : frame.meshes)
+            if (m.casts && (m.bounds.empty() || shadows::cascade_touches(region, m.bounds))) casters_now_.push_back(m.bounds);
+        for (std::size_t c = 0; c < frame.characters.size(); ++c)
+            if (frame.characters[c].casts && shadows::cascade_touches(region, character_boxes_[c]))
+                casters_now_.push_back(character_boxes_[c]);
+        CascadeStats& stats = stats_[std::size_t(i)];
+        const auto& kept_casters = kept_casters_[std::size_t(i)];
+        const bool keep = kept_valid_[std::size_t(i)] && same_light && stats.age + 1 < settings_.cache_interval &&
+                          holds(kept_[std::size_t(i)], now, reach) &&
+                          receivers_inside(kept_[std::size_t(i)], tight) && casters_now_.size() == kept_casters.size() &&
+                          std::equal(casters_now_.begin(), casters_now_.end(), kept_casters.begin(),
+                                     [](const animation::Aabb& a, const animation::Aabb& b) {
+                                         return a.empty() == b.empty() && (a.empty() || (a.min == b.min && a.max == b.max));
+                                     });
+        if (keep) {
+            // This frame's range and slice, the kept map's projection.
+            const shadows::Cascade& k = kept_[std::size_t(i)];
+            now.light_view = k.light_view;
+            now.light_projection = k.light_projection;
+            now.light_view_proj = k.light_view_proj;
+            now.box_min = k.box_min;
+            now.box_max = k.box_max;
+            now.receiver_min = k.receiver_min;
+            now.receiver_max = k.receiver_max;
+            now.texel_world_size = k.texel_world_size;
+            ++stats.age;
+            continue;
+        }
+        layers |= 1u << i;
+        if (kept_valid_[std::size_t(i)] && &region != &now) {
+            // The casters again, in this frame's fit (what the new map will hold).
+            casters_now_.clear();
+            for (const StaticMesh& m : frame.meshes)
+                if (m.casts && (m.bounds.empty() || shadows::cascade_touches(now, m.bounds))) casters_now_.push_back(m.bounds);
+            for (std::size_t c = 0; c < frame.characters.size(); ++c)
+                if (frame.characters[c].casts && shadows::cascade_touches(now, character_boxes_[c]))
+                    casters_now_.push_back(character_boxes_[c]);
+        }
+        kept_[std::size_t(i)] = now;
+        kept_valid_[std::size_t(i)] = true;
+        kept_casters_[std::size_t(i)].assign(casters_now_.begin(), casters_now_.end());
+        stats.age = 0;
+    }
+    stats_[0].age = 0;
+    return layers & all;
+}
+
+void FrameRenderer::depth_pass(const Frame& frame, unsigned layers) {
     Depth& static_depth = depth_program(0);
     for (const Character& c : frame.characters) depth_program(c.model->max_joints());
+    for (int i = 0; i < set_.count; ++i) {
+        CascadeStats& stats = stats_[std::size_t(i)];
+        if (!(layers & (1u << i))) stats = {0, 0, false, stats.age};
+    }
     maps_->render(set_, settings_.bias, [&](shadows::CascadeLayer& layer) {
         const glm::mat4& light_view_proj = layer.cascade().light_view_proj;
         CascadeStats& stats = stats_[std::size_t(layer.index())];
-        stats = {};
+        stats = {0, 0, true, stats.age};
         static_depth.program.use();
         glUniformMatrix4fv(static_depth.light_view_proj, 1, GL_FALSE, glm::value_ptr(light_view_proj));
         for (const StaticMesh& m : frame.meshes) {
@@ -238,14 +356,14 @@ void FrameRenderer::depth_pass(const Frame& frame) {
             stats.draws += character.model->draw_with(depth.skinning, *character.palettes, character.world, true);
             for (const auto& part : character.model->parts()) stats.triangles += std::size_t(part.mesh.index_count() / 3);
         }
-    });
+    }, layers);
 }
 
 void FrameRenderer::lit_pass(const Frame& frame) {
     const float aspect = float(std::max(1, frame.width)) / float(std::max(1, frame.height));
     const glm::mat4 view = frame.camera.view(), projection = frame.camera.projection(aspect);
     const glm::vec3 light_view = glm::vec3(view * glm::vec4(frame.light.position, 1.0f));
-    const shadows::ShadowSampling sampling{settings_.bias.normal_offset_texels};
+    const shadows::ShadowSampling sampling{settings_.bias.normal_offset_texels, settings_.pcss_light_size};
     glClearColor(view_.clear_color.r, view_.clear_color.g, view_.clear_color.b, view_.clear_color.a);
     glDepthMask(GL_TRUE);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

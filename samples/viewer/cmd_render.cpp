@@ -6,6 +6,7 @@
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/image.hpp>
 #include <sinew/platform/context.hpp>
+#include <sinew/shadows/cascade_report.hpp>
 #include <sinew/tooling/image_compare.hpp>
 
 #include <cmath>
@@ -66,6 +67,7 @@ int render_command(cli::Args& args) {
             scene.draw(float(start + double(k) / fps), size.width, size.height);
             auto image = scene_options.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(size.height / 2)
                                                                               : target.read();
+            if (scene_options.show == SceneOptions::Show::texel_density) shadows::draw_texel_density_legend(image);
             if (context->check_errors("render frame " + std::to_string(k)) > 0)
                 throw Error(std::to_string(context->error_count()) + " GL errors while rendering");
             written.push_back(out / frame_name(k));

@@ -30,7 +30,7 @@ constexpr Command commands[] = {
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
      "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
-     "        [--show lit|cascades|shadowmaps] [--motion] --out DIR"},
+     "        [--show lit|cascades|shadowmaps|texel-density] [--shadow-cache N] [--pcss SIZE] [--motion] --out DIR"},
     {"view", sinew::viewer::view_command,
      "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--motion] [--frames N [--screenshot OUT.png]]"},
     {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},

@@ -30,13 +30,20 @@ SceneOptions parse_scene_options(cli::Args& args) {
     }
     if (auto v = args.value("--shadow-size")) o.shadow_size = cli::parse_int("--shadow-size", *v, 16, 8192);
     if (auto v = args.value("--pcf")) o.pcf_radius = cli::parse_int("--pcf", *v, 0, shadows::max_pcf_radius);
+    if (auto v = args.value("--shadow-cache")) o.shadow_cache = cli::parse_int("--shadow-cache", *v, 1, 1000);
+    if (auto v = args.value("--pcss")) {
+        o.pcss_light_size = float(cli::parse_double("--pcss", *v));
+        if (!(o.pcss_light_size > 0.0f) || !std::isfinite(o.pcss_light_size))
+            throw Error("--pcss: light size '" + *v + "' must be positive and finite");
+    }
     o.stable = !args.flag("--unstable");
     o.casters = args.flag("--casters");
     if (auto v = args.value("--show")) {
         if (*v == "lit") o.show = SceneOptions::Show::lit;
         else if (*v == "cascades") o.show = SceneOptions::Show::cascades;
         else if (*v == "shadowmaps") o.show = SceneOptions::Show::shadowmaps;
-        else throw Error("--show: '" + *v + "' is not lit, cascades or shadowmaps");
+        else if (*v == "texel-density") o.show = SceneOptions::Show::texel_density;
+        else throw Error("--show: '" + *v + "' is not lit, cascades, shadowmaps or texel-density");
         if (o.show != SceneOptions::Show::lit && o.cascades == 0) o.cascades = 4;
     }
     o.motion = args.flag("--motion");
@@ -65,6 +72,8 @@ renderer::ShadowSettings shadow_settings(const SceneOptions& options) {
     s.resolution = options.shadow_size;
     s.stable = options.stable;
     s.pcf_radius = options.pcf_radius;
+    s.cache_interval = options.shadow_cache;
+    s.pcss_light_size = options.pcss_light_size;
     // Depth is fitted to each cascade's range, so the bias follows the texel size.
     s.bias.constant_texels = 1.0f;
     return s;
@@ -97,7 +106,9 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       box_(engine::upload(engine::make_cube())),
       ground_texture_(checker(256, 8)),
       renderer_(context, shaders, shadow_settings(options),
-                {.cascade_tint = options.show == SceneOptions::Show::cascades, .skeleton = options.skeleton}) {
+                {.cascade_tint = options.show == SceneOptions::Show::cascades,
+                 .texel_density = options.show == SceneOptions::Show::texel_density,
+                 .skeleton = options.skeleton}) {
     const float radius = std::max(bounds_.radius(), 1e-3f);
     const glm::vec3 center = bounds_.center();
     light_position_ = center + radius * 6.0f * glm::normalize(glm::vec3(0.6f, 1.0f, 0.8f));

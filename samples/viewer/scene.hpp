@@ -39,7 +39,9 @@ struct SceneOptions {
     bool stable = true;
     bool casters = false;
     int pcf_radius = 0;  // compiled into the lit programs (shadows::shadow_defines)
-    enum class Show { lit, cascades, shadowmaps } show = Show::lit;
+    int shadow_cache = 1;
+    float pcss_light_size = 0.0f;  // > 0: PCSS soft shadows with this light size  // far cascades drawn at most every N frames (ShadowSettings::cache_interval)
+    enum class Show { lit, cascades, shadowmaps, texel_density } show = Show::lit;
     // The demo walks across the ground with its root motion (over a step, feet placed on what
     // is under them, head and spine turned to a moving target), the camera following.
     bool motion = false;
@@ -48,7 +50,8 @@ struct SceneOptions {
 using Bounds = samples::Bounds;
 
 // Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`,
-// `--cascades M --lambda L --shadow-size R --pcf R --show lit|cascades|shadowmaps --unstable
+// `--cascades M --lambda L --shadow-size R --pcf R --show lit|cascades|shadowmaps|texel-density
+// --shadow-cache N --pcss SIZE --unstable
 // --casters`, `--motion` (demo only).
 SceneOptions parse_scene_options(cli::Args& args);
 

@@ -239,6 +239,22 @@ CascadeLayer ShadowMapArray::begin_cascade(int i, const CascadeSet& set, const D
     return CascadeLayer(i, c, resolution_, drawn);
 }
 
+void delete_sampler(std::uint32_t name) { glDeleteSamplers(1, &name); }
+
+std::uint32_t ShadowMapArray::depth_sampler() const {
+    if (!depth_sampler_) {
+        GLuint name = 0;
+        glGenSamplers(1, &name);
+        glSamplerParameteri(name, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glSamplerParameteri(name, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glSamplerParameteri(name, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glSamplerParameteri(name, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glSamplerParameteri(name, GL_TEXTURE_COMPARE_MODE, GL_NONE);
+        depth_sampler_ = engine::GlHandle<delete_sampler>(name);
+    }
+    return depth_sampler_.get();
+}
+
 void ShadowMapArray::invalidate() {
     for (auto& drawn : drawn_) drawn.assign(1, TexelRect{0, 0, resolution_, resolution_});
 }

@@ -5,6 +5,7 @@
 #include <epoxy/gl.h>
 
 #include <array>
+#include <cmath>
 #include <limits>
 
 namespace sinew::shadows {
@@ -45,7 +46,10 @@ ShadowUniforms::ShadowUniforms(const engine::Program& p)
       normal_offsets_(p.uniform("uShadowNormalOffsets")),
       texel_(p.uniform("uShadowTexelSize")),
       light_(p.uniform("uShadowLightDirection")),
-      colors_(p.uniform("uShadowCascadeColors")) {}
+      colors_(p.uniform("uShadowCascadeColors")),
+      depth_map_(p.uniform("uShadowDepth")),
+      light_size_(p.uniform("uShadowLightSize")),
+      pcss_(p.uniform("uShadowPcss")) {}
 
 void ShadowUniforms::apply(const CascadeSet& set, const ShadowMapArray& maps, int texture_unit,
                            const ShadowSampling& sampling) const {
@@ -83,6 +87,21 @@ void ShadowUniforms::apply(const CascadeSet& set, const ShadowMapArray& maps, in
     glUniform1f(texel_, maps.resolution() > 0 ? 1.0f / float(maps.resolution()) : 0.0f);
     glUniform3fv(light_, 1, &set.light_direction[0]);
     glUniform3fv(colors_, max_cascades, &cascade_colors[0][0]);
+    if (depth_map_ >= 0) {
+        glActiveTexture(GLenum(GL_TEXTURE0 + texture_unit + 1));
+        glBindTexture(GL_TEXTURE_2D_ARRAY, maps.texture());
+        glBindSampler(GLuint(texture_unit + 1), maps.depth_sampler());
+        glActiveTexture(GL_TEXTURE0);
+        std::array<glm::vec2, max_cascades> pcss{};
+        for (int i = 0; i < max_cascades; ++i) {
+            const glm::vec3 s = scales[std::size_t(i)];
+            // Map depth grows away from the light while light-space z falls: the scale is negative.
+            pcss[std::size_t(i)] = glm::vec2(std::abs(s.x), s.z != 0.0f ? 1.0f / std::abs(s.z) : 0.0f);
+        }
+        glUniform1i(depth_map_, texture_unit + 1);
+        glUniform1f(light_size_, sampling.pcss_light_size);
+        glUniform2fv(pcss_, max_cascades, &pcss[0][0]);
+    }
 }
 
 SingleShadowUniforms::SingleShadowUniforms(const engine::Program& p)

@@ -1,8 +1,17 @@
 // Frame time of the demo scene (the walking character and its six box casters on the long
-// ground) at 1280x720 on llvmpipe: without shadows, with one 2048 map, and with 4 cascades of
-// 2048, each frame closed by glFinish. One iteration renders one frame of each, interleaved, so
-// the ratios compare like with like on a noisy machine. Also the draws and triangles each
-// cascade took: culling keeps a caster out of the cascades it does not touch.
+// ground) at 1280x720 on llvmpipe: without shadows and with a shadow variant, each frame closed
+// by glFinish. One iteration renders one frame of each, interleaved, so the ratio compares like
+// with like on a noisy machine.
+//
+//   BM_ShadowCost/V     the walk in place (camera still): V 0 one map of 2048 and 4 cascades
+//                       of 2048 with the single hardware tap, 1 the same with PCF radius 1
+//                       (3x3), 2 PCF 1 with far cascades cached (every 8 frames), 3 PCSS
+//   BM_MotionWalk/C     the demo walking with its root motion, the camera following: 4
+//                       cascades, PCF 1, C 0 uncached, 1 far cascades cached every 8 frames;
+//                       how often each far cascade was drawn (cN_drawn, a fraction of frames)
+//
+// Also the draws and triangles each cascade took: culling keeps a caster out of the cascades it
+// does not touch.
 #include "bench_main.hpp"
 #include "scene.hpp"
 
@@ -13,6 +22,7 @@
 #include <epoxy/gl.h>
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -32,43 +42,83 @@ viewer::SceneOptions demo_scene(int cascades, int pcf_radius) {
     return o;
 }
 
-void BM_ShadowCost(benchmark::State& state) {
-    auto context = platform::create_headless_context({});
-    const engine::ShaderLibrary shaders;
-    // The argument is the PCF radius of the lit pass: 0 is one hardware 2x2 tap a pixel.
-    const int pcf = int(state.range(0));
-    viewer::Scene none(*context, shaders, demo_scene(0, pcf));
-    viewer::Scene single(*context, shaders, demo_scene(1, pcf));
-    viewer::Scene cascades(*context, shaders, demo_scene(4, pcf));
+struct Timed {
+    viewer::Scene* scene;
+    double seconds = 0;
+};
+
+// One frame of each scene per iteration, interleaved; times per scene.
+template <std::size_t N>
+void run_frames(benchmark::State& state, std::array<Timed, N>& scenes, float fps, std::array<int, 8>* drawn = nullptr) {
     engine::RenderTarget target(1280, 720);
-    double seconds[3] = {0, 0, 0};
     float time = 0.0f;
     for (auto _ : state) {
-        time += 1.0f / 60.0f;
-        viewer::Scene* scenes[3] = {&none, &single, &cascades};
-        for (int i = 0; i < 3; ++i) {
+        time += 1.0f / fps;
+        for (Timed& t : scenes) {
             const auto start = Clock::now();
             target.bind();
-            scenes[i]->draw(time, 1280, 720);
+            t.scene->draw(time, 1280, 720);
             glFinish();
-            seconds[i] += std::chrono::duration<double>(Clock::now() - start).count();
+            t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+        }
+        if (drawn) {
+            const auto stats = scenes.back().scene->renderer().cascade_stats();
+            for (std::size_t i = 0; i < stats.size(); ++i) (*drawn)[i] += stats[i].rendered ? 1 : 0;
         }
     }
-    const double n = double(state.iterations());
-    state.counters["none_ms"] = seconds[0] / n * 1e3;
-    state.counters["one_map_ms"] = seconds[1] / n * 1e3;
-    state.counters["cascades4_ms"] = seconds[2] / n * 1e3;
-    state.counters["one_map_x"] = seconds[1] / seconds[0];
-    state.counters["cascades4_x"] = seconds[2] / seconds[0];
-    const auto stats = cascades.renderer().cascade_stats();
+}
+
+void cascade_counters(benchmark::State& state, const viewer::Scene& scene) {
+    const auto stats = scene.renderer().cascade_stats();
     for (std::size_t i = 0; i < stats.size(); ++i) {
         state.counters["c" + std::to_string(i) + "_draws"] = stats[i].draws;
         state.counters["c" + std::to_string(i) + "_tris"] = double(stats[i].triangles);
     }
+}
+
+void BM_ShadowCost(benchmark::State& state) {
+    auto context = platform::create_headless_context({});
+    const engine::ShaderLibrary shaders;
+    const int variant = int(state.range(0));
+    viewer::SceneOptions options = demo_scene(4, variant == 0 ? 0 : 1);
+    if (variant == 2) options.shadow_cache = 8;
+    if (variant == 3) options.pcss_light_size = 0.02f;
+    viewer::Scene none(*context, shaders, demo_scene(0, 0));
+    viewer::Scene single(*context, shaders, demo_scene(1, options.pcf_radius));
+    viewer::Scene cascades(*context, shaders, options);
+    std::array<Timed, 3> scenes{{{&none}, {&single}, {&cascades}}};
+    run_frames(state, scenes, 60.0f);
+    const double n = double(state.iterations());
+    state.counters["none_ms"] = scenes[0].seconds / n * 1e3;
+    state.counters["one_map_ms"] = scenes[1].seconds / n * 1e3;
+    state.counters["cascades4_ms"] = scenes[2].seconds / n * 1e3;
+    state.counters["one_map_x"] = scenes[1].seconds / scenes[0].seconds;
+    state.counters["cascades4_x"] = scenes[2].seconds / scenes[0].seconds;
+    cascade_counters(state, cascades);
     if (context->check_errors("bench_shadows") > 0) state.SkipWithError("GL errors");
 }
 
-BENCHMARK(BM_ShadowCost)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_MotionWalk(benchmark::State& state) {
+    auto context = platform::create_headless_context({});
+    const engine::ShaderLibrary shaders;
+    viewer::SceneOptions none_options = demo_scene(0, 0), options = demo_scene(4, 1);
+    none_options.motion = options.motion = true;
+    if (state.range(0) == 1) options.shadow_cache = 8;
+    viewer::Scene none(*context, shaders, none_options);
+    viewer::Scene shadowed(*context, shaders, options);
+    std::array<Timed, 2> scenes{{{&none}, {&shadowed}}};
+    std::array<int, 8> drawn{};
+    run_frames(state, scenes, 30.0f, &drawn);
+    const double n = double(state.iterations());
+    state.counters["none_ms"] = scenes[0].seconds / n * 1e3;
+    state.counters["cascades4_ms"] = scenes[1].seconds / n * 1e3;
+    state.counters["cascades4_x"] = scenes[1].seconds / scenes[0].seconds;
+    for (int i = 1; i < 4; ++i) state.counters["c" + std::to_string(i) + "_drawn"] = double(drawn[std::size_t(i)]) / n;
+    if (context->check_errors("bench_shadows") > 0) state.SkipWithError("GL errors");
+}
+
+BENCHMARK(BM_ShadowCost)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MotionWalk)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

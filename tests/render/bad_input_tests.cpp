@@ -116,6 +116,26 @@ TEST(RenderInput, ClipThatDoesNotExistListsTheClips) {
     EXPECT_TRUE(empty_folder(out));
 }
 
+// The shadow options of issue 18: a cache interval below 1, a PCSS light size that is not
+// positive and finite.
+TEST(RenderInput, ShadowCacheAndPcssOutOfRange) {
+    const std::pair<std::vector<std::string>, const char*> cases[] = {
+        {{"--shadow-cache", "0"}, R"(^sinew render: --shadow-cache: '0' is outside 1\.\.1000)"},
+        {{"--shadow-cache", "-2"}, R"(^sinew render: --shadow-cache: '-2' is outside 1\.\.1000)"},
+        {{"--pcss", "0"}, R"(^sinew render: --pcss: light size '0' must be positive and finite)"},
+        {{"--pcss", "-0.5"}, R"(^sinew render: --pcss: light size '-0.5' must be positive and finite)"},
+        {{"--pcss", "inf"}, R"(^sinew render: --pcss: )"},
+    };
+    for (const auto& [flags, expected] : cases) {
+        const auto out = fresh_folder("render_shadow_options");
+        std::vector<std::string> args{"render", "--demo", "--cascades", "4", "--out", out.string()};
+        args.insert(args.end(), flags.begin(), flags.end());
+        const auto r = run_program(bin("sinew"), args);
+        expect_one_line_error(r, expected);
+        EXPECT_TRUE(empty_folder(out)) << flags[0];
+    }
+}
+
 TEST(RenderInput, ModelWithoutSkinRendersStatic) {
     const auto out = fresh_folder("render_static");
     const auto r = run_program(bin("sinew"), {"render", std::string(SINEW_ASSIMP_MODELS) + "/OBJ/box.obj", "--size",

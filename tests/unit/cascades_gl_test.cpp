@@ -305,11 +305,13 @@ double changed_fraction(ShadowGl& test, bool stable, std::vector<Object> objects
                         raster::Image* last_frame,
                         const std::function<raster::Image(const CascadeSet&, ShadowMapArray&,
                                                           const std::vector<Object>&, const engine::Camera&,
-                                                          const glm::mat4&)>& render) {
+                                                          const glm::mat4&)>& render,
+                        bool depth_fit = false) {
     CascadeSettings settings;
     settings.count = 4;
     settings.resolution = 1024;
     settings.stable = stable;
+    settings.depth_fit = depth_fit;
     const Aabb scene{{-20, -0.1f, -20}, {20, 4.0f, 20}};
     const glm::vec3 light(-0.4f, -1.0f, -0.3f);
     ShadowMapArray maps(settings.resolution, settings.count);
@@ -362,6 +364,12 @@ TEST_P(ShadowGl, StableCascadesDoNotSwimUnderSubTexelCameraMoves) {
         EXPECT_LT(stable, 0.001);
         EXPECT_GT(unstable, stable) << "the tight fit should swim more than the stable one";
     }
+    // Depth-fitted splits (the scene box cut to the view) hold still too: the fitted range is
+    // on a grid coarser than the moves.
+    const double fitted = changed_fraction(*this, true, objects, view, nullptr, draw, true);
+    std::printf("[%s, depth-fitted] pixels whose shadow term changed per frame (worst of 7): %.4f%%\n",
+                std::string(engine::api_name(GetParam())).c_str(), 100.0 * fitted);
+    EXPECT_LT(fitted, 0.001);
     save(frame, "stability_term");
     // The same scene lit and tinted by cascade, and its four shadow-map layers, to look at.
     CascadeSettings settings;

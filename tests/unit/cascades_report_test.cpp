@@ -298,8 +298,12 @@ TEST(CascadeDepthFit, SplitsCoverWhatTheBoundsHoldInView) {
     s.depth_fit = true;
     const CascadeSet fitted = compute_cascades(s, camera, {0, -1, 0}, box);
     ASSERT_EQ(fitted.count, 4);
-    EXPECT_NEAR(fitted.splits[0], 3.0f, 0.05f);
-    EXPECT_NEAR(fitted.splits[4], 40.0f, 0.05f);
+    // Out to the eighth-octave grid: at most 2^(1/8) past the range each way, never inside it.
+    const float octave8 = std::exp2(0.125f);
+    EXPECT_LE(fitted.splits[0], 3.0f);
+    EXPECT_GE(fitted.splits[0], 3.0f / octave8 - 0.05f);
+    EXPECT_GE(fitted.splits[4], 40.0f);
+    EXPECT_LE(fitted.splits[4], 40.0f * octave8 + 0.05f);
     s.depth_fit = false;
     const CascadeSet plain = compute_cascades(s, camera, {0, -1, 0}, box);
     // The same texels over a twelfth of the range: every cascade sharper.
@@ -339,8 +343,11 @@ TEST(CascadeSplitReport, CommandWritesTheFolder) {
     EXPECT_EQ(std::fread(json.data(), 1, json.size(), f), json.size());
     std::fclose(f);
     const Json parsed = Reader(json).document();
-    EXPECT_GT(parsed["splits"][0].number(), 4.9) << "depth-fitted: the bounds start 5 in front of the camera";
-    EXPECT_LT(parsed["splits"][4].number(), 900.5);
+    // Depth-fitted: the bounds run 5 .. 900 in front of the camera (out to eighth octaves).
+    EXPECT_GT(parsed["splits"][0].number(), 4.5);
+    EXPECT_LE(parsed["splits"][0].number(), 5.0);
+    EXPECT_GE(parsed["splits"][4].number(), 899.9);
+    EXPECT_LT(parsed["splits"][4].number(), 990.0);
 }
 
 TEST(CascadeSplitReport, CommandRejectsBadInputAndWritesNothing) {
@@ -351,7 +358,7 @@ TEST(CascadeSplitReport, CommandRejectsBadInputAndWritesNothing) {
     std::filesystem::create_directories(base);
     { std::FILE* f = std::fopen((base / "file").c_str(), "wb"); ASSERT_NE(f, nullptr); std::fclose(f); }
     const std::string under_file = (base / "file" / "report").string();
-    for (const std::string args : {"--report " + under_file, "--report " + (base / "file").string(),
+    for (const std::string& args : {"--report " + under_file, "--report " + (base / "file").string(),
                                    std::string("--depth-fit"), std::string("--bounds 1,2,3 --report x"),
                                    std::string("--bounds 0,0,0,-1,1,1"), std::string("--time 1"),
                                    std::string("--demo --near 1"), std::string("--splits 1,2,3,4,5 --depth-fit --bounds 0,0,0,1,1,1")}) {

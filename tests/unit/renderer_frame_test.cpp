@@ -7,6 +7,7 @@
 #include <sinew/demo/character.hpp>
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/engine/geometry.hpp>
+#include <sinew/engine/image.hpp>
 #include <sinew/platform/context.hpp>
 #include <sinew/renderer/frame_renderer.hpp>
 
@@ -14,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
+#include <limits>
 #include <cstdlib>
 #include <new>
 
@@ -293,6 +296,150 @@ TEST_P(Renderer, TheCharacterShadowsTheGround) {
     EXPECT_EQ(world.context->check_errors("character shadow"), 0);
 }
 
+// Pixels whose channels differ by more than 4/255 (the golden threshold), and the largest
+// difference, between two frames of the same size.
+std::pair<double, double> frame_difference(const raster::Image& a, const raster::Image& b) {
+    std::size_t failing = 0;
+    int most = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); i += 4) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgba[i + std::size_t(c)]) - int(b.rgba[i + std::size_t(c)])));
+        failing += d > 4;
+        most = std::max(most, d);
+    }
+    return {100.0 * double(failing) / double(a.rgba.size() / 4), most / 255.0};
+}
+
+// Far cascades kept between frames: drawn again only when due, when a caster in them moved or
+// when the camera took the slice out of the kept map; the frames match uncached ones within
+// the golden thresholds (0.5% of pixels past 4/255, none past 0.25) while the camera creeps.
+TEST_P(Renderer, CachedFarCascadesMatchAndRedrawWhenTheirCastersMove) {
+    World world(GetParam());
+    // A box far out, in the last cascade's slice, that moves later.
+    world.meshes.push_back(world.box_at({-6.0f, 0.5f, -7.0f}));
+    world.frame.meshes = world.meshes;
+    world.frame.scene_bounds = {{-8.0f, 0.0f, -8.0f}, {8.0f, 3.0f, 8.0f}};
+    world.frame.camera.far_plane = 16.0f;
+    // The golden frames' size.
+    world.target = engine::RenderTarget(320, 240);
+    world.frame.width = 320;
+    world.frame.height = 240;
+    renderer::ShadowSettings plain{.cascades = 4, .resolution = 1024, .pcf_radius = 1};
+    renderer::ShadowSettings cached = plain;
+    cached.cache_interval = 6;
+    renderer::FrameRenderer a(*world.context, world.shaders, plain), b(*world.context, world.shaders, cached);
+    // The character holds still: a moving one redraws every cascade its shadow reaches.
+    renderer::Character hero = world.pose(0.3f);
+    world.frame.characters = {&hero, 1};
+    const glm::vec3 start = world.frame.camera.position;
+    int kept = 0;
+    double worst_percent = 0, worst_max = 0;
+    for (int frame = 0; frame < 12; ++frame) {
+        // The camera creeps sideways, less than the cache margin over the interval.
+        world.frame.camera.position = start + glm::vec3(0.004f * float(frame), 0.0f, 0.0f);
+        if (frame == 9) {  // the far box moves: its cascade is drawn again at once
+            world.meshes.back() = world.box_at({-5.5f, 0.5f, -7.0f});
+            world.frame.meshes = world.meshes;
+        }
+        const raster::Image uncached = world.draw(a);
+        const raster::Image image = world.draw(b);
+        const auto [percent, most] = frame_difference(uncached, image);
+        worst_percent = std::max(worst_percent, percent);
+        worst_max = std::max(worst_max, most);
+        const auto stats = b.cascade_stats();
+        ASSERT_EQ(stats.size(), 4u);
+        EXPECT_TRUE(stats[0].rendered) << "the near cascade, every frame (" << frame << ")";
+        if (frame == 0 || frame == 6) {
+            EXPECT_TRUE(stats[3].rendered) << "first frame and when due: " << frame;
+        }
+        if (frame == 9) {
+            EXPECT_TRUE(stats[3].rendered) << "its caster moved";
+        }
+        if (frame == 10) {
+            EXPECT_FALSE(stats[3].rendered) << "kept again after the move";
+        }
+        for (int i = 1; i < 4; ++i) kept += stats[std::size_t(i)].rendered ? 0 : 1;
+        // The plain renderer draws every cascade every frame.
+        for (const auto& s : a.cascade_stats()) EXPECT_TRUE(s.rendered);
+    }
+    EXPECT_GE(kept, 24) << "far cascade frames kept of 33";
+    EXPECT_LE(worst_percent, 0.5);
+    EXPECT_LE(worst_max, 0.25);
+    std::printf("cached far cascades: %d of 33 far cascade frames kept; worst frame %.3f%% pixels past 4/255, max %.3f\n",
+                kept, worst_percent, worst_max);
+    // A turned light draws everything again.
+    world.frame.light.direction = glm::normalize(glm::vec3(-1.0f, -1.2f, -0.3f));
+    world.draw(b);
+    for (const auto& s : b.cascade_stats()) EXPECT_TRUE(s.rendered);
+    EXPECT_EQ(world.context->check_errors("cached cascades"), 0);
+}
+
+// PCSS: the box and the character still shadow the ground where they should, the open ground
+// stays lit, and the penumbra of what is high above the ground (the head's shadow) is wider
+// than the 3x3 PCF kernel's.
+TEST_P(Renderer, PcssKeepsShadowsInPlaceAndSoftensWithDistance) {
+    World world(GetParam());
+    world.target = engine::RenderTarget(640, 480);
+    world.frame.width = 640;
+    world.frame.height = 480;
+    renderer::FrameRenderer pcf(*world.context, world.shaders, {.cascades = 4, .resolution = 1024, .pcf_radius = 1});
+    renderer::FrameRenderer pcss(*world.context, world.shaders,
+                                 {.cascades = 4, .resolution = 1024, .pcss_light_size = 0.05f});
+    renderer::Character hero = world.pose(0.4f);
+    world.frame.characters = {&hero, 1};
+    const raster::Image hard = world.draw(pcf);
+    const raster::Image soft = world.draw(pcss);
+    std::filesystem::create_directories(SINEW_TEST_OUT);
+    for (const auto& [name, image] : {std::pair{"pcf3x3", &hard}, std::pair{"pcss", &soft}})
+        engine::save_image(*image, std::filesystem::path(SINEW_TEST_OUT) /
+                                       (std::string("renderer_") + name + "_" + std::string(engine::api_name(GetParam())) + ".png"));
+    const glm::vec3 chest = glm::vec3(world.animator.models()[std::size_t(world.hero.skeleton.find("chest"))][3]);
+    for (const raster::Image* image : {&hard, &soft}) {
+        EXPECT_LT(world.luminance(*image, World::box_shadow), world.luminance(*image, World::open_ground) - 0.15f);
+        EXPECT_LT(world.luminance(*image, world.shadow_of(chest)), world.luminance(*image, World::open_ground) - 0.1f);
+    }
+    EXPECT_NEAR(world.luminance(soft, World::open_ground), world.luminance(hard, World::open_ground), 0.02f);
+    // The partly lit ground samples along a line across a shadow.
+    const auto penumbra = [&](const raster::Image& image, glm::vec3 a, glm::vec3 b) {
+        const float lit = world.luminance(image, World::open_ground), dark = world.luminance(image, World::box_shadow);
+        int partial = 0;
+        for (int k = 0; k <= 200; ++k) {
+            const float l = world.luminance(image, glm::mix(a, b, float(k) / 200.0f));
+            partial += l > dark + 0.1f * (lit - dark) && l < lit - 0.1f * (lit - dark);
+        }
+        return partial;
+    };
+    // Across the shadow of the head, 1.6 above the ground: a wide penumbra under PCSS.
+    const glm::vec3 head = world.shadow_of(glm::vec3(world.animator.models()[std::size_t(world.hero.skeleton.find("head"))][3]));
+    const glm::vec3 top_a = head + glm::vec3(0.0f, 0.0f, -0.35f), top_b = head + glm::vec3(0.0f, 0.0f, 0.35f);
+    const int soft_top = penumbra(soft, top_a, top_b), hard_top = penumbra(hard, top_a, top_b);
+    EXPECT_GT(soft_top, hard_top + 2) << "PCSS penumbra " << soft_top << " vs PCF " << hard_top;
+    std::printf("penumbra samples across the head's shadow: PCSS %d, PCF 3x3 %d\n", soft_top, hard_top);
+    EXPECT_EQ(world.context->check_errors("pcss"), 0);
+}
+
+// --show texel-density: each pixel tinted by shadow texels per screen pixel (red few, blue many).
+TEST_P(Renderer, TexelDensityTintsNearAndFarApart) {
+    World world(GetParam());
+    world.frame.camera.far_plane = 14.0f;
+    // One cascade: its texels are the same size everywhere, a pixel's footprint grows with
+    // distance (and with the grazing angle), so texels per pixel rise away from the camera.
+    renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 1, .resolution = 256}, {.texel_density = true});
+    const raster::Image image = world.draw(r);
+    const auto hue = [&](glm::vec3 p) {
+        const glm::vec4 clip = world.frame.camera.view_projection(160.0f / 120.0f) * glm::vec4(p, 1.0f);
+        const int x = std::clamp(int((clip.x / clip.w * 0.5f + 0.5f) * 160.0f), 0, 159);
+        const int y = std::clamp(int((0.5f - clip.y / clip.w * 0.5f) * 120.0f), 0, 119);
+        const auto* px = image.pixel(x, y);
+        return float(px[2]) - float(px[0]);  // blue minus red
+    };
+    EXPECT_GT(hue({-1.0f, 0.0f, -4.0f}), hue({0.3f, 0.0f, 3.5f}) + 30.0f);
+    r.set_view({});
+    const raster::Image lit = world.draw(r);
+    EXPECT_NE(lit.rgba, image.rgba);
+    EXPECT_EQ(world.context->check_errors("texel density"), 0);
+}
+
 TEST_P(Renderer, RefusesBadSettingsAndKeepsTheOldOnes) {
     World world(GetParam());
     renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 2, .resolution = 256});
@@ -310,6 +457,12 @@ TEST_P(Renderer, RefusesBadSettingsAndKeepsTheOldOnes) {
     expect_refused({.cascades = 2, .lambda = 1.5f}, "lambda 1.5");
     expect_refused({.cascades = 2, .resolution = 8}, "resolution 8");
     expect_refused({.cascades = 2, .pcf_radius = 6}, "PCF radius 6");
+    expect_refused({.cascades = 2, .cache_interval = 0}, "cache interval 0");
+    expect_refused({.cascades = 2, .cache_interval = -3}, "cache interval -3");
+    expect_refused({.cascades = 2, .cache_interval = 4, .cache_margin = 1.5f}, "cache margin 1.5");
+    expect_refused({.cascades = 2, .pcss_light_size = -0.1f}, "PCSS light size -0.1");
+    expect_refused({.cascades = 2, .pcss_light_size = std::numeric_limits<float>::infinity()}, "PCSS light size inf");
+    expect_refused({.cascades = 2, .pcss_light_size = std::numeric_limits<float>::quiet_NaN()}, "PCSS light size NaN");
     EXPECT_THROW(renderer::FrameRenderer(*world.context, world.shaders, {.cascades = 2, .blend_band = 0.9f}), Error);
     world.draw(r);
     EXPECT_EQ(world.context->check_errors("bad settings"), 0);

@@ -399,6 +399,32 @@ Image side_view(const CascadeSet& set, const CascadeCamera& camera, glm::vec3 li
 
 }  // namespace
 
+glm::vec3 texel_density_color(float texels_per_pixel) {
+    static constexpr glm::vec3 stops[5] = {
+        {1.0f, 0.15f, 0.1f}, {1.0f, 0.6f, 0.1f}, {0.2f, 0.9f, 0.3f}, {0.2f, 0.8f, 1.0f}, {0.3f, 0.35f, 1.0f}};
+    const float l = std::clamp(std::log2(std::max(texels_per_pixel, 1e-30f)), -3.0f, 3.0f);
+    const float u = (l + 3.0f) / 1.5f;  // 0..4
+    const int i = std::min(3, int(u));
+    return glm::mix(stops[i], stops[i + 1], u - float(i));
+}
+
+void draw_texel_density_legend(Image& image) {
+    const int scale = image.width >= 480 ? 2 : 1;
+    const int bar_w = 96 * scale, bar_h = 8 * scale, x0 = 8, y0 = 8;
+    const int box_w = bar_w + 16, box_h = bar_h + 12 * scale * 2 + 20;
+    fill_rect(image, x0 - 4, y0 - 4, x0 + box_w, y0 + box_h, background);
+    raster::draw_text(image, x0, y0, "shadow texels/pixel", ink, scale);
+    const int bar_y = y0 + 11 * scale;
+    for (int x = 0; x < bar_w; ++x) {
+        const float l = -3.0f + 6.0f * (float(x) + 0.5f) / float(bar_w);
+        fill_rect(image, x0 + x, bar_y, x0 + x + 1, bar_y + bar_h, to_color(texel_density_color(std::exp2(l))));
+    }
+    const int label_y = bar_y + bar_h + 3;
+    raster::draw_text(image, x0, label_y, "1/8", ink, scale);
+    raster::draw_text(image, x0 + bar_w / 2 - raster::text_width("1", scale) / 2, label_y, "1", ink, scale);
+    raster::draw_text(image, x0 + bar_w - raster::text_width("8", scale), label_y, "8", ink, scale);
+}
+
 float texel_size_at(const CascadeSet& set, float view_depth) {
     const int i = cascade_at(set, view_depth);
     return i < 0 ? 0.0f : set.cascades[std::size_t(i)].texel_world_size;

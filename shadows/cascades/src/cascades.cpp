@@ -174,6 +174,8 @@ std::string CascadeSettings::validate() const {
     if (!(lambda >= 0.0f && lambda <= 1.0f)) return "cascades: lambda " + number(lambda) + " is outside 0..1";
     if (resolution < 16 || resolution > 8192)
         return "cascades: resolution " + std::to_string(resolution) + " is outside 16..8192";
+    if (!(far_margin >= 0.0f && far_margin <= 1.0f))
+        return "cascades: far margin " + number(far_margin) + " is outside 0..1";
     if (!(blend_band >= 0.0f && blend_band <= 0.5f))
         return "cascades: blend band " + number(blend_band) + " is outside 0..0.5";
     if (use_split_override) {
@@ -244,7 +246,13 @@ CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera
     } else if (settings.depth_fit) {
         if (scene_bounds.empty()) return CascadeSet{};
         float lo = camera.near_plane, hi = camera.far_plane;
-        view_depth_range(camera, scene_bounds, lo, hi);
+        if (view_depth_range(camera, scene_bounds, lo, hi)) {
+            // Out to a grid of eighth octaves, so that small camera moves leave the splits, and
+            // so the texel sizes, as they are: a range that follows the camera continuously
+            // would make every cascade swim.
+            lo = std::max(camera.near_plane, std::exp2(std::floor(std::log2(lo) * 8.0f) / 8.0f));
+            hi = std::min(camera.far_plane, std::exp2(std::ceil(std::log2(hi) * 8.0f) / 8.0f));
+        }
         // A range of at least a thousandth of far, so the splits stay strictly increasing.
         hi = std::max(hi, std::min(camera.far_plane, lo + camera.far_plane * 1e-3f));
         lo = std::min(lo, hi - camera.far_plane * 1e-3f);
@@ -271,7 +279,7 @@ CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera
         float z_low, z_high;
         if (settings.stable) {
             // One texel of margin, so snapping the centre by up to half a texel keeps the sphere in.
-            const float r = c.sphere_radius;
+            const float r = c.sphere_radius * (i > 0 ? 1.0f + settings.far_margin : 1.0f);
             const float h = r * resolution / (resolution - 2.0f);
             const float texel = 2.0f * h / resolution;
             const glm::vec3 s = transform_point(rotation, c.sphere_center);

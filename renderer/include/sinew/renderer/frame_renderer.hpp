@@ -103,6 +103,19 @@ struct ShadowSettings {
     float blend_band = 0.1f;
     shadows::DepthBias bias{};  // slope, constant and normal offset, in texels
     int pcf_radius = 0;         // 0..shadows::max_pcf_radius, compiled into the lit programs
+    // Cached far cascades: 1 renders every cascade every frame. N > 1 keeps cascades 1.. from
+    // the frame they were drawn, up to N frames, and draws one again sooner only when a caster
+    // in it moved (its box changed, or it came or went), the light turned, or the camera moved
+    // its slice out of the kept map. Those cascades are fitted cache_margin larger (so the kept
+    // light-space matrix holds the slice while the camera moves a little) and cull casters by
+    // receivers widened by the same margin (a kept map must hold what the moved slice needs).
+    // The near cascade is drawn every frame. Must be >= 1.
+    int cache_interval = 1;
+    // Contact-hardening soft shadows (PCSS, shadow.glsl's SINEW_SHADOW_PCSS) instead of the PCF
+    // kernel when > 0: the light's size, penumbra width per unit of distance from blocker to
+    // receiver (the sun is about 0.01). 0: off. Must be finite and not negative.
+    float pcss_light_size = 0.0f;
+    float cache_margin = 0.05f;  // of each far cascade's sphere radius, 0..1
     // Empty when usable, else one line saying what is wrong.
     std::string validate() const;
     shadows::CascadeSettings cascade_settings() const;
@@ -110,6 +123,9 @@ struct ShadowSettings {
 
 struct View {
     bool cascade_tint = false;  // each pixel tinted by the cascade it reads (with shadows)
+    // Each pixel tinted by the shadow texels per screen pixel where it reads its cascade
+    // (shadows::texel_density_color; with shadows): over- and under-sampled regions.
+    bool texel_density = false;
     bool skeleton = false;      // joints as lines over the frame (characters with joint_models)
     bool wireframe = false;     // characters as lines (desktop GL only: GLES has no polygon mode)
     glm::vec4 clear_color{0.55f, 0.65f, 0.78f, 1.0f};
@@ -129,6 +145,8 @@ struct Frame {
 struct CascadeStats {
     int draws = 0;
     std::size_t triangles = 0;
+    bool rendered = false;  // drawn this frame (false: kept from an earlier one)
+    int age = 0;            // frames since it was drawn
 };
 
 class FrameRenderer {
@@ -169,7 +187,7 @@ private:
     struct Depth;
     Lit& lit_program(int max_joints, bool shadowed);
     Depth& depth_program(int max_joints);
-    void depth_pass(const Frame& frame);
+    void depth_pass(const Frame& frame, unsigned layers);
     void lit_pass(const Frame& frame);
     void draw_skeletons(const Frame& frame, const glm::mat4& view_projection);
     std::string lit_defines(bool shadowed) const;
@@ -184,6 +202,14 @@ private:
     std::vector<std::unique_ptr<Depth>> depth_;
     shadows::CascadeSet set_{};
     std::array<CascadeStats, shadows::max_cascades> stats_{};
+    // Cached cascades (cache_interval > 1): what each layer was drawn with, and the boxes of
+    // the casters that touched it then (a change in them draws it again).
+    unsigned choose_layers(const Frame& frame);
+    std::array<shadows::Cascade, shadows::max_cascades> kept_{};
+    std::array<bool, shadows::max_cascades> kept_valid_{};
+    std::array<std::vector<animation::Aabb>, shadows::max_cascades> kept_casters_;
+    std::vector<animation::Aabb> casters_now_;
+    glm::mat4 kept_light_space_{0.0f};
     std::vector<animation::Aabb> character_boxes_;  // this frame's, per character
     // The skeleton overlay's lines.
     engine::Program line_program_;

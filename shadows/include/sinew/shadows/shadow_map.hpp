@@ -33,6 +33,8 @@
 
 namespace sinew::shadows {
 
+void delete_sampler(std::uint32_t name);  // glDeleteSamplers, for the handle below
+
 // The cascades' camera from an engine camera (perspective) and the frame's aspect ratio.
 CascadeCamera cascade_camera(const engine::Camera& camera, float aspect);
 
@@ -110,16 +112,21 @@ public:
 
     std::uint32_t texture() const { return texture_.get(); }
     std::uint32_t framebuffer() const { return framebuffer_.get(); }
+    // A sampler object reading the layers' raw depth (nearest, no compare), made on first use:
+    // for PCSS's blocker search beside the compare sampler.
+    std::uint32_t depth_sampler() const;
     int resolution() const { return resolution_; }
     int layers() const { return layers_; }
     explicit operator bool() const { return bool(texture_); }
 
-    // draw(CascadeLayer&) once per cascade of the set (at most layers()).
+    // draw(CascadeLayer&) once per cascade of the set (at most layers()) whose bit is set in
+    // layer_mask; the others are left as they are (cached: neither cleared nor drawn).
     template <class Draw>
-    void render(const CascadeSet& set, const DepthBias& bias, Draw&& draw) {
+    void render(const CascadeSet& set, const DepthBias& bias, Draw&& draw, unsigned layer_mask = ~0u) {
         const SavedDepthPassState saved = begin();
         const int n = set.count < layers_ ? set.count : layers_;
         for (int i = 0; i < n; ++i) {
+            if (!(layer_mask & (1u << i))) continue;
             CascadeLayer layer = begin_cascade(i, set, bias);
             draw(layer);
         }
@@ -146,6 +153,7 @@ private:
 
     engine::TextureHandle texture_;
     engine::FramebufferHandle framebuffer_;
+    mutable engine::GlHandle<delete_sampler> depth_sampler_;
     int resolution_ = 0, layers_ = 0;
     std::array<std::vector<TexelRect>, max_cascades> drawn_;
     bool footprint_clears_ = false;

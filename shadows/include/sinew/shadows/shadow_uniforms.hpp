@@ -12,13 +12,17 @@ struct ShadowSampling {
     // See DepthBias::normal_offset_texels; up to 10, which culling's margin covers
     // (receiver_margin_texels).
     float normal_offset_texels = 1.5f;
+    // With SINEW_SHADOW_PCSS (shadow.glsl): the light's size, penumbra width per unit of
+    // distance from blocker to receiver (world units per world unit).
+    float pcss_light_size = 0.0f;
 };
 
 inline constexpr int max_pcf_radius = 5;
 
 // The defines a lit program needs before its sources to include shadow.glsl (or
 // shadow_single.glsl): SINEW_SHADOWS, the PCF kernel and the cascade count, both compiled in.
-// Radius 0 (the default) is the hardware 2x2 tap alone, r is (2r+1)^2 of them, 0..5 (the
+// Radius 0 (the default) is the hardware 2x2 tap alone, 1 a 3x3-texel tent from four such taps
+// at half-texel offsets, r >= 2 is (2r+1)^2 of them, 0..5 (the
 // culling margin, receiver_margin_texels, covers up to 5). cascades, 1..max_cascades, is the
 // most the program reads: build it for the set's count (each costs the vertex stage a
 // coordinate and the fragment stage a compare). Throws sinew::Error outside those ranges.
@@ -42,13 +46,15 @@ public:
     ShadowUniforms() = default;
     explicit ShadowUniforms(const engine::Program& program);
 
-    // Uses the program, binds the array to texture_unit and sets every shadow.glsl uniform.
+    // Uses the program, binds the array to texture_unit and sets every shadow.glsl uniform;
+    // with SINEW_SHADOW_PCSS also binds the array to texture_unit + 1 with the maps' raw-depth
+    // sampler object (left bound there).
     void apply(const CascadeSet& set, const ShadowMapArray& maps, int texture_unit, const ShadowSampling& sampling) const;
 
 private:
     std::uint32_t program_ = 0;
     std::int32_t map_ = -1, light_space_ = -1, scales_ = -1, offsets_ = -1, range_ = -1, blend_starts_ = -1, blend_widths_ = -1, normal_offsets_ = -1, texel_ = -1,
-          light_ = -1, colors_ = -1;
+          light_ = -1, colors_ = -1, depth_map_ = -1, light_size_ = -1, pcss_ = -1;
 };
 
 // shaders/shadow_single.glsl's uniforms in one program, looked up once, for one directional or

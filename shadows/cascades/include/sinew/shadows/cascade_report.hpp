@@ -76,6 +76,14 @@ float texel_size_at(const CascadeSet& set, float view_depth);
 // is finer than the screen can show; below 1 one texel spans several pixels (blocky edges).
 float texels_per_pixel_at(const CascadeSet& set, const CascadeCamera& camera, int screen_height, float view_depth);
 
+// The texel-density view's colours (sinew render --show texel-density, shaders/lit.frag's
+// SINEW_SHOW_TEXEL_DENSITY has the same ramp): shadow texels per screen pixel on a log2 scale,
+// red at 1/8 and below (one texel spans many pixels: blocky), green at 1, blue at 8 and above
+// (more texels than the screen shows: resolution spent for nothing).
+glm::vec3 texel_density_color(float texels_per_pixel);
+// The ramp with its labels, in the top-left corner of a frame.
+void draw_texel_density_legend(raster::Image& image);
+
 // The labelled top-down view alone (sinew cascades --diagram): legend, frustum, light, bounds;
 // framed on cascades 0..frame_count-1 (0: all of them).
 raster::Image cascade_top_view(const CascadeSet& set, const CascadeCamera& camera, glm::vec3 light_direction,

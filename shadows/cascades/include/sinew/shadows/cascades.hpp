@@ -55,7 +55,13 @@ struct CascadeSettings {
     // scheme over the view depths the scene bounds actually cover this frame (the bounds cut to
     // the camera frustum, view_depth_range) instead of the camera's near..far. Needs scene
     // bounds (compute_cascades gives count 0 without them); ignored with use_split_override.
+    // The range is widened to a grid of eighth octaves (2^(k/8)), so sub-texel camera moves
+    // leave the splits unchanged and the shadows do not swim.
     bool depth_fit = false;
+    // Cascades 1.. fitted to a sphere this fraction larger (stable fitting; 0..1), so that a map
+    // kept from an earlier frame still holds its slice after the camera moved by up to that
+    // much of the radius (renderer::ShadowSettings::cache_interval). Their texels grow by it.
+    float far_margin = 0.0f;
 
     // Empty when usable, else one line saying what is wrong ("cascades: count 9 is outside 1..8").
     std::string validate() const;
