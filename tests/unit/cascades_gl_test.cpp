@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -253,6 +254,54 @@ TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
         if (light.x != 0.0f) {
             EXPECT_GT(unbiased, 0.01);
         }
+    }
+}
+
+// No seams at cascade borders: a long slab hovers over the ground under a light from straight
+// above, so its shadow is exactly its footprint; the camera walks forward so every split
+// sweeps across that shadow, and every ground pixel well inside it reads dark, whichever
+// cascade (or dithered band) it falls in, with both kernels.
+TEST_P(ShadowGl, NoSeamsWhereTheCameraWalksAcrossCascadeBorders) {
+    const glm::mat4 slab = glm::scale(glm::translate(glm::mat4(1), {0.0f, 1.25f, -16.0f}), glm::vec3(2.0f, 0.5f, 28.0f));
+    const std::vector<Object> objects = {{&plane_, glm::mat4(1)}, {&cube_, slab, true, false}};  // the slab: not drawn
+    const glm::vec3 light(0.0f, -1.0f, 0.0f);
+    const Aabb scene{{-20, -0.1f, -20}, {20, 2.0f, 20}};
+    CascadeSettings settings;
+    settings.count = 4;
+    settings.resolution = 1024;
+    ShadowMapArray maps(settings.resolution, settings.count);
+    for (const bool wide : {false, true}) {
+        wide_kernel_ = wide;
+        int checked = 0, lit = 0;
+        std::array<int, 4> per_cascade{};
+        for (int frame = 0; frame < 8; ++frame) {
+            const engine::Camera camera = look({0.4f, 3.0f, 5.0f - 0.9f * float(frame)}, {0.0f, 0.0f, -12.0f - 0.9f * float(frame)},
+                                               50.0f, 0.5f, 40.0f);
+            const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), light, scene);
+            const raster::Image term = render(set, maps, objects, camera, camera.view());
+            const glm::mat4 vp = camera.view_projection(aspect);
+            // Ground points 0.2 inside the slab's footprint (x -1..1, z -30..-2).
+            for (float z = -29.8f; z <= -2.2f; z += 0.05f)
+                for (float x = -0.8f; x <= 0.8f; x += 0.1f) {
+                    const glm::vec4 clip = vp * glm::vec4(x, 0.0f, z, 1.0f);
+                    if (clip.w <= 0.0f) continue;
+                    const int px = int((clip.x / clip.w * 0.5f + 0.5f) * float(width));
+                    const int py = int((0.5f - clip.y / clip.w * 0.5f) * float(height));
+                    if (px < 0 || py < 0 || px >= width || py >= height || !is_surface(term, px, py)) continue;
+                    const int cascade = int(std::lround(term.pixel(px, py)[1] / 255.0f * 8.0f)) - 1;
+                    if (cascade < 0 || cascade > 3) continue;  // past the last split: lit by design
+                    ++checked;
+                    ++per_cascade[std::size_t(cascade)];
+                    lit += visibility(term, px, py) > 0.1f;
+                }
+        }
+        std::printf("[%s, %s] seam walk: %d shadowed ground samples (per cascade %d %d %d %d), %d read lit\n",
+                    std::string(engine::api_name(GetParam())).c_str(), wide ? "3x3 taps" : "1 tap", checked,
+                    per_cascade[0], per_cascade[1], per_cascade[2], per_cascade[3], lit);
+        // The slab's shadow lies past the near cascade (the camera is 3 up); the other three
+        // each hold part of it as the walk sweeps the two borders between them across it.
+        for (int c = 1; c < 4; ++c) EXPECT_GT(per_cascade[std::size_t(c)], 50) << "cascade " << c << " saw the shadow";
+        EXPECT_EQ(lit, 0);
     }
 }
 
