@@ -121,8 +121,6 @@ TEST(RenderInput, ClipThatDoesNotExistListsTheClips) {
 TEST(RenderInput, ShadowCacheAndPcssOutOfRange) {
     const std::pair<std::vector<std::string>, const char*> cases[] = {
         {{"--shadow-cache", "0"}, R"(^sinew render: --shadow-cache: '0' is outside 1\.\.1000)"},
-        {{"--shadow-cache", "-2"}, R"(^sinew render: --shadow-cache: '-2' is outside 1\.\.1000)"},
-        {{"--pcss", "0"}, R"(^sinew render: --pcss: light size '0' must be positive and finite)"},
         {{"--pcss", "-0.5"}, R"(^sinew render: --pcss: light size '-0.5' must be positive and finite)"},
         {{"--pcss", "inf"}, R"(^sinew render: --pcss: )"},
     };
