@@ -20,7 +20,9 @@ constexpr Command commands[] = {
      "        [--threads N] --out DIR  (DIR/lightmap.exr and lightmap.png)"},
     {"cascades", sinew::viewer::cascades_command,
      "cascades [--near N --far F --count M --lambda L --fov DEG --aspect A --light-dir X,Y,Z --resolution R "
-     "--splits S0,..,SM --unstable] [--json] [--diagram OUT.png]  (camera at the origin looking down -Z)"},
+     "--splits S0,..,SM --unstable]\n"
+     "        [--bounds X0,Y0,Z0,X1,Y1,Z1] [--depth-fit] [--size WxH] [--demo [--time T]] [--json] [--diagram OUT.png]\n"
+     "        [--report DIR]  (camera at the origin looking down -Z, or the demo scene's)"},
     {"compare", sinew::viewer::compare_command,
      "compare A.png B.png [--fail T] [--fail-percent P] [--hard-fail H] [--diff OUT.png]"},
     {"contact-sheet", sinew::viewer::contact_sheet_command, "contact-sheet OUT.png IMAGE... [--columns N] [--cell WIDTH]"},
@@ -28,7 +30,7 @@ constexpr Command commands[] = {
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
      "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
-     "        [--show lit|cascades|shadowmaps] [--motion] --out DIR"},
+     "        [--show lit|cascades|shadowmaps|texel-density] [--shadow-cache N] [--pcss SIZE] [--motion] --out DIR"},
     {"view", sinew::viewer::view_command,
      "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--motion] [--frames N [--screenshot OUT.png]]"},
     {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},
