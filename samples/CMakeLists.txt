@@ -20,7 +20,8 @@ target_link_libraries(08_software_raster PRIVATE sinew::import sinew::raster sin
 
 # The sample content the sinew command draws through the frame renderer (demo or file, ground,
 # boxes, camera framing), also used by the benchmarks.
-add_library(sinew_scene STATIC viewer/scene.cpp viewer/model_file.cpp)
+add_library(sinew_scene STATIC viewer/scene.cpp viewer/model_file.cpp viewer/retarget_file.cpp
+  viewer/follow_camera.cpp)
 target_link_libraries(sinew_scene PUBLIC sinew_sample_support sinew::import sinew::renderer sinew::demo)
 target_include_directories(sinew_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
 

@@ -1,8 +1,10 @@
 // sinew pose (MODEL | --demo) [--clip C] [--time T] [--root-motion [--root-joint NAME]]
-//            [--ik JOINT=x,y,z [--pole x,y,z]] (--obj OUT.obj | --joints OUT.json)...
+//            [--ik JOINT=x,y,z [--pole x,y,z]] [--retarget SOURCE [--map MAP.json]]
+//            (--obj OUT.obj | --joints OUT.json)...
 // The pose at a time in world space: skinned positions as OBJ, every joint as JSON.
 #include "commands.hpp"
 #include "model_file.hpp"
+#include "retarget_file.hpp"
 
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/model_pose.hpp>
@@ -99,7 +101,8 @@ std::int32_t moving_root(const animation::Model& model, const animation::Clip& c
 
 int pose_command(cli::Args& args) {
     const bool demo = args.flag("--demo");
-    const std::string clip_text = args.value_or("--clip", "0");
+    const auto clip_given = args.value("--clip");
+    const std::string clip_text = clip_given.value_or("0");
     const double seconds = cli::parse_double("--time", args.value_or("--time", "0"));
     const auto obj = args.value("--obj");
     const auto joints_json = args.value("--joints");
@@ -108,6 +111,8 @@ int pose_command(cli::Args& args) {
     const auto root_joint = args.value("--root-joint");
     const auto ik = args.value("--ik");
     const auto pole_text = args.value("--pole");
+    const auto retarget = args.value("--retarget");
+    const auto map = args.value("--map");
     auto path = args.positional();
     args.finish();
     if (demo && path) throw Error("give a MODEL file or --demo, not both");
@@ -115,6 +120,7 @@ int pose_command(cli::Args& args) {
     if (!obj && !joints_json) throw Error("--obj or --joints: needed (where to write the pose)");
     if (root_joint && !root_motion) throw Error("--root-joint: only with --root-motion");
     if (pole_text && !ik) throw Error("--pole: only with --ik");
+    if (map && !retarget) throw Error("--map: only with --retarget SOURCE");
     if (!std::isfinite(seconds)) throw Error("--time: not a finite number");
     animation::SkinningMethod method;
     if (skinning == "linear")
@@ -137,7 +143,10 @@ int pose_command(cli::Args& args) {
 
     animation::Model model = demo ? sinew::demo::make_character() : load_model_file(*path);
     const animation::Skeleton& skeleton = model.skeleton;
-    const int clip = choose_clip(model, clip_text);
+    // --retarget: --clip picks SOURCE's clip, which becomes the model's only one.
+    const std::string retarget_note =
+        retarget ? retarget_model(model, {*retarget, map.value_or(""), clip_given.value_or("")}) : std::string();
+    const int clip = retarget ? 0 : choose_clip(model, clip_text);
 
     // Root motion: the clip's travel taken out of it and put back as the world transform.
     glm::mat4 world(1.0f);
@@ -146,7 +155,7 @@ int pose_command(cli::Args& args) {
         if (clip < 0) throw Error("--root-motion: the model has no clip");
         animation::Clip& c = model.clips[std::size_t(clip)];
         animation::MotionTrack track;
-        if (demo && c.name() == "walk" && !root_joint) {
+        if (demo && !retarget && c.name() == "walk" && !root_joint) {
             track = sinew::demo::make_walk_motion();
             motion_note = "the demo walk's motion";
         } else {
@@ -275,6 +284,7 @@ int pose_command(cli::Args& args) {
                         std::strerror(e));
         }
     }
+    if (retarget) std::fputs(retarget_note.c_str(), stdout);
     if (root_motion) std::printf("root motion %s\n", motion_note.c_str());
     if (ik) std::printf("%s\n", ik_note.c_str());
     if (obj) std::printf("wrote %s: %zu meshes, %zu vertices\n", obj->c_str(), model.meshes.size(), vertices);

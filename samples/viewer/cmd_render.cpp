@@ -1,5 +1,6 @@
 // sinew render (MODEL | --demo): headless frames of a model playing a clip, plus a contact sheet.
 #include "commands.hpp"
+#include "follow_camera.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
 
@@ -36,6 +37,7 @@ int render_command(cli::Args& args) {
     const auto out_text = args.value("--out");
     const auto shader_folder = args.value("--shaders");
     const SceneOptions scene_options = parse_scene_options(args);
+    const bool follow = args.flag("--follow");
     args.finish();
     if (!out_text) throw Error("--out DIR is required");
     if (time_text && frames_text) throw Error("--time and --frames: give one (a still, or frames from time 0)");
@@ -48,6 +50,9 @@ int render_command(cli::Args& args) {
     const engine::ShaderLibrary shaders(shader_folder ? std::filesystem::path(*shader_folder) : std::filesystem::path());
     Scene scene(*context, shaders, scene_options);
     for (const auto& warning : scene.model().warnings) context->log("warning: " + warning);
+    if (follow && scene.motion()) throw Error("--follow: not with --motion (which follows the walk itself)");
+    const std::optional<FollowCamera> follower =
+        follow ? std::optional<FollowCamera>(std::in_place, scene.model(), scene.clip(), scene_options.camera) : std::nullopt;
 
     // The output folder only once the inputs are known good: a refused model leaves nothing.
     const std::filesystem::path out(*out_text);
@@ -64,6 +69,7 @@ int render_command(cli::Args& args) {
     try {
         for (int k = 0; k < frames; ++k) {
             target.bind();
+            if (follower) scene.set_camera(follower->at(float(start + double(k) / fps)));
             scene.draw(float(start + double(k) / fps), size.width, size.height);
             auto image = scene_options.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(size.height / 2)
                                                                               : target.read();

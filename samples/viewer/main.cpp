@@ -30,19 +30,26 @@ constexpr Command commands[] = {
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
      "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
-     "        [--show lit|cascades|shadowmaps|texel-density] [--shadow-cache N] [--pcss SIZE] [--motion] --out DIR"},
+     "        [--show lit|cascades|shadowmaps|texel-density] [--shadow-cache N] [--pcss SIZE] [--motion]\n"
+     "        [--retarget SOURCE [--map MAP.json]] [--follow] --out DIR  (--follow: the camera travels with the\n"
+     "        model's root; --camera is then relative to it)"},
     {"view", sinew::viewer::view_command,
-     "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--motion] [--frames N [--screenshot OUT.png]]"},
+     "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--motion]\n"
+     "        [--retarget SOURCE [--map MAP.json]] [--frames N [--screenshot OUT.png]]"},
     {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},
     {"pose", sinew::viewer::pose_command,
      "pose (MODEL | --demo) (--obj OUT.obj | --joints OUT.json)... [--clip INDEX|NAME] [--time SECONDS]\n"
-     "        [--skinning linear|dq] [--root-motion [--root-joint NAME]] [--ik JOINT=x,y,z [--pole x,y,z]]"},
+     "        [--skinning linear|dq] [--root-motion [--root-joint NAME]] [--ik JOINT=x,y,z [--pole x,y,z]]\n"
+     "        [--retarget SOURCE [--map MAP.json]]"},
 };
 
 void print_usage(std::FILE* to) {
     std::fputs("usage: sinew COMMAND ...\n", to);
     for (auto& c : commands) std::fprintf(to, "  sinew %.*s\n", int(c.usage.size()), c.usage.data());
-    std::fputs("every command: --help prints its usage; --in-process reads model files in this process\n"
+    std::fputs("--retarget SOURCE (render, view, pose): the model plays SOURCE's clip (--clip picks it), retargeted\n"
+               "onto its skeleton; MAP.json is {\"joints\": {\"SourceJoint\": \"TargetJoint\", ...}}, else the built-in\n"
+               "humanoid map pairs joints by name\n"
+               "every command: --help prints its usage; --in-process reads model files in this process\n"
                "(faster, but a crash or hang inside Assimp is then the command's own)\n",
                to);
 }

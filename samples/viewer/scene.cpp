@@ -1,4 +1,5 @@
 #include "model_file.hpp"
+#include "retarget_file.hpp"
 #include "scene.hpp"
 
 #include <sinew/animation/aim_ik.hpp>
@@ -14,6 +15,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 
 namespace sinew::viewer {
@@ -49,6 +52,12 @@ SceneOptions parse_scene_options(cli::Args& args) {
     }
     o.motion = args.flag("--motion");
     if (o.motion && !demo) throw Error("--motion: only with --demo (its walk carries the motion)");
+    o.retarget = args.value_or("--retarget", "");
+    o.map = args.value_or("--map", "");
+    if (!o.map.empty() && o.retarget.empty()) throw Error("--map: only with --retarget SOURCE");
+    if (o.motion && !o.retarget.empty()) throw Error("--motion: not with --retarget (the motion is the demo walk's)");
+    // --clip picks the source's clip; the retargeted model has that one only.
+    if (!o.retarget.empty()) o.retarget_clip = std::exchange(o.clip, std::string());
     if (!demo) {
         auto model = args.positional();
         if (!model) throw Error("needs a MODEL file or --demo");
@@ -60,10 +69,17 @@ SceneOptions parse_scene_options(cli::Args& args) {
 namespace {
 
 animation::Model load_model(const SceneOptions& options) {
-    if (options.model.empty()) return demo::make_character();
-    import::Options import_options;
-    import_options.max_palette_joints = std::size_t(std::max(1, engine::palette_capacity()));
-    return viewer::load_model_file(options.model, import_options);
+    animation::Model model;
+    if (options.model.empty()) {
+        model = demo::make_character();
+    } else {
+        import::Options import_options;
+        import_options.max_palette_joints = std::size_t(std::max(1, engine::palette_capacity()));
+        model = viewer::load_model_file(options.model, import_options);
+    }
+    if (!options.retarget.empty())
+        std::fputs(retarget_model(model, {options.retarget, options.map, options.retarget_clip}).c_str(), stdout);
+    return model;
 }
 
 renderer::ShadowSettings shadow_settings(const SceneOptions& options) {

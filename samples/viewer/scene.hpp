@@ -45,6 +45,11 @@ struct SceneOptions {
     // The demo walks across the ground with its root motion (over a step, feet placed on what
     // is under them, head and spine turned to a moving target), the camera following.
     bool motion = false;
+    // --retarget SOURCE [--map MAP.json]: the model plays SOURCE's clip `retarget_clip` (what
+    // --clip named), retargeted onto its skeleton (retarget_file.hpp).
+    std::string retarget;
+    std::string map;
+    std::string retarget_clip;
 };
 
 using Bounds = samples::Bounds;
@@ -52,7 +57,7 @@ using Bounds = samples::Bounds;
 // Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`,
 // `--cascades M --lambda L --shadow-size R --pcf R --show lit|cascades|shadowmaps|texel-density
 // --shadow-cache N --pcss SIZE --unstable
-// --casters`, `--motion` (demo only).
+// --casters`, `--motion` (demo only), `--retarget SOURCE [--map MAP.json]`.
 SceneOptions parse_scene_options(cli::Args& args);
 
 // The sample's content drawn through the library's frame renderer: the model and its animator,
