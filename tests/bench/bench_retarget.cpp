@@ -94,6 +94,9 @@ void BM_Retarget_Offline(benchmark::State& state) {
         benchmark::DoNotOptimize(c.rotations().data());
     }
     state.counters["keys"] = double(keys);
+    // What a stored clip costs per character, against the capture it came from.
+    state.counters["clip_KiB"] = double(s.retargeted.key_bytes()) / 1024.0;
+    state.counters["source_KiB"] = double(clip.key_bytes()) / 1024.0;
     // Per key frame and target joint: the offline cost on the runtime's scale.
     state.counters["ns_per_joint_per_key"] =
         benchmark::Counter(double(keys * s.target.skeleton.size()),
