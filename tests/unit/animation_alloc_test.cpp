@@ -2,8 +2,8 @@
 // counted (plain, array, aligned and nothrow forms), and a window of warm frames over
 // sampling, blending, cross-fade, local-to-model (whole, a joint range, the palette fused), the
 // palette job (every output), dual quaternions, skinning (both methods, with and without
-// normals) and the Animator must count zero. One allocation fails the test, which checks its
-// own counter first.
+// normals), the Animator and the retargeting job must count zero. One allocation fails the
+// test, which checks its own counter first.
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/blending.hpp>
 #include <sinew/animation/clip.hpp>
@@ -11,6 +11,7 @@
 #include <sinew/animation/model.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
+#include <sinew/animation/retarget.hpp>
 #include <sinew/animation/sampling.hpp>
 #include <sinew/animation/skeleton.hpp>
 #include <sinew/animation/skinning.hpp>
@@ -300,4 +301,33 @@ TEST(NoFrameAllocation, RuntimeJobsAndAnimator) {
     counting = false;
     EXPECT_TRUE(ok);
     EXPECT_EQ(allocations.load(), 0) << "allocations over 120 frames of the runtime jobs";
+}
+
+// Retargeting at run time (issue 17): the job onto a copy of the skeleton twice the size, every
+// translation animated (the path that carries a source's moving bones across).
+TEST(NoFrameAllocation, RetargetJob) {
+    const Model model = make_model();
+    const Skeleton& s = model.skeleton;
+    std::vector<Transform> rest(s.rest().begin(), s.rest().end());
+    for (Transform& t : rest) t.translation *= 2.0f;
+    const Skeleton big(std::vector<std::string>(s.names().begin(), s.names().end()),
+                       std::vector<std::int32_t>(s.parents().begin(), s.parents().end()), rest);
+    JointMap map;
+    for (std::size_t j = 0; j < s.size(); ++j) map.pairs.push_back({s.name(j), s.name(j)});
+    const Retargeter retargeter(s, big, map);
+    RetargetContext context(retargeter);
+    SamplingContext sampling(model.clips[0]);
+    Pose source(s), target(big);
+    auto frame = [&](float t) {
+        return SamplingJob{&model.clips[0], t, Wrap::loop, &sampling, s.rest(), source.joints}.run() &&
+               RetargetJob{&retargeter, &context, source.joints, target.joints}.run();
+    };
+    ASSERT_TRUE(frame(0.0f));
+    allocations = 0;
+    counting = true;
+    bool ok = true;
+    for (int i = 1; i <= 120; ++i) ok &= frame(float(i) / 60.0f);
+    counting = false;
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(allocations.load(), 0) << "allocations over 120 frames of RetargetJob";
 }

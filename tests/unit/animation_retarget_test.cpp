@@ -227,19 +227,21 @@ TEST(Retarget, RunTimeJobMatchesTheOfflineClipOnKeysAndCloselyBetween) {
     SamplingContext sampling(walk);
     Pose source(s), live(big);
     const float h = height(big);
-    for (int k = 0; k <= 60; ++k) {
-        // On the walk's keys (30 a second), then halfway between them.
-        for (float t : {float(k) / 30.0f, (float(k) + 0.5f) / 30.0f}) {
-            if (t > walk.duration()) continue;
+    const auto keys = walk.rotation(std::size_t(s.find("l_thigh"))).times;
+    ASSERT_GT(keys.size(), 20u);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        // On the walk's keys, then halfway to the next one.
+        for (int half = 0; half < 2; ++half) {
+            if (half && k + 1 == keys.size()) continue;
+            const float t = half ? 0.5f * (keys[k] + keys[k + 1]) : keys[k];
             SamplingJob{&walk, t, Wrap::clamp, &sampling, s.rest(), source}.run();
             ASSERT_TRUE((RetargetJob{&r, &context, source, live}.run()));
             std::vector<glm::mat4> a(big.size());
             LocalToModelJob{&big, live, a}.run();
             const auto b = world(big, offline, t);
-            const bool on_key = t == float(k) / 30.0f;
             for (std::size_t j = 0; j < big.size(); ++j)
                 for (int c = 0; c < 3; ++c)
-                    ASSERT_NEAR(a[j][3][c], b[j][3][c], (on_key ? 1e-5f : 2e-3f) * h) << "t=" << t << " " << big.name(j);
+                    ASSERT_NEAR(a[j][3][c], b[j][3][c], (half ? 2e-3f : 1e-5f) * h) << "t=" << t << " " << big.name(j);
         }
     }
 }
