@@ -86,7 +86,7 @@ TEST(RetargetFiles, TheCmuCaptureOntoItsOwnSkeletonIsItself) {
         hi = std::max(hi, m[3].y);
     }
     const float tolerance = 1e-5f * (hi - lo);
-    // Every 4th of the 2752 frames: under AddressSanitizer the whole clip costs seconds.
+    // Every 4th of the 2752 frames: 0.36 s under AddressSanitizer, four times that for all.
     const std::vector<float> times = key_times(clip);
     ASSERT_GT(times.size(), 2000u);
     for (std::size_t k = 0; k < times.size(); k += 4) {
