@@ -321,11 +321,20 @@ TEST(LightmapDeterminism, SameBytesTwiceAndWithOneTwoAndThreeThreads) {
     const std::filesystem::path out = std::filesystem::path(SINEW_TEST_OUT) / "lightmap" / "determinism";
     write_lightmap(one, out / "a", "demo", scene_hash(scene));
     write_lightmap(three, out / "b", "demo", scene_hash(scene));
-    for (const char* name : {"demo.exr", "demo.png"}) {
-        const auto a = file_bytes(out / "a" / name), b = file_bytes(out / "b" / name);
-        EXPECT_GT(a.size(), 100u) << name;
-        EXPECT_TRUE(a == b) << name;
-    }
+    // The preview byte for byte; the EXR by what it holds, since OpenImageIO stamps an OpenEXR
+    // file with the second it was written in (its DateTime attribute), which made the bytes of
+    // two writes differ whenever they straddled a second.
+    const auto a = file_bytes(out / "a" / "demo.png"), b = file_bytes(out / "b" / "demo.png");
+    EXPECT_GT(a.size(), 100u);
+    EXPECT_TRUE(a == b);
+    Lightmap read_a, read_b;
+    read_a.atlas = read_b.atlas = one.atlas;
+    ASSERT_TRUE(read_cached_lightmap(read_a, out / "a" / "demo.exr", scene_hash(scene)));
+    ASSERT_TRUE(read_cached_lightmap(read_b, out / "b" / "demo.exr", scene_hash(scene)));
+    EXPECT_TRUE(same_bytes(read_a.light, read_b.light));
+    EXPECT_TRUE(same_bytes(read_a.ao, read_b.ao));
+    EXPECT_TRUE(same_bytes(read_a.sun_visibility, read_b.sun_visibility));
+    EXPECT_TRUE(same_bytes(one.light, read_a.light));
     // The cache reads back what was written, and refuses another scene's map.
     Lightmap cached;
     cached.atlas = one.atlas;
