@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "alloc_counter.hpp"
+#include "../alloc_counter.hpp"
 
 using namespace sinew::animation;
 

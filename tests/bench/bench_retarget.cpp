@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "alloc_counter.hpp"
+#include "../alloc_counter.hpp"
 
 using namespace sinew;
 using namespace sinew::animation;

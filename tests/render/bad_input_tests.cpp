@@ -7,13 +7,14 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 namespace {
 
 namespace fs = std::filesystem;
 using sinew::test::bin;
+using sinew::test::refused;
 using sinew::test::run_program;
+using sinew::test::search;
 
 fs::path fresh_folder(const std::string& name) {
     const fs::path p = fs::path(SINEW_TEST_OUT) / "bad_input" / name;
@@ -24,17 +25,11 @@ fs::path fresh_folder(const std::string& name) {
 
 bool empty_folder(const fs::path& p) { return !fs::exists(p) || fs::is_empty(p); }
 
-void expect_one_line_error(const sinew::test::RunResult& r, const std::string& pattern) {
-    EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
-    EXPECT_TRUE(std::regex_search(r.output, std::regex(pattern))) << "expected /" << pattern << "/ in: " << r.output;
-}
-
 TEST(BadInput, MissingTextureFile) {
     const auto out = fresh_folder("missing_texture");
     const auto r = run_program(bin("03_textured_cube"),
                                {"--headless", "--texture", "/nonexistent/crate.png", "--out", out.string()});
-    expect_one_line_error(r, R"(^03_textured_cube: image: /nonexistent/crate\.png: no such file)");
+    EXPECT_TRUE(refused(r, R"(^03_textured_cube: image: /nonexistent/crate\.png: no such file)"));
     EXPECT_TRUE(empty_folder(out));
 }
 
@@ -50,7 +45,7 @@ TEST(BadInput, ShaderSyntaxErrorNamesFileAndLine) {
     for (const char* api : {"gl33", "gles30"}) {
         const auto r = run_program(bin("02_cube"),
                                    {"--headless", "--api", api, "--shaders", shaders.string(), "--out", out.string()});
-        expect_one_line_error(r, R"(lit\.frag:3: .*undeclared_thing)");
+        EXPECT_TRUE(refused(r, R"(lit\.frag:3: .*undeclared_thing)"));
     }
     EXPECT_TRUE(empty_folder(out));
 }
@@ -58,14 +53,14 @@ TEST(BadInput, ShaderSyntaxErrorNamesFileAndLine) {
 TEST(BadInput, UnknownApi) {
     const auto out = fresh_folder("bad_api");
     const auto r = run_program(bin("01_triangle"), {"--headless", "--api", "vulkan", "--out", out.string()});
-    expect_one_line_error(r, R"(^01_triangle: --api: 'vulkan' is not gl33 or gles30)");
+    EXPECT_TRUE(refused(r, R"(^01_triangle: --api: 'vulkan' is not gl33 or gles30)"));
     EXPECT_TRUE(empty_folder(out));
 }
 
 TEST(BadInput, ZeroSize) {
     const auto out = fresh_folder("zero_size");
     const auto r = run_program(bin("01_triangle"), {"--headless", "--size", "0x0", "--out", out.string()});
-    expect_one_line_error(r, R"(^01_triangle: --size: '0x0' must be 1\.\.16384)");
+    EXPECT_TRUE(refused(r, R"(^01_triangle: --size: '0x0' must be 1\.\.16384)"));
     EXPECT_TRUE(empty_folder(out));
 }
 
@@ -74,7 +69,7 @@ TEST(BadInput, UnwritableOutputFolder) {
     const auto base = fresh_folder("unwritable");
     std::ofstream(base / "a_file") << "x";
     const auto r = run_program(bin("01_triangle"), {"--headless", "--out", (base / "a_file" / "frames").string()});
-    expect_one_line_error(r, R"(^01_triangle: --out: cannot create .*a_file/frames)");
+    EXPECT_TRUE(refused(r, R"(^01_triangle: --out: cannot create .*a_file/frames)"));
 }
 
 TEST(BadInput, NoEglDisplay) {
@@ -83,18 +78,18 @@ TEST(BadInput, NoEglDisplay) {
     const auto r = run_program(bin("01_triangle"), {"--headless", "--out", out.string()},
                                {"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/vendor.json",
                                 "__EGL_VENDOR_LIBRARY_DIRS=/nonexistent"});
-    expect_one_line_error(r, R"(^01_triangle: egl: no EGL display available)");
+    EXPECT_TRUE(refused(r, R"(^01_triangle: egl: no EGL display available)"));
     EXPECT_TRUE(empty_folder(out));
 }
 
 TEST(BadInput, UnknownOption) {
     const auto r = run_program(bin("01_triangle"), {"--headless", "--frobnicate", "--out", fresh_folder("unknown").string()});
-    expect_one_line_error(r, R"(^01_triangle: unknown option '--frobnicate')");
+    EXPECT_TRUE(refused(r, R"(^01_triangle: unknown option '--frobnicate')"));
 }
 
 TEST(BadInput, CompareMissingImage) {
     const auto r = run_program(bin("sinew"), {"compare", "/nonexistent/a.png", "/nonexistent/b.png"});
-    expect_one_line_error(r, R"(^sinew compare: image: /nonexistent/a\.png: no such file)");
+    EXPECT_TRUE(refused(r, R"(^sinew compare: image: /nonexistent/a\.png: no such file)"));
 }
 
 }  // namespace
@@ -105,14 +100,14 @@ namespace {
 TEST(RenderInput, ModelFileThatDoesNotExist) {
     const auto out = fresh_folder("render_missing_model");
     const auto r = run_program(bin("sinew"), {"render", "/nonexistent/hero.fbx", "--out", out.string()});
-    expect_one_line_error(r, R"(^sinew render: import: /nonexistent/hero\.fbx: )");
+    EXPECT_TRUE(refused(r, R"(^sinew render: import: /nonexistent/hero\.fbx: )"));
     EXPECT_TRUE(empty_folder(out));
 }
 
 TEST(RenderInput, ClipThatDoesNotExistListsTheClips) {
     const auto out = fresh_folder("render_missing_clip");
     const auto r = run_program(bin("sinew"), {"render", "--demo", "--clip", "run", "--out", out.string()});
-    expect_one_line_error(r, R"(^sinew render: clip 'run' not found; the clips are: 0 'walk', 1 'idle', 2 'wave')");
+    EXPECT_TRUE(refused(r, R"(^sinew render: clip 'run' not found; the clips are: 0 'walk', 1 'idle', 2 'wave')"));
     EXPECT_TRUE(empty_folder(out));
 }
 
@@ -129,7 +124,7 @@ TEST(RenderInput, ShadowCacheAndPcssOutOfRange) {
         std::vector<std::string> args{"render", "--demo", "--cascades", "4", "--out", out.string()};
         args.insert(args.end(), flags.begin(), flags.end());
         const auto r = run_program(bin("sinew"), args);
-        expect_one_line_error(r, expected);
+        EXPECT_TRUE(refused(r, expected));
         EXPECT_TRUE(empty_folder(out)) << flags[0];
     }
 }
@@ -152,7 +147,7 @@ TEST(RenderInput, MissingTextureWarnsAndStillRenders) {
     const auto r = run_program(bin("sinew"), {"render", (model / "BoxTextured.gltf").string(), "--size", "64x48",
                                               "--out", out.string()});
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(warning: .*CesiumLogoFlat\.png.*not found)"))) << r.output;
+    EXPECT_TRUE(search(r.output, R"(warning: .*CesiumLogoFlat\.png.*not found)")) << r.output;
     EXPECT_TRUE(fs::exists(out / "frame_0000.png"));
 }
 
@@ -165,7 +160,7 @@ TEST(ValidateInput, FrameUnlikeItsGoldenFailsWithExitOne) {
                                               std::string(SINEW_SOURCE_DIR) + "/tests/golden/validate", "--report",
                                               (folder / "report").string()});
     EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(FAIL walk)"))) << r.output;
+    EXPECT_TRUE(search(r.output, R"(FAIL walk)")) << r.output;
     EXPECT_TRUE(fs::exists(folder / "report/index.html"));
     EXPECT_TRUE(fs::exists(folder / "report/walk.diff.png"));
 }
@@ -174,7 +169,7 @@ TEST(ValidateInput, BrokenSpecIsOneLine) {
     const auto folder = fresh_folder("validate_broken");
     std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "x", "demo": true, "size": [0, 10]}]})";
     const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden", folder.string()});
-    expect_one_line_error(r, R"(^sinew validate: .*spec\.json: case 0: 'size' must be 1\.\.8192)");
+    EXPECT_TRUE(refused(r, R"(^sinew validate: .*spec\.json: case 0: 'size' must be 1\.\.8192)"));
 }
 
 }  // namespace

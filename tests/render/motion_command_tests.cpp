@@ -14,14 +14,15 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace {
 
 namespace fs = std::filesystem;
 using sinew::test::bin;
+using sinew::test::refused;
 using sinew::test::run_program;
+using sinew::test::search;
 
 const std::string bcn = std::string(SINEW_ASSIMP_MODELS) + "/X/BCN_Epileptic.X";
 
@@ -79,12 +80,6 @@ std::vector<glm::mat4> runtime_pose(const sinew::animation::Model& model, int cl
     return models;
 }
 
-void expect_one_line_error(const sinew::test::RunResult& r, const std::string& pattern) {
-    EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
-    EXPECT_TRUE(std::regex_search(r.output, std::regex(pattern))) << "expected /" << pattern << "/ in: " << r.output;
-}
-
 }  // namespace
 
 TEST(PoseJoints, DemoAndAFileInWorldSpaceAsTheRuntimePosesThem) {
@@ -133,7 +128,7 @@ TEST(PoseRootMotion, ThreeSecondsOfTheWalkAreThreeStridesFromZero) {
     std::string file_said;
     const auto file = pose_joints({bcn, "--root-motion", "--time", "2"}, "rm_file", &file_said);
     EXPECT_EQ(file.size(), 58u);
-    EXPECT_TRUE(std::regex_search(file_said, std::regex("root motion extracted from '[^']+': moved"))) << file_said;
+    EXPECT_TRUE(search(file_said, "root motion extracted from '[^']+': moved")) << file_said;
 }
 
 TEST(PoseIK, TheEndJointLandsOnTheTargetAndTheBonesKeepTheirLengths) {
@@ -198,7 +193,7 @@ TEST(PoseMotionBadInput, OneLineAndNothingWritten) {
         std::vector<std::string> args{"pose"};
         args.insert(args.end(), c.args.begin(), c.args.end());
         args.insert(args.end(), {"--joints", json, "--obj", (out / "never.obj").string()});
-        expect_one_line_error(run_program(bin("sinew"), args), c.error);
+        EXPECT_TRUE(refused(run_program(bin("sinew"), args), c.error));
         EXPECT_TRUE(fs::is_empty(out)) << c.error;
     }
 }
@@ -224,7 +219,7 @@ TEST(RenderMotion, TheDemoWalksOverTheStepHeadlessAndMotionNeedsTheDemo) {
     EXPECT_TRUE(fs::exists(out / "frame_0000.png")) << r.output;
     EXPECT_TRUE(fs::exists(out / "frame_0001.png")) << r.output;
     const fs::path bad = out_folder("render_bad");
-    expect_one_line_error(run_program(bin("sinew"), {"render", bcn, "--motion", "--out", bad.string()}),
-                          "^sinew render: --motion: only with --demo");
+    EXPECT_TRUE(refused(run_program(bin("sinew"), {"render", bcn, "--motion", "--out", bad.string()}),
+                          "^sinew render: --motion: only with --demo"));
     EXPECT_TRUE(fs::is_empty(bad));
 }

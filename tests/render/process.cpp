@@ -4,9 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <cstring>
+#include <regex>
 
 extern char** environ;
 
@@ -54,6 +56,18 @@ RunResult run_program(const std::string& program, const std::vector<std::string>
     waitpid(pid, &status, 0);
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return result;
+}
+
+bool search(const std::string& text, const std::string& pattern) {
+    return std::regex_search(text, std::regex(pattern));
+}
+
+::testing::AssertionResult refused(const RunResult& r, const std::string& pattern) {
+    const auto lines = std::count(r.output.begin(), r.output.end(), '\n');
+    if (r.exit_code != 2 || lines != 1 || !search(r.output, pattern))
+        return ::testing::AssertionFailure() << "expected exit 2 and one line matching /" << pattern << "/, got exit "
+                                             << r.exit_code << " and " << lines << " lines: " << r.output;
+    return ::testing::AssertionSuccess();
 }
 
 }  // namespace sinew::test

@@ -1,5 +1,8 @@
 #pragma once
-// Runs a program of the build and captures its exit code and its output (stdout and stderr).
+// Runs a program of the build and captures its exit code and its output (stdout and stderr),
+// and checks what a refused run said.
+#include <gtest/gtest.h>
+
 #include <string>
 #include <vector>
 
@@ -15,5 +18,12 @@ RunResult run_program(const std::string& program, const std::vector<std::string>
                       const std::vector<std::string>& environment = {});
 
 std::string bin(const std::string& name);  // the path of a program in the build's bin/
+
+// Whether the ECMAScript regular expression `pattern` matches somewhere in `text`. <regex> takes
+// seconds to compile, so only process.cpp includes it, once for every test program.
+bool search(const std::string& text, const std::string& pattern);
+
+// A refused run: exit status 2 and one line of output, which `pattern` matches somewhere.
+::testing::AssertionResult refused(const RunResult& r, const std::string& pattern);
 
 }  // namespace sinew::test

@@ -9,13 +9,13 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <regex>
 
 namespace {
 
 namespace fs = std::filesystem;
 using sinew::raster::Image;
 using sinew::test::bin;
+using sinew::test::refused;
 using sinew::test::run_program;
 
 const std::vector<std::string> no_egl = {"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/vendor.json",
@@ -84,9 +84,7 @@ TEST(SoftwareRasterSample, BadInputIsOneLineAndNoFiles) {
         auto args = c.args;
         args.insert(args.end(), {"--out", out.string()});
         const auto r = run_program(bin("08_software_raster"), args);
-        EXPECT_EQ(r.exit_code, 2) << r.output;
-        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-        EXPECT_TRUE(std::regex_search(r.output, std::regex("^08_software_raster: " + c.error))) << r.output;
+        EXPECT_TRUE(refused(r, "^08_software_raster: " + c.error));
         EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << c.error;
     }
 }
