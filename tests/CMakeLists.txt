@@ -63,8 +63,10 @@ add_executable(fuzz_isolated fuzz/fuzz_isolated.cpp)
 target_link_libraries(fuzz_isolated PRIVATE sinew::import)
 add_test(NAME import_fuzz_isolated COMMAND fuzz_isolated ${SINEW_ASSIMP_MODELS} --runs 1500 --max-seconds 240
   --file-seconds 5 --seed 1 --keep ${CMAKE_BINARY_DIR}/test-out/fuzz_isolated)
-set_tests_properties(import_fuzz_isolated PROPERTIES LABELS "import;slow;fuzz" TIMEOUT 600)
-set_tests_properties(import_walk_models PROPERTIES LABELS "import;slow" TIMEOUT 3000)
+# COST: CTest starts the longest tests first (a fresh clone has no timings of its own yet), so
+# they run beside the short ones instead of after them.
+set_tests_properties(import_fuzz_isolated PROPERTIES LABELS "import;slow;fuzz" TIMEOUT 600 COST 100)
+set_tests_properties(import_walk_models PROPERTIES LABELS "import;slow" TIMEOUT 3000 COST 40)
 # The `sinew info` and `sinew pose` commands on a real file and on bad input: the exit status
 # (0, or 2 with one line naming the problem) and the text, through run_and_check.cmake.
 function(sinew_command_test name code match)
@@ -114,6 +116,11 @@ if(TARGET sinew)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- $<TARGET_FILE:${sample}> --help)
     set_tests_properties(help_${sample} PROPERTIES LABELS cli ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
   endforeach()
+  # A sample with flags of its own names them too.
+  add_test(NAME help_09_lightmaps_own_flags COMMAND ${CMAKE_COMMAND} -D CODE=0
+    "-DMATCH=\\[--method one-pass[|]two-pass[|]alternate\\] \\[--bake\\] \\[--no-character\\] \\[--cascades M\\]"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake -- $<TARGET_FILE:09_lightmaps> --help)
+  set_tests_properties(help_09_lightmaps_own_flags PROPERTIES LABELS cli ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
 endif()
 # ---- end of animation import block
 

@@ -70,5 +70,6 @@ int main(int argc, char** argv) {
         // Every flag is known before the bake, which can take a while.
         s.args.finish();
         return std::make_unique<Lightmaps>(s, o, alternate);
-    });
+    }, "[--method one-pass|two-pass|alternate] [--bake] [--no-character] [--cascades M] "
+       "[--show lit|unlit|baked-shadow|realtime-shadow]");
 }

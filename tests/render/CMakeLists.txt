@@ -25,7 +25,7 @@ gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render 
 set(windowed_samples ${SINEW_SAMPLE_NAMES})
 list(FILTER windowed_samples EXCLUDE REGEX "08_software_raster")
 add_test(NAME windowed_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/windowed_smoke.sh $<TARGET_FILE_DIR:sinew> ${windowed_samples})
-set_tests_properties(windowed_smoke PROPERTIES LABELS "render;window" TIMEOUT 300)
+set_tests_properties(windowed_smoke PROPERTIES LABELS "render;window" TIMEOUT 300 COST 30)
 
 # The project's own golden frames of skinned models go through `sinew validate`, the path
 # users validate their scenes with: the demo character and real files, with semantic checks.
@@ -58,4 +58,4 @@ target_compile_definitions(lightmap_render_tests PRIVATE
   SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
   SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
-gtest_discover_tests(lightmap_render_tests TEST_PREFIX "lightmap." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300)
+gtest_discover_tests(lightmap_render_tests TEST_PREFIX "lightmap." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render TIMEOUT 300 COST 8)
