@@ -108,8 +108,16 @@ std::string truncated_mdl() {
 }
 
 // Under AddressSanitizer the read past the buffer is caught by its strlen interceptor, which
-// reports and exits 1, before it can fault.
+// reports and exits 1, before it can fault. (GCC says ASan is on with __SANITIZE_ADDRESS__,
+// clang with __has_feature.)
 #if defined(__SANITIZE_ADDRESS__)
+#define SINEW_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SINEW_TEST_ASAN 1
+#endif
+#endif
+#if defined(SINEW_TEST_ASAN)
 #define crash_text "exit status 1 without a reply"
 constexpr bool address_sanitizer = true;
 #else
