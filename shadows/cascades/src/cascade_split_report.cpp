@@ -105,6 +105,28 @@ void arrow(Image& image, glm::vec2 from, glm::vec2 to, Color color, int thicknes
     line(image, to, to - u * head - n * head * 0.5f, color, thickness);
 }
 
+// Cuts the segment a-b to the rectangle lo..hi (Liang-Barsky); false when none of it is inside.
+bool clip_segment(glm::vec2& a, glm::vec2& b, glm::vec2 lo, glm::vec2 hi) {
+    float t0 = 0.0f, t1 = 1.0f;
+    const glm::vec2 d = b - a;
+    const float p[4] = {-d.x, d.x, -d.y, d.y};
+    const float q[4] = {a.x - lo.x, hi.x - a.x, a.y - lo.y, hi.y - a.y};
+    for (int k = 0; k < 4; ++k) {
+        if (p[k] == 0.0f) {
+            if (q[k] < 0.0f) return false;
+            continue;
+        }
+        const float t = q[k] / p[k];
+        if (p[k] < 0.0f) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+        if (t0 > t1) return false;
+    }
+    const glm::vec2 start = a;
+    a = start + d * t0;
+    b = start + d * t1;
+    return true;
+}
+
 // Text on a backdrop, so it reads over lines; anchor_x 0 left, 0.5 centred, 1 right.
 void label(Image& image, int x, int y, const std::string& text, Color color, float anchor_x = 0.0f,
            int scale = text_scale) {
@@ -491,8 +513,12 @@ Image cascade_top_view(const CascadeSet& set, const CascadeCamera& camera, glm::
     for (int k = 4; k < 8; ++k) line(image, px(axes.eye), px(frustum[std::size_t(k)]), ink);
     for (int i = 0; i < set.count; ++i) {
         const Cascade& c = set.cascades[std::size_t(i)];
-        const glm::vec2 a = px(axes.eye + axes.forward * c.near), b = px(axes.eye + axes.forward * c.far);
-        if (glm::length(b - a) < 18.0f) continue;  // too thin to name
+        glm::vec2 a = px(axes.eye + axes.forward * c.near), b = px(axes.eye + axes.forward * c.far);
+        // Named in the middle of the part of its slice the drawing shows (a framed view cuts the
+        // far slices off); a slice outside it, or too thin, gets no label rather than one pinned
+        // to the border.
+        if (!clip_segment(a, b, glm::vec2(margin), glm::vec2(float(width) - margin, float(drawing) - margin))) continue;
+        if (glm::length(b - a) < 18.0f) continue;
         const glm::vec2 m = (a + b) * 0.5f;
         label(image, int(m.x), int(m.y) - 7, format("C%d", i), cascade_color(i), 0.5f);
     }
