@@ -2,6 +2,7 @@
 // camera at the origin looking down -Z or the demo scene's (text, --json, a labelled top-down
 // --diagram PNG, and the --report folder: an HTML page, its PNGs and the JSON).
 #include "commands.hpp"
+#include "report_folder.hpp"
 #include "scene.hpp"
 
 #include <sinew/engine/framebuffer.hpp>
@@ -16,7 +17,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -49,43 +49,19 @@ DemoView demo_view(float time, cli::Size size) {
     return view;
 }
 
-// Writes the report's files into dir; on any failure removes what it wrote (and dir, when it
-// made it) and throws, so nothing half-written is left.
 void write_report(const shadows::CascadeReport& report, const std::filesystem::path& dir) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const bool existed = fs::exists(dir, ec);
-    if (existed && !fs::is_directory(dir, ec)) throw Error("--report: " + dir.string() + " is not a folder");
-    fs::create_directories(dir, ec);
-    if (ec) throw Error("--report: cannot create " + dir.string() + " (" + ec.message() + ")");
-    std::vector<fs::path> written;
-    try {
-        auto text = [&](const char* name, const std::string& content) {
-            written.push_back(dir / name);
-            std::ofstream out(written.back(), std::ios::binary);
-            out << content;
-            out.close();
-            if (!out) throw Error("--report: cannot write " + written.back().string());
-        };
-        // The JSON first: it doubles as the check that the folder takes files.
-        text(shadows::report_json, report.json);
-        const std::pair<const char*, const raster::Image*> images[] = {{shadows::report_top_view, &report.top_view},
-                                                                       {shadows::report_side_view, &report.side_view},
-                                                                       {shadows::report_texel_plot, &report.texel_plot},
-                                                                       {shadows::report_aliasing_plot, &report.aliasing_plot},
-                                                                       {shadows::report_top_view_near, &report.top_view_near},
-                                                                       {shadows::report_side_view_near, &report.side_view_near}};
-        for (const auto& [name, image] : images) {
-            if (image->empty()) continue;
-            written.push_back(dir / name);
-            engine::save_image(*image, written.back());
-        }
-        text(shadows::report_page, report.html);
-    } catch (...) {
-        for (const auto& p : written) fs::remove(p, ec);
-        if (!existed) fs::remove(dir, ec);
-        throw;
-    }
+    ReportFolder folder(dir, "--report");
+    folder.write_text(shadows::report_json, report.json);
+    const std::pair<const char*, const raster::Image*> images[] = {{shadows::report_top_view, &report.top_view},
+                                                                   {shadows::report_side_view, &report.side_view},
+                                                                   {shadows::report_texel_plot, &report.texel_plot},
+                                                                   {shadows::report_aliasing_plot, &report.aliasing_plot},
+                                                                   {shadows::report_top_view_near, &report.top_view_near},
+                                                                   {shadows::report_side_view_near, &report.side_view_near}};
+    for (const auto& [name, image] : images)
+        if (!image->empty()) folder.write_image(name, *image);
+    folder.write_text(shadows::report_page, report.html);
+    folder.commit();
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ int compare_command(cli::Args& args) {
     std::printf("failing     %zu of %zu pixels (%.4f%%) above %.6f\n", c.failing_pixels, c.pixels,
                 tooling::failing_percent(c), t.fail);
     std::printf("%s\n", pass ? "PASS" : "FAIL");
-    if (diff_path) engine::save_image(tooling::difference_image(a, b), *diff_path);
+    if (diff_path) engine::save_image(tooling::difference_image(a, b, t), *diff_path);
     return pass ? 0 : 1;
 }
 

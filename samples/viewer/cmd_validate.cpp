@@ -15,10 +15,14 @@
 // vertex to land on a pixel the model changed; "ground_lit" wants the ground beside the model
 // lit; "model_shadow" wants the ground where the light ray through the model's centre lands
 // darker than without the model), and compared with its golden through the same comparison as `sinew compare`.
-// --update writes the goldens of cases whose checks pass. --report writes index.html with
-// actual, golden and diff side by side. Exit 0 when every case passes, 1 when one fails.
+// --update writes the goldens of cases whose checks pass. --report writes index.html: the
+// summary (passed, failed, the worst case's measure against its limit), an index, then each case
+// (failures first, the worst first) with golden, actual and a heat-map diff side by side, its
+// thresholds and every measured value; the PNGs beside it. Exit 0 when every case passes, 1 when
+// one fails.
 #include "commands.hpp"
 #include "progress.hpp"
+#include "report_folder.hpp"
 #include "scene.hpp"
 
 #include <sinew/animation/model_pose.hpp>
@@ -29,10 +33,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace sinew::viewer {
@@ -53,14 +61,59 @@ struct Case {
     std::string golden;
 };
 
+// One measured value against its limit: a golden comparison's or a semantic check's.
+struct Measure {
+    std::string source;  // "golden" or the check's name
+    std::string what;
+    double value = 0, limit = 0;
+    bool at_most = true;  // passes when value <= limit, else when value >= limit
+    std::string unit;
+
+    bool pass() const { return at_most ? value <= limit : value >= limit; }
+    // How much of the allowance the value uses; past 1 it fails.
+    double load() const {
+        if (at_most) return limit > 0 ? value / limit : (value > 0 ? HUGE_VAL : 0.0);
+        return value > 0 ? limit / value : HUGE_VAL;
+    }
+};
+
 struct Outcome {
-    std::string name;
+    std::size_t index = 0;  // in the spec
+    const Case* spec = nullptr;
     bool pass = false;
-    std::vector<std::string> problems;
+    std::vector<Measure> measures;
+    std::vector<std::string> problems;  // what fails without a number: no golden, GL errors, ...
     tooling::ImageComparison comparison;
     bool has_golden = false;
     bool updated = false;
+    raster::Image actual, golden, diff;  // kept for --report
+
+    double load() const {
+        double worst = problems.empty() ? 0.0 : HUGE_VAL;
+        for (const auto& m : measures) worst = std::max(worst, m.load());
+        return worst;
+    }
 };
+
+std::string number(double v) {
+    if (std::isinf(v)) return "inf";
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g", v);
+    return text;
+}
+
+std::string measured(const Measure& m) { return number(m.value) + m.unit; }
+std::string limit_text(const Measure& m) { return (m.at_most ? "at most " : "at least ") + number(m.limit) + m.unit; }
+
+// The measure (or problem) that makes the case fail, or brings it nearest its limit.
+std::string worst_of(const Outcome& o) {
+    if (!o.problems.empty()) return o.problems.front();
+    const Measure* worst = nullptr;
+    for (const auto& m : o.measures)
+        if (!worst || m.load() > worst->load()) worst = &m;
+    if (!worst) return "nothing measured";
+    return worst->source + ": " + worst->what + " = " + measured(*worst) + " (" + limit_text(*worst) + ")";
+}
 
 std::vector<Case> parse_spec(const fs::path& path) {
     std::ifstream in(path);
@@ -174,11 +227,16 @@ void check_covers_pose(const Case& k, const Scene& scene, const raster::Image& f
     }
     if (inside == 0) {
         outcome.problems.push_back("covers_pose: no vertex of the pose lands inside the frame");
-    } else if (covered < inside) {
-        outcome.problems.push_back("covers_pose: " + std::to_string(inside - covered) + " of " +
-                                   std::to_string(inside) + " projected vertices land where the frame shows no model");
+        return;
     }
+    outcome.measures.push_back({"covers_pose",
+                                "vertices (of " + std::to_string(inside) + " in the frame) where it shows no model",
+                                double(inside - covered), 0.0, true, ""});
 }
+
+double luminance(const std::uint8_t* p) { return (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0; }
+
+std::string at(int x, int y) { return "(" + std::to_string(x) + ", " + std::to_string(y) + ")"; }
 
 void check_ground_lit(const Case& k, const Scene& scene, const raster::Image& frame, Outcome& outcome) {
     // A ground point beside the model's feet, on the camera's right (the light's side).
@@ -196,12 +254,9 @@ void check_ground_lit(const Case& k, const Scene& scene, const raster::Image& fr
         outcome.problems.push_back("ground_lit: the ground point in front of the model is outside the frame");
         return;
     }
-    const auto* p = frame.pixel(x, y);
-    const double luminance = (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0;
     // The ground's checker is about 0.5-0.65 bright; ambient alone gives about a quarter of it.
-    if (luminance < 0.25)
-        outcome.problems.push_back("ground_lit: the ground at (" + std::to_string(x) + ", " + std::to_string(y) +
-                                   ") is dark (luminance " + std::to_string(luminance) + ")");
+    outcome.measures.push_back(
+        {"ground_lit", "luminance of the ground beside the model at " + at(x, y), luminance(frame.pixel(x, y)), 0.25, false, ""});
 }
 
 void check_model_shadow(const Case& k, const Scene& scene, const raster::Image& frame, const raster::Image& background,
@@ -224,12 +279,11 @@ void check_model_shadow(const Case& k, const Scene& scene, const raster::Image& 
         outcome.problems.push_back("model_shadow: where the model's shadow falls is outside the frame");
         return;
     }
-    const auto luminance = [](const std::uint8_t* p) { return (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0; };
     const double with = luminance(frame.pixel(x, y)), without = luminance(background.pixel(x, y));
-    if (with > without - 0.08)
-        outcome.problems.push_back("model_shadow: the ground at (" + std::to_string(x) + ", " + std::to_string(y) +
-                                   ") is not darker with the model (" + std::to_string(with) + " against " +
-                                   std::to_string(without) + ")");
+    outcome.measures.push_back({"model_shadow",
+                                "luminance the model's shadow takes off the ground at " + at(x, y) + " (" +
+                                    number(without) + " without it)",
+                                without - with, 0.08, false, ""});
 }
 
 std::string html_escape(const std::string& s) {
@@ -246,33 +300,166 @@ std::string html_escape(const std::string& s) {
     return out;
 }
 
-void write_report(const fs::path& folder, const std::vector<Outcome>& outcomes) {
-    std::ostringstream html;
-    html << "<!doctype html><meta charset=utf-8><title>sinew validate</title>\n"
-            "<style>body{font:14px sans-serif;background:#222;color:#ddd}img{max-width:32vw;image-rendering:pixelated}"
-            "td{vertical-align:top;padding:4px}.pass{color:#7d7}.fail{color:#f77}</style>\n<h1>sinew validate</h1>\n<table>\n"
-            "<tr><th>case</th><th>actual</th><th>golden</th><th>diff (x8)</th></tr>\n";
-    for (const auto& o : outcomes) {
-        html << "<tr><td><b class=" << (o.pass ? "pass>PASS" : "fail>FAIL") << "</b> " << html_escape(o.name);
-        if (o.has_golden) {
-            html << "<br>max error " << o.comparison.max_error << "<br>mean error " << o.comparison.mean_error
-                 << "<br>PSNR " << o.comparison.psnr << " dB<br>failing " << o.comparison.failing_pixels << " of "
-                 << o.comparison.pixels;
+// Plain file names may still hold characters a URL reads otherwise ('#', '?', '%', spaces).
+std::string url_escape(const std::string& s) {
+    std::string out;
+    for (unsigned char c : s) {
+        if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
+            out += char(c);
+        } else {
+            char hex[4];
+            std::snprintf(hex, sizeof hex, "%%%02X", c);
+            out += hex;
         }
-        for (const auto& p : o.problems) html << "<br>" << html_escape(p);
-        const std::string n = html_escape(o.name);
-        html << "</td><td><img src=\"" << n << ".actual.png\"></td><td>"
-             << (o.has_golden ? "<img src=\"" + n + ".golden.png\">" : "no golden") << "</td><td>"
-             << (o.has_golden ? "<img src=\"" + n + ".diff.png\">" : "") << "</td></tr>\n";
+    }
+    return out;
+}
+
+std::string css(raster::Color c) {
+    return "rgb(" + std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + ")";
+}
+
+// The diff's colours for a case's thresholds, sampled from the function that paints it.
+std::string diff_legend(const tooling::CompareThresholds& t) {
+    const auto color = [&](double e) { return css(tooling::difference_color(e, t)); };
+    const double ramp = std::max(t.hard_fail, t.fail);
+    std::ostringstream html;
+    html << "<span class=key><i style=\"background:" << color(1.0 / 255.0) << "\"></i>up to " << number(t.fail)
+         << "</span> <span class=key><i class=bar style=\"background:linear-gradient(90deg," << color(t.fail + 1e-9)
+         << "," << color(t.fail + (ramp - t.fail) * 0.5) << "," << color(ramp) << ")\"></i>to " << number(t.hard_fail)
+         << "</span> <span class=key><i style=\"background:" << color(ramp + 1e-6) << "\"></i>past</span>";
+    return html.str();
+}
+
+std::string describe(const Case& k) {
+    std::ostringstream d;
+    d << engine::api_name(k.api) << ", " << k.width << "x" << k.height << ", "
+      << (k.scene.model.empty() ? std::string("demo") : fs::path(k.scene.model).filename().string());
+    if (!k.scene.clip.empty()) d << " '" << k.scene.clip << "'";
+    d << " at " << number(k.time) << " s";
+    if (k.scene.cascades > 0) d << ", " << k.scene.cascades << (k.scene.cascades == 1 ? " shadow map" : " cascades");
+    if (k.scene.show == SceneOptions::Show::cascades) d << ", cascade tint";
+    if (k.scene.show == SceneOptions::Show::shadowmaps) d << ", shadow maps";
+    if (k.scene.skeleton) d << ", skeleton";
+    return d.str();
+}
+
+// Failures first, the worst first; then the passes in the spec's order.
+std::vector<const Outcome*> report_order(const std::vector<Outcome>& outcomes) {
+    std::vector<const Outcome*> order;
+    for (const auto& o : outcomes) order.push_back(&o);
+    std::stable_sort(order.begin(), order.end(), [](const Outcome* a, const Outcome* b) {
+        if (a->pass != b->pass) return !a->pass;
+        return !a->pass && a->load() > b->load();
+    });
+    return order;
+}
+
+std::string summary_line(const std::vector<Outcome>& outcomes) {
+    int failed = 0;
+    for (const auto& o : outcomes) failed += !o.pass;
+    const Outcome* worst = &outcomes.front();
+    for (const auto& o : outcomes)
+        if (o.pass < worst->pass || (o.pass == worst->pass && o.load() > worst->load())) worst = &o;
+    return std::to_string(int(outcomes.size()) - failed) + " passed, " + std::to_string(failed) + " failed; " +
+           (failed ? "worst: " : "nearest its limit: ") + worst->spec->name + ": " + worst_of(*worst);
+}
+
+void write_report(ReportFolder& folder, const fs::path& spec, const fs::path& goldens,
+                  const std::vector<Outcome>& outcomes) {
+    int failed = 0;
+    for (const auto& o : outcomes) failed += !o.pass;
+    const auto order = report_order(outcomes);
+    const std::string summary = summary_line(outcomes);
+
+    std::ostringstream html;
+    html << "<!doctype html><meta charset=utf-8><title>sinew validate: " << html_escape(summary) << "</title>\n"
+         << "<style>body{font:14px/1.35 sans-serif;background:#1d1d1d;color:#ddd;margin:12px;max-width:1256px}"
+            "h1{font-size:20px;margin:0 0 6px}h2{font-size:15px;margin:0 0 6px}a{color:#9cf}"
+            ".pass{color:#7d7}.fail{color:#f77}.summary{font-size:16px;padding:8px;border-radius:4px}"
+            ".summary.fail{background:#4a1c1c;color:#fdd}.summary.pass{background:#1c3a1c;color:#dfd}"
+            "table{border-collapse:collapse}td,th{padding:2px 8px;text-align:left;vertical-align:top}"
+            "th{color:#aaa;font-weight:normal}tr.fail td{color:#f99}.num{text-align:right;font-variant-numeric:tabular-nums}"
+            ".index td{border-top:1px solid #333}.case{border-top:2px solid #444;padding:10px 0}.case.fail{border-color:#a44}"
+            ".row{display:flex;gap:8px;flex-wrap:wrap}figure{margin:0;width:260px}figure img{width:100%;display:block;"
+            "image-rendering:pixelated;background:#000}figcaption{color:#aaa;font-size:12px}"
+            ".facts{flex:1;min-width:300px}.facts td{font-size:13px}.facts td+td{white-space:nowrap}.key{white-space:nowrap}"
+            ".key i{display:inline-block;width:12px;height:12px;vertical-align:-2px;margin-right:3px}.key i.bar{width:36px}"
+            "ul{margin:4px 0;padding-left:18px;color:#f99}.info{color:#999;font-size:12px;margin:4px 0}</style>\n";
+    html << "<h1>sinew validate</h1>\n<p class=\"summary " << (failed ? "fail" : "pass") << "\">" << html_escape(summary)
+         << "</p>\n<p>" << outcomes.size() << " cases of <code>" << html_escape(spec.string()) << "</code> against <code>"
+         << html_escape(goldens.string())
+         << "</code>. Failures come first, the worst first, then the passes in the spec's order; an image opens at "
+            "full size.<br>The diff is a heat map of each pixel's largest channel difference (0 to 1) on the case's "
+            "own thresholds: the golden dimmed where equal, blue up to <i>fail</i> (tolerated), yellow to red from "
+            "<i>fail</i> to <i>hard fail</i> (a failing pixel), magenta past <i>hard fail</i>.</p>\n";
+
+    html << "<table class=index><tr><th></th><th>case</th><th class=num>pixels failing</th><th class=num>max error</th>"
+            "<th>checks</th><th>worst</th></tr>\n";
+    for (const Outcome* o : order) {
+        const std::string n = html_escape(o->spec->name);
+        html << "<tr><td class=" << (o->pass ? "pass>PASS" : "fail>FAIL") << "</td><td><a href=\"#case-"
+             << url_escape(o->spec->name) << "\">" << n << "</a></td>";
+        if (o->has_golden)
+            html << "<td class=num>" << number(tooling::failing_percent(o->comparison)) << "% / "
+                 << number(o->spec->thresholds.fail_percent) << "%</td><td class=num>" << number(o->comparison.max_error)
+                 << " / " << number(o->spec->thresholds.hard_fail) << "</td>";
+        else
+            html << "<td></td><td></td>";
+        int checks_failed = 0, checks = 0;
+        for (const auto& m : o->measures)
+            if (m.source != "golden") checks_failed += !m.pass(), ++checks;
+        html << "<td>" << (checks ? std::to_string(checks - checks_failed) + " of " + std::to_string(checks) + " pass" : "")
+             << "</td><td>" << html_escape(worst_of(*o)) << "</td></tr>\n";
     }
     html << "</table>\n";
-    const fs::path index = folder / "index.html", partial = folder / "index.html.partial";
-    {
-        std::ofstream out(partial);
-        out << html.str();
-        if (!out) throw Error("--report: cannot write " + index.string());
+
+    for (const Outcome* o : order) {
+        const Case& k = *o->spec;
+        const std::string n = html_escape(k.name), u = url_escape(k.name);
+        html << "<section class=\"case " << (o->pass ? "pass" : "fail") << "\" id=\"case-" << u << "\"><h2><span class="
+             << (o->pass ? "pass>PASS" : "fail>FAIL") << "</span> " << n << " <small>" << html_escape(describe(k))
+             << "</small></h2>\n<div class=row>";
+        const auto figure = [&](const raster::Image& image, const std::string& suffix, const std::string& caption) {
+            if (image.empty()) {
+                html << "<figure><figcaption>" << caption << "</figcaption></figure>";
+                return;
+            }
+            const std::string file = u + "." + suffix + ".png";
+            html << "<figure><a href=\"" << file << "\"><img src=\"" << file << "\" alt=\"" << n << " " << suffix
+                 << "\"></a><figcaption>" << caption << "</figcaption></figure>";
+        };
+        figure(o->golden, "golden", o->has_golden ? "golden" : "no golden");
+        figure(o->actual, "actual", "actual");
+        figure(o->diff, "diff", o->has_golden ? "diff: " + diff_legend(k.thresholds) : "no diff");
+        html << "<div class=facts><table><tr><th></th><th>measured</th><th>limit</th></tr>\n";
+        for (const auto& m : o->measures)
+            html << "<tr class=" << (m.pass() ? "pass" : "fail") << "><td>" << html_escape(m.source + ": " + m.what)
+                 << "</td><td class=num>" << measured(m) << "</td><td>" << limit_text(m) << "</td></tr>\n";
+        html << "</table>";
+        if (o->has_golden)
+            html << "<p class=info>thresholds: fail " << number(k.thresholds.fail) << " per channel, at most "
+                 << number(k.thresholds.fail_percent) << "% of the pixels above it, none above "
+                 << number(k.thresholds.hard_fail) << ". Mean error " << number(o->comparison.mean_error) << ", PSNR "
+                 << number(o->comparison.psnr) << " dB, " << o->comparison.failing_pixels << " of "
+                 << o->comparison.pixels << " pixels failing; the largest error at (" << o->comparison.max_x << ", "
+                 << o->comparison.max_y << ").</p>";
+        if (o->updated) html << "<p class=info>golden written by --update</p>";
+        if (!o->problems.empty()) {
+            html << "<ul>";
+            for (const auto& p : o->problems) html << "<li>" << html_escape(p) << "</li>";
+            html << "</ul>";
+        }
+        html << "</div></div></section>\n";
     }
-    fs::rename(partial, index);
+
+    for (const auto& o : outcomes) {
+        if (!o.actual.empty()) folder.write_image(o.spec->name + ".actual.png", o.actual);
+        if (!o.golden.empty()) folder.write_image(o.spec->name + ".golden.png", o.golden);
+        if (!o.diff.empty()) folder.write_image(o.spec->name + ".diff.png", o.diff);
+    }
+    folder.write_text("index.html", html.str());
+    folder.commit();
 }
 
 }  // namespace
@@ -291,16 +478,15 @@ int validate_command(cli::Args& args) {
     std::error_code ec;
     if (update) fs::create_directories(golden_folder, ec);
     if (!fs::is_directory(golden_folder)) throw Error("--golden: " + golden_folder.string() + " is not a folder");
-    std::optional<fs::path> report;
-    if (report_text) {
-        report = fs::path(*report_text);
-        fs::create_directories(*report, ec);
-        if (ec) throw Error("--report: cannot create " + report->string() + " (" + ec.message() + ")");
-    }
+    // Opened before any frame is drawn, so a folder that takes no files fails at once; the files
+    // are written only once every case has run.
+    std::optional<ReportFolder> report;
+    if (report_text) report.emplace(fs::path(*report_text), "--report");
 
     const engine::ShaderLibrary shaders(shader_folder ? fs::path(*shader_folder) : fs::path());
     std::map<engine::Api, std::unique_ptr<engine::Context>> contexts;
     std::vector<Outcome> outcomes;
+    outcomes.reserve(cases.size());
     const Progress progress("validate", int(cases.size()));
     for (const auto& k : cases) {
         auto& context = contexts[k.api];
@@ -311,7 +497,8 @@ int validate_command(cli::Args& args) {
         }
         context->make_current();
         Outcome o;
-        o.name = k.name;
+        o.index = outcomes.size();
+        o.spec = &k;
         Scene scene(*context, shaders, k.scene);
         engine::RenderTarget target(k.width, k.height);
         target.bind();
@@ -333,49 +520,53 @@ int validate_command(cli::Args& args) {
         if (context->check_errors("validate " + k.name) > errors_before || context->error_count() > 0)
             o.problems.push_back(std::to_string(context->error_count()) + " GL errors");
 
+        bool checks_pass = o.problems.empty();
+        for (const auto& m : o.measures) checks_pass = checks_pass && m.pass();
         const fs::path golden = golden_folder / k.golden;
-        if (update && o.problems.empty()) {
+        if (update && checks_pass) {
             engine::save_image(frame, golden);
             o.updated = true;
         }
         if (fs::exists(golden)) {
-            const raster::Image expected = engine::load_image(golden);
-            o.has_golden = true;
+            raster::Image expected = engine::load_image(golden);
             if (expected.width != frame.width || expected.height != frame.height) {
                 o.problems.push_back("golden " + golden.string() + " is " + std::to_string(expected.width) + "x" +
                                      std::to_string(expected.height) + ", the frame " + std::to_string(frame.width) +
                                      "x" + std::to_string(frame.height));
-                o.has_golden = false;
             } else {
+                o.has_golden = true;
                 o.comparison = tooling::compare_images(frame, expected, k.thresholds);
-                if (!tooling::passes(o.comparison, k.thresholds))
-                    o.problems.push_back("differs from the golden: " + std::to_string(o.comparison.failing_pixels) +
-                                         " pixels above " + std::to_string(k.thresholds.fail) + ", max error " +
-                                         std::to_string(o.comparison.max_error));
-                if (report) {
-                    engine::save_image(expected, *report / (k.name + ".golden.png"));
-                    engine::save_image(tooling::difference_image(frame, expected), *report / (k.name + ".diff.png"));
-                }
+                o.measures.insert(o.measures.begin(),
+                                  {{"golden", "pixels above " + number(k.thresholds.fail),
+                                    tooling::failing_percent(o.comparison), k.thresholds.fail_percent, true, "%"},
+                                   {"golden", "largest error", o.comparison.max_error, k.thresholds.hard_fail, true, ""}});
+                if (report) o.diff = tooling::difference_image(frame, expected, k.thresholds);
             }
+            if (report) o.golden = std::move(expected);
         } else {
             o.problems.push_back("no golden " + golden.string() + " (--update writes it)");
         }
-        if (report) engine::save_image(frame, *report / (k.name + ".actual.png"));
         o.pass = o.problems.empty();
+        for (const auto& m : o.measures) o.pass = o.pass && m.pass();
         std::printf("%s %s", o.pass ? "PASS" : "FAIL", k.name.c_str());
         if (o.has_golden)
             std::printf("  max %.4f  mean %.5f  PSNR %.1f dB  failing %zu/%zu", o.comparison.max_error,
                         o.comparison.mean_error, o.comparison.psnr, o.comparison.failing_pixels, o.comparison.pixels);
         if (o.updated) std::printf("  (golden written)");
         std::printf("\n");
+        for (const auto& m : o.measures)
+            if (!m.pass())
+                std::printf("     %s: %s = %s (%s)\n", m.source.c_str(), m.what.c_str(), measured(m).c_str(),
+                            limit_text(m).c_str());
         for (const auto& p : o.problems) std::printf("     %s\n", p.c_str());
+        if (report) o.actual = frame;
         outcomes.push_back(std::move(o));
         progress.step(int(outcomes.size()));
     }
-    if (report) write_report(*report, outcomes);
+    if (report) write_report(*report, *spec_text, golden_folder, outcomes);
     int failed = 0;
     for (const auto& o : outcomes) failed += !o.pass;
-    std::printf("%d passed, %d failed\n", int(outcomes.size()) - failed, failed);
+    std::printf("%s\n", summary_line(outcomes).c_str());
     return failed ? 1 : 0;
 }
 

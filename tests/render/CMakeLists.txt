@@ -2,7 +2,7 @@
 # in tests/golden/ and checked for something semantic. Regenerate goldens with
 #   SINEW_UPDATE_GOLDEN=1 ctest --test-dir build -L render
 # and open every changed PNG before committing it.
-add_executable(render_tests sample_tests.cpp bad_input_tests.cpp skinning_tests.cpp silhouette_tests.cpp software_raster_sample_tests.cpp process.cpp)
+add_executable(render_tests sample_tests.cpp bad_input_tests.cpp validate_report_tests.cpp skinning_tests.cpp silhouette_tests.cpp software_raster_sample_tests.cpp process.cpp)
 target_link_libraries(render_tests PRIVATE sinew::renderer sinew::platform sinew::import sinew::demo sinew_tooling PkgConfig::epoxy GTest::gtest_main)
 foreach(sample ${SINEW_SAMPLE_NAMES})
   add_dependencies(render_tests ${sample})

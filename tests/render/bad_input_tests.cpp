@@ -97,6 +97,38 @@ TEST(BadInput, CompareMissingImage) {
     expect_one_line_error(r, R"(^sinew compare: image: /nonexistent/a\.png: no such file)");
 }
 
+TEST(ValidateInput, ReportWhereNoFolderCanBeIsOneLine) {
+    // A report folder under a plain file cannot be made, not even by root.
+    const auto folder = fresh_folder("validate_report_unwritable");
+    std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "walk", "demo": true, "golden": "demo_walk_gl33.png"}]})";
+    std::ofstream(folder / "blocker") << "a file";
+    const std::string goldens = std::string(SINEW_SOURCE_DIR) + "/tests/golden/validate";
+    auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden", goldens, "--report",
+                                        (folder / "blocker/report").string()});
+    expect_one_line_error(r, R"(^sinew validate: --report: cannot create .*blocker/report \()");
+    r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden", goldens, "--report",
+                                   (folder / "blocker").string()});
+    expect_one_line_error(r, R"(^sinew validate: --report: .*blocker is not a folder)");
+    EXPECT_TRUE(fs::is_regular_file(folder / "blocker"));
+    std::size_t entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(folder)) ++entries;
+    EXPECT_EQ(entries, 2u) << "only the spec and the blocker";
+}
+
+TEST(ValidateInput, CaseThatCannotRunLeavesNoReport) {
+    // The first case renders; the second names a model that is not there: exit 2 and no report
+    // folder, not one with the first case's images in it.
+    const auto folder = fresh_folder("validate_report_half");
+    std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "walk", "demo": true, "golden": "demo_walk_gl33.png"},
+        {"name": "missing", "model": "no_such_model.fbx"}]})";
+    const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden",
+                                              std::string(SINEW_SOURCE_DIR) + "/tests/golden/validate", "--report",
+                                              (folder / "report").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(sinew validate: .*no_such_model\.fbx)"))) << r.output;
+    EXPECT_FALSE(fs::exists(folder / "report")) << r.output;
+}
+
 }  // namespace
 
 namespace {

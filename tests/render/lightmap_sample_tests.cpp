@@ -96,7 +96,7 @@ TEST_P(LightmapSample, OnePassAndTwoPassMatchTheGoldenAndEachOther) {
         const fs::path out = fs::path(SINEW_TEST_OUT) / "golden";
         fs::create_directories(out);
         sinew::engine::save_image(one, out / (golden_name + ".actual.png"));
-        sinew::engine::save_image(sinew::tooling::difference_image(one, sinew::engine::load_image(golden)),
+        sinew::engine::save_image(sinew::tooling::difference_image(one, sinew::engine::load_image(golden), t),
                                   out / (golden_name + ".diff.png"));
         ADD_FAILURE() << golden_name << ": " << g.failing_pixels << " pixels off, max error " << g.max_error
                       << "; actual and diff in " << out;

@@ -62,7 +62,7 @@ void compare_with_golden(const Image& actual, const std::string& golden_name,
     const double percent = sinew::tooling::failing_percent(c);
     if (!sinew::tooling::passes(c, t)) {
         sinew::engine::save_image(actual, out / (golden_name + ".actual.png"));
-        sinew::engine::save_image(sinew::tooling::difference_image(actual, expected), out / (golden_name + ".diff.png"));
+        sinew::engine::save_image(sinew::tooling::difference_image(actual, expected, t), out / (golden_name + ".diff.png"));
         ADD_FAILURE() << golden_name << ": " << c.failing_pixels << " pixels (" << percent << "%) above " << t.fail
                       << ", max error " << c.max_error << " at (" << c.max_x << ", " << c.max_y
                       << "); actual and diff written to " << out;

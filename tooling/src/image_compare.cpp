@@ -79,14 +79,35 @@ Image contact_sheet(const std::vector<Image>& images, int columns, int cell_widt
     return sheet;
 }
 
-Image difference_image(const Image& a, const Image& b, float scale) {
-    if (a.width != b.width || a.height != b.height) throw Error("difference: sizes differ");
-    Image d(a.width, a.height);
-    for (std::size_t i = 0; i < a.rgba.size(); i += 4) {
-        for (int c = 0; c < 3; ++c) {
-            float delta = std::abs(float(a.rgba[i + c]) - float(b.rgba[i + c])) * scale;
-            d.rgba[i + c] = std::uint8_t(std::min(255.0f, delta));
+raster::Color difference_color(double error, const CompareThresholds& t) {
+    auto mix = [](raster::Color a, raster::Color b, double f) {
+        f = std::clamp(f, 0.0, 1.0);
+        auto m = [f](std::uint8_t x, std::uint8_t y) { return std::uint8_t(std::lround(x + (y - x) * f)); };
+        return raster::Color{m(a.r, b.r), m(a.g, b.g), m(a.b, b.b), 255};
+    };
+    if (error <= t.fail) return mix({20, 40, 120}, {70, 150, 255}, t.fail > 0 ? error / t.fail : 1.0);
+    if (error > t.hard_fail) return {255, 0, 255, 255};
+    const double f = t.hard_fail > t.fail ? (error - t.fail) / (t.hard_fail - t.fail) : 1.0;
+    return f < 0.5 ? mix({255, 235, 0}, {255, 130, 0}, f * 2.0) : mix({255, 130, 0}, {230, 0, 0}, f * 2.0 - 1.0);
+}
+
+Image difference_image(const Image& actual, const Image& expected, const CompareThresholds& thresholds) {
+    if (actual.width != expected.width || actual.height != expected.height) throw Error("difference: sizes differ");
+    Image d(actual.width, actual.height);
+    for (std::size_t i = 0; i < actual.rgba.size(); i += 4) {
+        int levels = 0;
+        for (int c = 0; c < 4; ++c) levels = std::max(levels, std::abs(int(actual.rgba[i + c]) - int(expected.rgba[i + c])));
+        raster::Color color;
+        if (levels == 0) {
+            const std::uint8_t* e = &expected.rgba[i];
+            const auto grey = std::uint8_t(0.3 * (0.2126 * e[0] + 0.7152 * e[1] + 0.0722 * e[2]));
+            color = {grey, grey, grey, 255};
+        } else {
+            color = difference_color(levels / 255.0, thresholds);
         }
+        d.rgba[i] = color.r;
+        d.rgba[i + 1] = color.g;
+        d.rgba[i + 2] = color.b;
         d.rgba[i + 3] = 255;
     }
     return d;

@@ -3,6 +3,7 @@
 // OpenImageIO's ImageBufAlgo::compare, idiff's verdict, difference images and contact sheets.
 // Not part of the runtime: only the sinew command and the tests link sinew_tooling.
 #include <sinew/raster/image.hpp>
+#include <sinew/raster/raster.hpp>
 
 #include <cstddef>
 #include <vector>
@@ -38,7 +39,15 @@ double failing_percent(const ImageComparison& comparison);
 // first image), on a dark background with a gap between cells.
 Image contact_sheet(const std::vector<Image>& images, int columns, int cell_width);
 
-// Per-pixel absolute difference, scaled so small errors are visible.
-Image difference_image(const Image& a, const Image& b, float scale = 8.0f);
+// A heat map of where actual differs from expected, on the comparison's own scale: a pixel's
+// error is its largest channel difference (0..1, as compare_images counts it). Equal pixels show
+// the expected image dimmed to at most 30% grey, so the differences sit in their place; errors
+// up to thresholds.fail are blue (tolerated), errors past it run from yellow at fail to red at
+// hard_fail, and errors past hard_fail are magenta. A one-level difference is as visible as a
+// missing object, and the colour says which side of each threshold it is on.
+Image difference_image(const Image& actual, const Image& expected, const CompareThresholds& thresholds);
+
+// The colour difference_image gives an error (0..1); the legend of a report samples it.
+raster::Color difference_color(double error, const CompareThresholds& thresholds);
 
 }  // namespace sinew::tooling
