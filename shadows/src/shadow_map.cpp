@@ -188,10 +188,10 @@ bool CascadeLayer::admit(const Aabb& world_box) {
 
 void CascadeLayer::admit_all() { drawn_.assign(1, TexelRect{0, 0, resolution_, resolution_}); }
 
-float depth_units_for(float world, float depth_range) {
-    // One unit of a 24-bit fixed-point depth buffer is 2^-24 of the [0, 1] window depth range.
+float depth_units_for(float world, float depth_range, int depth_bits) {
+    // One unit of an n-bit fixed-point depth buffer is 2^-n of the [0, 1] window depth range.
     if (!(depth_range > 0.0f)) return 0.0f;
-    return world / depth_range * 16777216.0f;
+    return world / depth_range * std::ldexp(1.0f, depth_bits);
 }
 
 ShadowMapArray::ShadowMapArray(int resolution, int layers) {
@@ -201,8 +201,9 @@ ShadowMapArray::ShadowMapArray(int resolution, int layers) {
     resolution_ = resolution;
     layers_ = layers;
     glBindTexture(GL_TEXTURE_2D_ARRAY, texture_.get());
-    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT24, resolution, resolution, layers, 0, GL_DEPTH_COMPONENT,
-                 GL_UNSIGNED_INT, nullptr);
+    static_assert(cascade_depth_bits == 16);
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT16, resolution, resolution, layers, 0, GL_DEPTH_COMPONENT,
+                 GL_UNSIGNED_SHORT, nullptr);
     set_depth_texture_parameters(GL_TEXTURE_2D_ARRAY);
     glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
 
@@ -235,7 +236,7 @@ CascadeLayer ShadowMapArray::begin_cascade(int i, const CascadeSet& set, const D
     if (!footprint_clears_) drawn.assign(1, TexelRect{0, 0, resolution_, resolution_});
     clear_drawn(drawn, resolution_);
     const float range = c.box_max.z - c.box_min.z;
-    prepare_depth_target(resolution_, bias.slope, depth_units_for(bias.constant_texels * c.texel_world_size, range));
+    prepare_depth_target(resolution_, bias.slope, depth_units_for(bias.constant_texels * c.texel_world_size, range, cascade_depth_bits));
     return CascadeLayer(i, c, resolution_, drawn);
 }
 
@@ -310,6 +311,7 @@ ShadowMap::ShadowMap(int resolution) {
     framebuffer_ = engine::make_framebuffer();
     resolution_ = resolution;
     glBindTexture(GL_TEXTURE_2D, texture_.get());
+    static_assert(single_map_depth_bits == 24);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, resolution, resolution, 0, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT,
                  nullptr);
     set_depth_texture_parameters(GL_TEXTURE_2D);
@@ -331,7 +333,8 @@ SavedDepthPassState ShadowMap::begin(const LightMatrices& light, const DepthBias
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
     // A perspective depth buffer is not linear: the constant part is a plain unit count there.
     const float units = light.perspective ? bias.constant_texels * 4.0f
-                                          : depth_units_for(bias.constant_texels * light.texel_world_size, light.depth_range);
+                                          : depth_units_for(bias.constant_texels * light.texel_world_size, light.depth_range,
+                                                            single_map_depth_bits);
     glDepthMask(GL_TRUE);
     glClear(GL_DEPTH_BUFFER_BIT);
     prepare_depth_target(resolution_, bias.slope, units);

@@ -11,7 +11,10 @@
 //                       how often each far cascade was drawn (cN_drawn, a fraction of frames)
 //
 // Also the draws and triangles each cascade took: culling keeps a caster out of the cascades it
-// does not touch.
+// does not touch. The _x ratios are wall time; the _cpu_x ones the process's CPU time (every
+// thread, llvmpipe's rasterizer threads too) per frame against the unshadowed frame's: the work
+// itself, which moves far less than wall time when other jobs share the cores (a frame that
+// waits for a descheduled rasterizer thread pays in wall time only).
 #include "bench_main.hpp"
 #include "scene.hpp"
 
@@ -25,6 +28,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <string>
 
 namespace {
@@ -45,7 +49,14 @@ viewer::SceneOptions demo_scene(int cascades, int pcf_radius) {
 struct Timed {
     viewer::Scene* scene;
     double seconds = 0;
+    double cpu_seconds = 0;  // every thread of the process: llvmpipe's rasterizer threads too
 };
+
+double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
+}
 
 // One frame of each scene per iteration, interleaved; times per scene.
 template <std::size_t N>
@@ -56,10 +67,12 @@ void run_frames(benchmark::State& state, std::array<Timed, N>& scenes, float fps
         time += 1.0f / fps;
         for (Timed& t : scenes) {
             const auto start = Clock::now();
+            const double cpu_start = process_cpu_seconds();
             target.bind();
             t.scene->draw(time, 1280, 720);
             glFinish();
             t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+            t.cpu_seconds += process_cpu_seconds() - cpu_start;
         }
         if (drawn) {
             const auto stats = scenes.back().scene->renderer().cascade_stats();
@@ -94,6 +107,8 @@ void BM_ShadowCost(benchmark::State& state) {
     state.counters["cascades4_ms"] = scenes[2].seconds / n * 1e3;
     state.counters["one_map_x"] = scenes[1].seconds / scenes[0].seconds;
     state.counters["cascades4_x"] = scenes[2].seconds / scenes[0].seconds;
+    state.counters["one_map_cpu_x"] = scenes[1].cpu_seconds / scenes[0].cpu_seconds;
+    state.counters["cascades4_cpu_x"] = scenes[2].cpu_seconds / scenes[0].cpu_seconds;
     cascade_counters(state, cascades);
     if (context->check_errors("bench_shadows") > 0) state.SkipWithError("GL errors");
 }
@@ -113,6 +128,7 @@ void BM_MotionWalk(benchmark::State& state) {
     state.counters["none_ms"] = scenes[0].seconds / n * 1e3;
     state.counters["cascades4_ms"] = scenes[1].seconds / n * 1e3;
     state.counters["cascades4_x"] = scenes[1].seconds / scenes[0].seconds;
+    state.counters["cascades4_cpu_x"] = scenes[1].cpu_seconds / scenes[0].cpu_seconds;
     for (int i = 1; i < 4; ++i) state.counters["c" + std::to_string(i) + "_drawn"] = double(drawn[std::size_t(i)]) / n;
     if (context->check_errors("bench_shadows") > 0) state.SkipWithError("GL errors");
 }

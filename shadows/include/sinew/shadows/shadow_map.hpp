@@ -1,9 +1,13 @@
 #pragma once
 // Depth-only shadow maps and the depth pass that fills them.
 //
-// ShadowMapArray: one GL_TEXTURE_2D_ARRAY (DEPTH_COMPONENT24), a layer per cascade, attached
-// with glFramebufferTextureLayer. ShadowMap: one GL_TEXTURE_2D for a single directional
-// (orthographic) or spot (perspective) light. Both have no colour attachment, compare mode
+// ShadowMapArray: one GL_TEXTURE_2D_ARRAY (DEPTH_COMPONENT16, cascade_depth_bits), a layer per
+// cascade, attached with glFramebufferTextureLayer. Cascades are orthographic, so their depth is
+// linear and 16 bits split even the farthest demo cascade's box (~80 m deep) into ~1.2 mm steps,
+// far below the texel-sized bias; half the bytes of DEPTH_COMPONENT24 (stored in 32 bits) to
+// clear, write and read on llvmpipe. ShadowMap: one GL_TEXTURE_2D (DEPTH_COMPONENT24) for a
+// single directional (orthographic) or spot (perspective) light, whose non-linear depth needs
+// the bits. Both have no colour attachment, compare mode
 // COMPARE_REF_TO_TEXTURE with LEQUAL and linear filtering (hardware 2x2 PCF), clamp to edge;
 // the sampling shaders treat positions outside the map as lit (GLES 3.0 has no border colour).
 //
@@ -50,9 +54,13 @@ struct DepthBias {
     float normal_offset_texels = 1.5f;
 };
 
+// Bits of the cascade array's depth format, and of the single map's.
+inline constexpr int cascade_depth_bits = 16;
+inline constexpr int single_map_depth_bits = 24;
+
 // Depth units (for glPolygonOffset's units) that make `world` units of depth in a map whose
-// orthographic depth range is depth_range, with a 24-bit depth buffer.
-float depth_units_for(float world, float depth_range);
+// orthographic depth range is depth_range, with a depth buffer of depth_bits (fixed point).
+float depth_units_for(float world, float depth_range, int depth_bits);
 
 // The state the depth pass changes (framebuffer, viewport, polygon offset, depth test, mask and
 // function, scissor, face culling), saved at begin and restored at end. The pass starts with
