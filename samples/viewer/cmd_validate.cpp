@@ -78,7 +78,6 @@ struct Measure {
 };
 
 struct Outcome {
-    std::size_t index = 0;  // in the spec
     const Case* spec = nullptr;
     bool pass = false;
     std::vector<Measure> measures;
@@ -497,7 +496,6 @@ int validate_command(cli::Args& args) {
         }
         context->make_current();
         Outcome o;
-        o.index = outcomes.size();
         o.spec = &k;
         Scene scene(*context, shaders, k.scene);
         engine::RenderTarget target(k.width, k.height);
