@@ -9,7 +9,7 @@ target_link_libraries(sinew_test_process PUBLIC GTest::gtest)
 target_include_directories(sinew_test_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sinew_test_process PRIVATE SINEW_BIN_DIR="$<TARGET_FILE_DIR:sinew>")
 
-add_executable(render_tests sample_tests.cpp bad_input_tests.cpp skinning_tests.cpp silhouette_tests.cpp software_raster_sample_tests.cpp)
+add_executable(render_tests sample_tests.cpp bad_input_tests.cpp validate_report_tests.cpp skinning_tests.cpp silhouette_tests.cpp software_raster_sample_tests.cpp)
 target_link_libraries(render_tests PRIVATE sinew_test_process sinew::renderer sinew::platform sinew::import sinew::demo sinew_tooling PkgConfig::epoxy GTest::gtest_main)
 foreach(sample ${SINEW_SAMPLE_NAMES})
   add_dependencies(render_tests ${sample})

@@ -58,8 +58,11 @@ RunResult run_program(const std::string& program, const std::vector<std::string>
     return result;
 }
 
-bool search(const std::string& text, const std::string& pattern) {
-    return std::regex_search(text, std::regex(pattern));
+bool search(const std::string& text, const std::string& pattern, std::vector<std::string>* groups) {
+    std::smatch m;
+    if (!std::regex_search(text, m, std::regex(pattern))) return false;
+    if (groups) groups->assign(m.begin(), m.end());
+    return true;
 }
 
 ::testing::AssertionResult refused(const RunResult& r, const std::string& pattern) {

@@ -19,9 +19,10 @@ RunResult run_program(const std::string& program, const std::vector<std::string>
 
 std::string bin(const std::string& name);  // the path of a program in the build's bin/
 
-// Whether the ECMAScript regular expression `pattern` matches somewhere in `text`. <regex> takes
-// seconds to compile, so only process.cpp includes it, once for every test program.
-bool search(const std::string& text, const std::string& pattern);
+// Whether the ECMAScript regular expression `pattern` matches somewhere in `text`; `groups`, when
+// given, gets the whole match and each group's text. <regex> takes seconds to compile, so only
+// process.cpp includes it, once for every test program.
+bool search(const std::string& text, const std::string& pattern, std::vector<std::string>* groups = nullptr);
 
 // A refused run: exit status 2 and one line of output, which `pattern` matches somewhere.
 ::testing::AssertionResult refused(const RunResult& r, const std::string& pattern);
