@@ -1,15 +1,25 @@
 #include <sinew/animation/sampling.hpp>
+#include <sinew/animation/compressed_clip.hpp>
 
+#include "quantize.hpp"
 #include "simd4.hpp"
 
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace sinew::animation {
 
 void SamplingContext::bind(const Clip& clip) {
     clip_ = &clip;
+    compressed_ = nullptr;
+    cursors_.assign(clip.track_count(), 0u);
+}
+
+void SamplingContext::bind(const CompressedClip& clip) {
+    clip_ = nullptr;
+    compressed_ = &clip;
     cursors_.assign(clip.track_count(), 0u);
 }
 
@@ -209,7 +219,13 @@ inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transfor
 }  // namespace
 
 bool SamplingJob::validate() const {
-    if (!clip || !context || context->clip() != clip) return false;
+    if (!context || (clip == nullptr) == (compressed == nullptr)) return false;
+    if (compressed) {
+        const std::size_t n = compressed->joint_count();
+        return context->compressed() == compressed && rest.size() >= n && output.size() >= n &&
+               context->cursors().size() == compressed->track_count();
+    }
+    if (context->clip() != clip) return false;
     std::size_t n = clip->joint_count();
     return rest.size() >= n && output.size() >= n && context->cursors().size() == clip->track_count();
 }
@@ -293,11 +309,179 @@ SINEW_SIMD_INLINE void run_job(const SamplingJob& job) {
     }
 }
 
+
+// ---- The runtime clip (CompressedClip) ----
+
+SINEW_SIMD_INLINE std::uint64_t read64(const std::uint8_t* p) {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
+// Key `key` of a quantized track: 3 components of `bits` bits from one unaligned 64-bit read
+// (3 x 16 bits plus a 7-bit shift fit), each min + q * step.
+SINEW_SIMD_INLINE void decode3(const CompressedTrack& track, const float* values, const std::uint8_t* packed,
+                               std::uint32_t key, float* out) {
+    const std::uint32_t bits = track.bits;
+    const std::uint64_t at = std::uint64_t(track.bit_offset) + std::uint64_t(key) * 3u * bits;
+    const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
+    const std::uint32_t mask = (1u << bits) - 1u;
+    const float* range = values + track.values;  // min x, y, z, step x, y, z
+    out[0] = detail::dequantize(range[0], std::uint32_t(word) & mask, range[3]);
+    out[1] = detail::dequantize(range[1], std::uint32_t(word >> bits) & mask, range[4]);
+    out[2] = detail::dequantize(range[2], std::uint32_t(word >> (2 * bits)) & mask, range[5]);
+}
+
+struct StoredPair {
+    std::uint32_t a, b;  // stored key indices
+    float s;
+};
+
+// The stored keys around a frame interval of the track's time array. Unreduced: the interval
+// itself. Reduced: the last kept key at or before its start and the first kept one after it
+// (frame 0 and the last frame are always kept), by the key mask and its running counts.
+SINEW_SIMD_INLINE StoredPair stored_pair(const CompressedTrack& track, const CompressedClip& clip, const float* ts,
+                                         const Key& key, float t) {
+    if (!track.reduced) return {key.k, key.k + 1, key.s};
+    const std::uint64_t* words = clip.keep_words().data() + track.keep;
+    const std::uint32_t* ranks = clip.keep_ranks().data() + track.keep;
+    const std::uint32_t k = key.k;
+    std::uint32_t w = k >> 6;
+    std::uint64_t m = words[w] & (~std::uint64_t(0) >> (63u - (k & 63u)));
+    while (!m) m = words[--w];
+    const std::uint32_t a = w * 64u + 63u - std::uint32_t(__builtin_clzll(m));
+    const std::uint32_t stored = ranks[w] + std::uint32_t(__builtin_popcountll(m)) - 1u;
+    const std::uint32_t next = k + 1;
+    w = next >> 6;
+    m = words[w] & (~std::uint64_t(0) << (next & 63u));
+    while (!m) m = words[++w];
+    const std::uint32_t b = w * 64u + std::uint32_t(__builtin_ctzll(m));
+    const float tc = std::clamp(t, ts[0], ts[track.frames - 1]);
+    const float dt = ts[b] - ts[a];
+    return {stored, stored + 1, dt > 0.0f ? std::clamp((tc - ts[a]) / dt, 0.0f, 1.0f) : 1.0f};
+}
+
+// One track at t as the pair of values the interpolation takes: a, b (C floats each) and s.
+// Values that need no interpolation (rest, constant, step, cubic) come back as a == b, s = 1,
+// which the lerp and slerp give back exactly.
+template <int C>
+SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const CompressedClip& clip, const float* times,
+                                  const Key& key, float t, const float* rest, float* a, float* b, float& s) {
+    const float* values = clip.values().data();
+    auto both = [&](const float* v) {
+        for (int c = 0; c < C; ++c) a[c] = b[c] = v[c];
+        s = 1.0f;
+    };
+    switch (track.format) {
+    case CompressedTrack::rest:
+        return both(rest);
+    case CompressedTrack::constant:
+        return both(values + track.values);
+    case CompressedTrack::raw: {
+        const float* ts = times + track.first_time;
+        const float* v = values + track.values;
+        const std::uint32_t n = track.frames;
+        if (track.interpolation == Interpolation::cubic) {
+            if (n == 1 || t <= ts[0]) return both(v + C);
+            if (t >= ts[n - 1]) return both(v + (3 * (n - 1) + 1) * C);
+            const float dt = ts[key.k + 1] - ts[key.k];
+            const float* k0 = v + 3 * key.k * C;  // in, value, out of key k; then key k + 1
+            float r[C];
+            const float u = key.s, u2 = u * u, u3 = u2 * u;
+            const float h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+            for (int c = 0; c < C; ++c)
+                r[c] = h00 * k0[C + c] + h10 * (k0[2 * C + c] * dt) + h01 * k0[4 * C + c] + h11 * (k0[3 * C + c] * dt);
+            if constexpr (C == 4) {
+                const float len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+                for (int c = 0; c < C; ++c) r[c] /= len;
+            }
+            return both(r);
+        }
+        if (n == 1) return both(v);
+        const StoredPair p{key.k, key.k + 1, key.s};
+        if (track.interpolation == Interpolation::step) return both(v + (p.s >= 1.0f ? p.b : p.a) * C);
+        for (int c = 0; c < C; ++c) a[c] = v[p.a * C + c], b[c] = v[p.b * C + c];
+        s = p.s;
+        return;
+    }
+    case CompressedTrack::quantized: {
+        const StoredPair p = stored_pair(track, clip, times + track.first_time, key, t);
+        const std::uint8_t* packed = clip.packed().data();
+        if (track.interpolation == Interpolation::step) {
+            decode3(track, values, packed, p.s >= 1.0f ? p.b : p.a, a);
+            if constexpr (C == 4) detail::rotation_from_xyz(a);
+            for (int c = 0; c < C; ++c) b[c] = a[c];
+            s = 1.0f;
+            return;
+        }
+        decode3(track, values, packed, p.a, a);
+        decode3(track, values, packed, p.b, b);
+        if constexpr (C == 4) {
+            detail::rotation_from_xyz(a);
+            detail::rotation_from_xyz(b);
+        }
+        s = p.s;
+        return;
+    }
+    }
+}
+
+SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
+    const CompressedClip& clip = *job.compressed;
+    const float t = wrap_time(job.time, clip.duration(), job.wrap);
+    const CompressedTrack* tracks = clip.tracks().data();
+    const float* times = clip.times().data();
+    std::uint32_t* cursors = job.context->cursors().data();
+    const std::size_t n = clip.joint_count();
+    Transform* out = job.output.data();
+    // Tracks on one time array find their key once, as in run_job.
+    std::uint32_t last_first = ~0u, last_count = 0;
+    Key last_key{0, 0.0f};
+    auto key_for = [&](const CompressedTrack& h, std::uint32_t& cursor) {
+        if (h.format == CompressedTrack::rest || h.format == CompressedTrack::constant || h.frames < 2)
+            return Key{0, 1.0f};
+        if (h.first_time != last_first || h.frames != last_count) {
+            last_key = locate(times + h.first_time, h.frames, t, cursor);
+            last_first = h.first_time;
+            last_count = h.frames;
+        }
+        cursor = last_key.k;
+        return last_key;
+    };
+    for (std::size_t j = 0; j < n; j += 4) {
+        const std::size_t lanes = std::min<std::size_t>(4, n - j);
+        alignas(16) glm::quat r[4][2];
+        float ta[4][3], tb[4][3], sa[4][3], sb[4][3];
+        float st[4], sr[4], ss[4];
+        for (std::size_t i = 0; i < lanes; ++i) {
+            const CompressedTrack* h = tracks + 3 * (j + i);
+            std::uint32_t* c = cursors + 3 * (j + i);
+            const Transform& rest = job.rest[j + i];
+            track_pair<3>(h[0], clip, times, key_for(h[0], c[0]), t, &rest.translation.x, ta[i], tb[i], st[i]);
+            track_pair<4>(h[1], clip, times, key_for(h[1], c[1]), t, &rest.rotation.x, &r[i][0].x, &r[i][1].x, sr[i]);
+            track_pair<3>(h[2], clip, times, key_for(h[2], c[2]), t, &rest.scale.x, sa[i], sb[i], ss[i]);
+            const glm::vec3 t0(ta[i][0], ta[i][1], ta[i][2]), t1(tb[i][0], tb[i][1], tb[i][2]);
+            const glm::vec3 s0(sa[i][0], sa[i][1], sa[i][2]), s1(sb[i][0], sb[i][1], sb[i][2]);
+            out[j + i].translation = t0 + (t1 - t0) * st[i];
+            out[j + i].scale = s0 + (s1 - s0) * ss[i];
+        }
+        if (lanes == 4) {
+            const glm::quat* const q[4] = {r[0], r[1], r[2], r[3]};
+            if (slerp4(q, sr, out + j)) continue;
+        }
+        for (std::size_t i = 0; i < lanes; ++i)
+            out[j + i].rotation = sr[i] == 1.0f ? r[i][1] : slerp_shortest(r[i][0], r[i][1], sr[i]);
+    }
+}
+
 }  // namespace
 
 bool SamplingJob::run() const {
     if (!validate()) return false;
-    run_job(*this);
+    if (compressed)
+        run_compressed(*this);
+    else
+        run_job(*this);
     return true;
 }
 

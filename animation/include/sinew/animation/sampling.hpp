@@ -9,6 +9,8 @@
 
 namespace sinew::animation {
 
+class CompressedClip;
+
 enum class Wrap : std::uint8_t {
     loop,   // time is taken modulo the duration (negative times wrap too)
     clamp,  // time is clamped to [0, duration]
@@ -21,21 +23,26 @@ class SamplingContext {
 public:
     SamplingContext() = default;
     explicit SamplingContext(const Clip& clip) { bind(clip); }
+    explicit SamplingContext(const CompressedClip& clip) { bind(clip); }
     void bind(const Clip& clip);  // sizes for the clip and forgets all cursors
+    void bind(const CompressedClip& clip);
     void reset();                 // forgets all cursors, keeps the size
 
+    // The clip it is bound to (one of the two, or neither).
     const Clip* clip() const { return clip_; }
+    const CompressedClip* compressed() const { return compressed_; }
     std::span<std::uint32_t> cursors() { return cursors_; }
 
 private:
     const Clip* clip_ = nullptr;
+    const CompressedClip* compressed_ = nullptr;
     std::vector<std::uint32_t> cursors_;
 };
 
 // Wraps a time in seconds onto [0, duration] the way SamplingJob does.
 float wrap_time(float seconds, float duration, Wrap wrap);
 
-// Samples `clip` at `time` seconds. Joints whose track has no keys take the component from
+// Samples `clip` (or `compressed`: exactly one of the two is set) at `time` seconds. Joints whose track has no keys take the component from
 // `rest` (usually Skeleton::rest(), or identity transforms for an additive clip).
 // Clamped at both ends of each track: before the first key its value, after the last key its.
 // No allocation, no throw.
@@ -46,6 +53,7 @@ struct SamplingJob {
     SamplingContext* context = nullptr;       // bound to `clip`
     std::span<const Transform> rest;          // clip->joint_count() entries
     std::span<Transform> output;              // clip->joint_count() entries
+    const CompressedClip* compressed = nullptr;  // the runtime clip to sample instead of `clip`
 
     bool validate() const;
     bool run() const;  // false (output untouched) when validate() fails

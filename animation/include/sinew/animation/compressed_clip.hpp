@@ -1,0 +1,139 @@
+#pragma once
+// The runtime clip: an immutable, quantized copy of a Clip built against a skeleton with a
+// measured error bound. Clip stays the editable form (what importers and code build, and what
+// every exact path samples); compress_clip() makes a CompressedClip from it, and SamplingJob
+// samples either (SamplingJob::compressed).
+//
+// Format (docs/DESIGN.md, "Runtime clips"): per track, either nothing (the rest value), one
+// constant value, floats (lossless, and cubic tracks), or keys quantized against the track's
+// range with 1..16 bits per component, the bit count chosen per track as the fewest that keep
+// the track's share of the error budget. Rotations are put on the w >= 0 hemisphere and
+// store x, y, z; w = sqrt(1 - x^2 - y^2 - z^2). Key times are the source clip's time arrays,
+// shared as there; with key reduction a track keeps a subset of its array's keys, marked in a
+// bit per key (plus a 32-bit running count per 64 keys, so finding a key is a popcount).
+//
+// Error metric: virtual vertices at `vertex_distance` from every joint (along its three axes
+// and their opposites, scaled with the joint as skin would be), in model space, so an error
+// of a joint moves the vertices of every joint below it. The error of a clip is the largest
+// distance between a vertex posed by the source and by the compressed clip, over every joint
+// and every sample time (each key time of the source and the midpoint between consecutive
+// key times).
+#include <sinew/animation/clip.hpp>
+#include <sinew/animation/skeleton.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace sinew::animation {
+
+struct JointTolerance {
+    std::string joint;  // a joint name of the skeleton
+    float tolerance;    // for this joint's vertices, as a fraction of the bind-pose height
+};
+
+struct CompressionSettings {
+    // The largest error allowed at a virtual vertex, as a fraction of the skeleton's bind-pose
+    // height (bind_pose_height): 5.6e-5 is 0.01 cm on a 1.8 m character.
+    float tolerance = 5.6e-5f;
+    // The virtual vertices' distance from their joint, as a fraction of the height (3 cm on
+    // 1.8 m).
+    float vertex_distance = 1.7e-2f;
+    // Tighter or looser tolerances for some joints' vertices (a hand, a face joint).
+    std::vector<JointTolerance> joint_tolerances;
+    // Drop keys that linear interpolation between their neighbours reproduces within the
+    // tolerance.
+    bool reduce_keys = false;
+    // Keep every key as float: samples as the source clip does (tolerance is not used).
+    bool lossless = false;
+};
+
+// One track of a CompressedClip (joint-major, T, R, S per joint, as in Clip).
+struct CompressedTrack {
+    enum Format : std::uint8_t {
+        rest = 0,       // no keys: the joint's rest value
+        constant = 1,   // one value in values()
+        quantized = 2,  // `bits` bits per component in packed(); min and step per component in values()
+        raw = 3,        // float values in values() (3x per key for cubic, as in Clip)
+    };
+    std::uint32_t first_time = 0;  // into times(): the source's time array for this track
+    std::uint32_t frames = 0;      // keys of that array
+    std::uint32_t values = 0;      // into values()
+    std::uint32_t bit_offset = 0;  // quantized: key 0's first bit in packed()
+    std::uint32_t keep = 0;        // reduced: first word in keep_words() / keep_ranks()
+    Format format = rest;
+    std::uint8_t bits = 0;         // quantized: 1..16 per component
+    Interpolation interpolation = Interpolation::linear;
+    bool reduced = false;          // only the keys marked in keep_words() are stored
+};
+
+class CompressedClip {
+public:
+    CompressedClip() = default;
+
+    const std::string& name() const { return name_; }
+    float duration() const { return duration_; }
+    std::size_t joint_count() const { return tracks_.size() / 3; }
+    std::size_t track_count() const { return tracks_.size(); }
+    // What it was built with: the height, and the absolute tolerance and vertex distance
+    // (model units) of the settings (joint overrides not shown).
+    float height() const { return height_; }
+    float tolerance() const { return tolerance_; }
+    float vertex_distance() const { return vertex_distance_; }
+    bool lossless() const { return lossless_; }
+
+    // Everything it holds: track headers, times, values, packed keys, key masks.
+    std::size_t bytes() const;
+    // Keys stored (after reduction; a constant track counts one).
+    std::size_t stored_keys() const;
+
+    // Raw access for the sampler.
+    std::span<const CompressedTrack> tracks() const { return tracks_; }
+    std::span<const float> times() const { return times_; }
+    std::span<const float> values() const { return values_; }
+    std::span<const std::uint8_t> packed() const { return packed_; }  // 8 bytes of padding at the end
+    std::span<const std::uint64_t> keep_words() const { return keep_words_; }
+    std::span<const std::uint32_t> keep_ranks() const { return keep_ranks_; }
+
+private:
+    friend class ClipCompressor;
+    std::string name_;
+    float duration_ = 0.0f;
+    float height_ = 0.0f, tolerance_ = 0.0f, vertex_distance_ = 0.0f;
+    bool lossless_ = false;
+    std::vector<CompressedTrack> tracks_;
+    std::vector<float> times_;
+    std::vector<float> values_;
+    std::vector<std::uint8_t> packed_;
+    std::vector<std::uint64_t> keep_words_;
+    std::vector<std::uint32_t> keep_ranks_;
+};
+
+// The height the tolerances are fractions of: the largest extent of the joints' bind-pose
+// (rest) positions in model space; 1 when the joints all sit at one point. Throws sinew::Error
+// when the rest pose is not finite.
+float bind_pose_height(const Skeleton& skeleton);
+
+// The builder. Throws sinew::Error (naming the clip) when the tolerance or vertex distance is
+// zero, negative or not finite, a joint tolerance names no joint of the skeleton, the clip has
+// a non-finite key, or the clip and skeleton differ in joint count. The result's error
+// (measure_clip_error) is within the tolerance of every joint: the builder measures it and
+// spends more bits (or floats) where it is not.
+CompressedClip compress_clip(const Clip& clip, const Skeleton& skeleton, const CompressionSettings& settings = {});
+
+struct ClipError {
+    float max = 0.0f;           // model units
+    float p99 = 0.0f;           // 99th percentile of each sample time's largest error
+    float worst_time = 0.0f;    // where max is
+    std::int32_t worst_joint = -1;
+    std::size_t samples = 0;    // sample times
+    std::vector<float> joint_max;  // per joint, the largest error of its vertices
+};
+
+// The error of `compressed` against the clip it was built from (same skeleton), with the
+// vertex distance it was built with. Allocates.
+ClipError measure_clip_error(const Clip& source, const CompressedClip& compressed, const Skeleton& skeleton);
+
+}  // namespace sinew::animation
