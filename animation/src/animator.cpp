@@ -8,9 +8,10 @@
 
 namespace sinew::animation {
 
-Animator::Animator(const Model& model, std::span<const MotionTrack> motions)
+Animator::Animator(const Model& model, std::span<const MotionTrack> motions, std::span<const CompressedClip> runtime)
     : model_(&model),
       motions_(motions),
+      runtime_(runtime),
       base_(model.skeleton),
       target_(model.skeleton),
       layer_(model.skeleton),
@@ -22,10 +23,24 @@ Animator::Animator(const Model& model, std::span<const MotionTrack> motions)
     if (motions.size() > model.clips.size())
         throw Error("animator: " + std::to_string(motions.size()) + " motion tracks for " +
                     std::to_string(model.clips.size()) + " clips");
+    if (!runtime.empty() && runtime.size() != model.clips.size())
+        throw Error("animator: " + std::to_string(runtime.size()) + " runtime clips for " +
+                    std::to_string(model.clips.size()) + " clips");
+    for (std::size_t c = 0; c < runtime.size(); ++c)
+        if (runtime[c].joint_count() != model.skeleton.size())
+            throw Error("animator: runtime clip " + std::to_string(c) + " '" + runtime[c].name() + "' has " +
+                        std::to_string(runtime[c].joint_count()) + " joints, the skeleton " +
+                        std::to_string(model.skeleton.size()));
     // One context per clip and slot, so switching clips never allocates in update().
     contexts_.resize(model.clips.size() * 3);
     for (std::size_t slot = 0; slot < 3; ++slot)
-        for (std::size_t c = 0; c < model.clips.size(); ++c) contexts_[slot * model.clips.size() + c].bind(model.clips[c]);
+        for (std::size_t c = 0; c < model.clips.size(); ++c) {
+            SamplingContext& context = contexts_[slot * model.clips.size() + c];
+            if (runtime.empty())
+                context.bind(model.clips[c]);
+            else
+                context.bind(runtime[c]);
+        }
 }
 
 void Animator::sample(const ClipPlayback& playback, std::size_t slot, Pose& out) {
@@ -35,7 +50,10 @@ void Animator::sample(const ClipPlayback& playback, std::size_t slot, Pose& out)
         return;
     }
     SamplingJob job;
-    job.clip = &model_->clips[std::size_t(playback.clip)];
+    if (runtime_.empty())
+        job.clip = &model_->clips[std::size_t(playback.clip)];
+    else
+        job.compressed = &runtime_[std::size_t(playback.clip)];
     job.time = playback.time;
     job.wrap = playback.wrap;
     job.context = &contexts_[slot * model_->clips.size() + std::size_t(playback.clip)];

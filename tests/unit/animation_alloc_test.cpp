@@ -2,11 +2,13 @@
 // counted (plain, array, aligned and nothrow forms), and a window of warm frames over
 // sampling, blending, cross-fade, local-to-model (whole, a joint range, the palette fused), the
 // palette job (every output), dual quaternions, skinning (both methods, with and without
-// normals), the Animator and the retargeting job must count zero. One allocation fails the
+// normals), the Animator (on float and runtime clips), sampling a runtime clip (CompressedClip,
+// keys reduced) and the retargeting job must count zero. One allocation fails the
 // test, which checks its own counter first.
 #include <sinew/animation/animator.hpp>
 #include <sinew/animation/blending.hpp>
 #include <sinew/animation/clip.hpp>
+#include <sinew/animation/compressed_clip.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/model.hpp>
 #include <sinew/animation/palette.hpp>
@@ -156,6 +158,18 @@ struct Frame {
     std::vector<std::uint16_t> slots8;
     std::vector<float> weights8;
     Animator animator;
+    // The runtime clips, keys reduced: sampled directly and through an Animator.
+    std::vector<CompressedClip> runtime;
+    SamplingContext runtime_walk;
+    Animator runtime_animator;
+
+    static std::vector<CompressedClip> compress_all(const Model& m) {
+        CompressionSettings settings;
+        settings.reduce_keys = true;
+        std::vector<CompressedClip> out;
+        for (const Clip& c : m.clips) out.push_back(compress_clip(c, m.skeleton, settings));
+        return out;
+    }
 
     explicit Frame(const Model& m)
         : model(m),
@@ -175,7 +189,10 @@ struct Frame {
           dqs(joints),
           out_p(m.meshes[0].vertex_count()),
           out_n(m.meshes[0].vertex_count()),
-          animator(m) {
+          animator(m),
+          runtime(compress_all(m)),
+          runtime_walk(runtime[0]),
+          runtime_animator(m, {}, runtime) {
         for (int j = 0; j < joints; ++j) mask[std::size_t(j)] = j < 12 ? 1.0f : 0.25f;
         const SkinnedMesh& mesh = m.meshes[0];
         const std::size_t n = mesh.vertex_count();
@@ -267,8 +284,10 @@ struct Frame {
         input.layer_mask = mask;
         input.layer_weight = 0.7f;
         animator.update(input);
+        runtime_animator.update(input);
         input.base.clip = 7;  // out of range: the rest pose
         animator.update(input);
+        ok &= SamplingJob{nullptr, t, Wrap::loop, &runtime_walk, rest, a.joints, &runtime[0]}.run();
         return ok;
     }
 };

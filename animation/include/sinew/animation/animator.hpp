@@ -3,6 +3,7 @@
 // between two clips, and a masked layer (e.g. "wave" on the upper body over "walk"). It owns
 // the sampling contexts and pose buffers, sized once, so update() does not allocate; anything
 // fancier composes the jobs (sampling, blending, hierarchy) directly.
+#include <sinew/animation/compressed_clip.hpp>
 #include <sinew/animation/model.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/root_motion.hpp>
@@ -37,7 +38,10 @@ public:
     // `motions`: the root motion of each clip, in Model::clips order (shorter: the clips past
     // its end have none; a default MotionTrack: none), kept alive by the caller like the model.
     // More tracks than clips throws sinew::Error.
-    explicit Animator(const Model& model, std::span<const MotionTrack> motions = {});
+    // `runtime`: the clips to sample instead of Model::clips (compress_clip of each, in the same
+    // order, kept alive by the caller); empty samples Model::clips. Another count throws.
+    explicit Animator(const Model& model, std::span<const MotionTrack> motions = {},
+                      std::span<const CompressedClip> runtime = {});
 
     // Samples, blends and runs local-to-model. Clips out of range read as the rest pose.
     void update(const AnimatorInput& input);
@@ -59,6 +63,7 @@ private:
 
     const Model* model_;
     std::span<const MotionTrack> motions_;
+    std::span<const CompressedClip> runtime_;
     std::vector<SamplingContext> contexts_;  // per slot (base, target, layer): bound lazily
     Pose base_, target_, layer_, blended_, result_;
     std::vector<float> layer_mask_, below_mask_;
