@@ -1,0 +1,62 @@
+// Runtime clips on real files: every clip of every file of assimp-testmodels that loads (the
+// files walk_models.manifest marks "load"), compressed at the default tolerance with and
+// without key reduction, stays within its tolerance by the error report, and is smaller than
+// the float clip. The number of clips checked is asserted, so the test cannot pass by skipping.
+#include <sinew/animation/compressed_clip.hpp>
+#include <sinew/animation/error.hpp>
+#include <sinew/import/load.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+using namespace sinew;
+
+TEST(ImportCompression, EveryClipOfEveryFileWithinTolerance) {
+    std::ifstream manifest(std::string(SINEW_SOURCE_DIR) + "/tests/unit/walk_models.manifest");
+    ASSERT_TRUE(manifest) << "walk_models.manifest";
+    int files = 0, clips = 0;
+    std::size_t raw = 0, packed = 0;
+    float worst = 0.0f;  // largest error as a fraction of the clip's tolerance
+    std::string line;
+    while (std::getline(manifest, line)) {
+        if (line.rfind("load ", 0) != 0) continue;
+        const std::string path = std::string(SINEW_ASSIMP_MODELS) + "/" + line.substr(5);
+        SCOPED_TRACE(path);
+        animation::Model model;
+        try {
+            model = import::load(path);
+        } catch (const Error& e) {
+            ADD_FAILURE() << "the manifest says it loads: " << e.what();
+            continue;
+        }
+        ++files;
+        for (const animation::Clip& clip : model.clips) {
+            for (const bool reduce : {false, true}) {
+                animation::CompressionSettings settings;
+                settings.reduce_keys = reduce;
+                const animation::CompressedClip c = animation::compress_clip(clip, model.skeleton, settings);
+                const animation::ClipError e = animation::measure_clip_error(clip, c, model.skeleton);
+                EXPECT_LE(e.max, c.tolerance()) << "clip '" << clip.name() << "' reduce " << reduce << ": joint "
+                                                << e.worst_joint << " at " << e.worst_time << " s";
+                EXPECT_LE(c.bytes(), clip.key_bytes() + clip.header_bytes() + 24 * clip.track_count())
+                    << "clip '" << clip.name() << "'";
+                worst = std::max(worst, e.max / c.tolerance());
+                if (reduce) {
+                    raw += clip.key_bytes() + clip.header_bytes();
+                    packed += c.bytes();
+                }
+            }
+            ++clips;
+        }
+    }
+    std::printf("%d files, %d clips: %zu bytes as float clips, %zu as runtime clips (keys reduced), largest error "
+                "%.2f of the tolerance\n",
+                files, clips, raw, packed, double(worst));
+    // assimp-testmodels 5.2.5 (Debian 12): 317 files load, 99 clips among them.
+    EXPECT_EQ(files, 317);
+    EXPECT_EQ(clips, 99);
+}
