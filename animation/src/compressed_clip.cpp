@@ -281,7 +281,7 @@ Encoded encode(const TrackSource& src, const JointInfo& j, double budget, bool r
     // bits, so a binary search finds it).
     Encoded best;
     std::vector<float> decoded;
-    int lo_bits = 1, hi_bits = 16, found = 0;
+    int lo_bits = 1, hi_bits = 19, found = 0;  // 3 x 19 bits and a 7-bit shift: one 64-bit read
     while (lo_bits <= hi_bits) {
         const int mid = (lo_bits + hi_bits) / 2;
         Encoded e;

@@ -319,7 +319,7 @@ SINEW_SIMD_INLINE std::uint64_t read64(const std::uint8_t* p) {
 }
 
 // Key `key` of a quantized track: 3 components of `bits` bits from one unaligned 64-bit read
-// (3 x 16 bits plus a 7-bit shift fit), each min + q * step.
+// (3 x 19 bits plus a 7-bit shift fit), each min + q * step.
 SINEW_SIMD_INLINE void decode3(const CompressedTrack& track, const float* values, const std::uint8_t* packed,
                                std::uint32_t key, float* out) {
     const std::uint32_t bits = track.bits;

@@ -11,12 +11,14 @@
 #include "bench_main.hpp"
 
 #include <sinew/animation/clip.hpp>
+#include <sinew/animation/compressed_clip.hpp>
 #include <sinew/animation/hierarchy.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/sampling.hpp>
 #include <sinew/animation/skeleton.hpp>
 #include <sinew/animation/skinning.hpp>
+#include <sinew/import/load.hpp>
 
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -171,6 +173,68 @@ bool sinew_step(const Setup& s, Character& c) {
     bool ok = SamplingJob{&s.clip, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals}.run();
     ok &= fused_job(s, c).run();
     return ok;
+}
+
+// The bench clip as a runtime clip at the default tolerance, keys not reduced.
+const CompressedClip& runtime_clip() {
+    static const CompressedClip clip = compress_clip(setup().clip, setup().skeleton);
+    return clip;
+}
+bool runtime_step(const Setup& s, Character& c) {
+    bool ok = SamplingJob{nullptr, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals, &runtime_clip()}.run();
+    ok &= fused_job(s, c).run();
+    return ok;
+}
+
+// The chain on the runtime clip: what a game shipping compressed clips pays.
+void BM_Sinew_SampleHierarchyPalette_Runtime(benchmark::State& state) {
+    const Setup& s = setup();
+    const int characters = int(state.range(0));
+    std::vector<Character> crowd(characters);
+    for (int i = 0; i < characters; ++i) {
+        crowd[i].context.bind(runtime_clip());
+        crowd[i].locals = Pose(s.skeleton);
+        crowd[i].models.resize(joint_count);
+        crowd[i].palette.resize(joint_count);
+        crowd[i].time = std::fmod(0.37f * float(i), duration);
+    }
+    bool ok = true;
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (Character& c : crowd) {
+            c.time += frame;
+            if (c.time >= duration) c.time -= duration;
+            ok &= runtime_step(s, c);
+            benchmark::DoNotOptimize(c.palette.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    report_per_joint(state, characters, allocations.load() - before);
+    if (!ok) state.SkipWithError("a job's run() returned false");
+}
+
+void BM_Sinew_Stage_Sample_Runtime(benchmark::State& state) {
+    const Setup& s = setup();
+    const int characters = int(state.range(0));
+    std::vector<Character> crowd(characters);
+    for (int i = 0; i < characters; ++i) {
+        crowd[i].context.bind(runtime_clip());
+        crowd[i].locals = Pose(s.skeleton);
+        crowd[i].time = std::fmod(0.37f * float(i), duration);
+    }
+    bool ok = true;
+    std::size_t before = allocations.load();
+    for (auto _ : state) {
+        for (Character& c : crowd) {
+            c.time += frame;
+            if (c.time >= duration) c.time -= duration;
+            ok &= SamplingJob{nullptr, c.time, Wrap::loop, &c.context, s.skeleton.rest(), c.locals, &runtime_clip()}.run();
+            benchmark::DoNotOptimize(c.locals.joints.data());
+        }
+        benchmark::ClobberMemory();
+    }
+    report_per_joint(state, characters, allocations.load() - before);
+    if (!ok) state.SkipWithError("SamplingJob::run() returned false");
 }
 
 void BM_Sinew_SampleHierarchyPalette(benchmark::State& state) {
@@ -611,6 +675,8 @@ BENCHMARK(BM_Sinew_Stage_LocalToModel)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Baseline_Stage_Palette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Sinew_Stage_Palette)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Sinew_Stage_FusedHierarchyPalette)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Sinew_SampleHierarchyPalette_Runtime)->Arg(1)->Arg(1000);
+BENCHMARK(BM_Sinew_Stage_Sample_Runtime)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Baseline_Skinning);
 BENCHMARK(BM_Sinew_Skinning);
 
@@ -789,13 +855,65 @@ bool check_agreement() {
     return ok;
 }
 
+// The runtime clips' sizes and errors: the bench clip (lossless, and at the default tolerance
+// without key reduction) in bytes per key, and the CMU captures of assimp-testmodels against
+// raw float keys (40 bytes per animated joint per frame), with key reduction. false when an
+// error is over its tolerance (or a file is missing).
+bool check_runtime_clips() {
+    const Setup& s = setup();
+    const double keys = double(3 * joint_count * key_count);
+    const CompressedClip lossless = [&] {
+        CompressionSettings settings;
+        settings.lossless = true;
+        return compress_clip(s.clip, s.skeleton, settings);
+    }();
+    const ClipError lossless_error = measure_clip_error(s.clip, lossless, s.skeleton);
+    const ClipError error = measure_clip_error(s.clip, runtime_clip(), s.skeleton);
+    std::printf("runtime clip, bench clip (%d joints x 3 tracks x %d keys): lossless %.2f bytes per key (max error "
+                "%.2e); default tolerance %.2e: %.2f bytes per key, max error %.2e, p99 %.2e\n",
+                joint_count, key_count, double(lossless.bytes()) / keys, double(lossless_error.max),
+                double(runtime_clip().tolerance()), double(runtime_clip().bytes()) / keys, double(error.max),
+                double(error.p99));
+    bool ok = error.max <= runtime_clip().tolerance() && lossless_error.max <= 1e-6f;
+    for (const char* file : {"BVH/01_01.bvh", "BVH/01_03.bvh", "BVH/Boxing_Toes.bvh"}) {
+        Model model;
+        try {
+            model = sinew::import::load(std::string(SINEW_ASSIMP_MODELS) + "/" + file);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "check failed: %s\n", e.what());
+            return false;
+        }
+        for (const Clip& clip : model.clips) {
+            std::size_t animated = 0, frames = 0;
+            for (std::size_t j = 0; j < clip.joint_count(); ++j) {
+                const std::size_t n = std::max({clip.translation(j).size(), clip.rotation(j).size(), clip.scale(j).size()});
+                animated += n > 0;
+                frames = std::max(frames, n);
+            }
+            const double raw = 40.0 * double(animated) * double(frames);
+            CompressionSettings settings;
+            settings.reduce_keys = true;
+            const CompressedClip c = compress_clip(clip, model.skeleton, settings);
+            const ClipError e = measure_clip_error(clip, c, model.skeleton);
+            std::printf("runtime clip, %s: %zu animated joints x %zu frames, raw %.2f MB, float clip %.2f MB, runtime "
+                        "%.3f MB (keys reduced): %.2f : 1, max error %.2e (tolerance %.2e), p99 %.2e\n",
+                        file, animated, frames, raw / 1e6, double(clip.key_bytes() + clip.header_bytes()) / 1e6,
+                        double(c.bytes()) / 1e6, raw / double(c.bytes()), double(e.max), double(c.tolerance()),
+                        double(e.p99));
+            ok &= e.max <= c.tolerance();
+        }
+    }
+    if (!ok) std::fprintf(stderr, "check failed: a runtime clip's error is over its tolerance\n");
+    return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     setup();
-    if (!check_agreement()) return 1;
+    if (!check_agreement() || !check_runtime_clips()) return 1;
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     std::printf("\nspeedup over the tutorial way (baseline time / sinew time):\n");
@@ -803,6 +921,13 @@ int main(int argc, char** argv) {
                 "sample+hierarchy+palette, 1 character");
     print_ratio(reporter, "BM_Baseline_SampleHierarchyPalette/1000", "BM_Sinew_SampleHierarchyPalette/1000",
                 "sample+hierarchy+palette, 1000 characters");
+    for (const char* n : {"1", "1000"}) {
+        print_ratio(reporter, std::string("BM_Baseline_SampleHierarchyPalette/") + n,
+                    std::string("BM_Sinew_SampleHierarchyPalette_Runtime/") + n,
+                    (std::string("  on the runtime clip, ") + n + (n[1] ? " characters" : " character")).c_str());
+        print_ratio(reporter, std::string("BM_Baseline_Stage_Sample/") + n, std::string("BM_Sinew_Stage_Sample_Runtime/") + n,
+                    (std::string("  stage Sample on the runtime clip, ") + n + (n[1] ? " characters" : " character")).c_str());
+    }
     for (const char* stage : {"Sample", "LocalToModel", "Palette"})
         for (const char* n : {"1", "1000"})
             print_ratio(reporter, std::string("BM_Baseline_Stage_") + stage + "/" + n,

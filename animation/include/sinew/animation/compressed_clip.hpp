@@ -6,7 +6,7 @@
 //
 // Format (docs/DESIGN.md, "Runtime clips"): per track, either nothing (the rest value), one
 // constant value, floats (lossless, and cubic tracks), or keys quantized against the track's
-// range with 1..16 bits per component, the bit count chosen per track as the fewest that keep
+// range with 1..19 bits per component, the bit count chosen per track as the fewest that keep
 // the track's share of the error budget. Rotations are put on the w >= 0 hemisphere and
 // store x, y, z; w = sqrt(1 - x^2 - y^2 - z^2). Key times are the source clip's time arrays,
 // shared as there; with key reduction a track keeps a subset of its array's keys, marked in a
@@ -64,7 +64,7 @@ struct CompressedTrack {
     std::uint32_t bit_offset = 0;  // quantized: key 0's first bit in packed()
     std::uint32_t keep = 0;        // reduced: first word in keep_words() / keep_ranks()
     Format format = rest;
-    std::uint8_t bits = 0;         // quantized: 1..16 per component
+    std::uint8_t bits = 0;         // quantized: 1..19 per component
     Interpolation interpolation = Interpolation::linear;
     bool reduced = false;          // only the keys marked in keep_words() are stored
 };
