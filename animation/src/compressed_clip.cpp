@@ -427,6 +427,7 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
             }
         }
     }
+    clip.values_.resize(clip.values_.size() + 4, 0.0f);  // the sampler loads 4 floats at a range's step
     clip.packed_.resize(bits.size() * 8 + 8, 0);
     for (std::size_t w = 0; w < bits.size(); ++w)
         for (int b = 0; b < 8; ++b) clip.packed_[w * 8 + std::size_t(b)] = std::uint8_t(bits[w] >> (8 * b));

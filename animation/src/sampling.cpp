@@ -165,15 +165,25 @@ inline Key locate(const float* ts, std::uint32_t keys, float t, std::uint32_t cu
 // else all 8 (both at float precision). false, writing nothing, when a pair turns by more
 // than about 100 degrees (the polynomial's range): the caller takes the scalar path for those.
 // s == 1 gives the second key exactly, as the scalar path does.
+// The same on quaternions already in lanes: a* and b* hold x, y, z, w of the 4 joints.
+SINEW_SIMD_INLINE bool slerp4_lanes(simd::f4 ax, simd::f4 ay, simd::f4 az, simd::f4 aw, simd::f4 bx, simd::f4 by,
+                                    simd::f4 bz, simd::f4 bw, const simd::f4 t, Transform* out);
+
 inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transform* out) {
     using simd::f4;
-    using simd::i4;
     f4 ax = simd::load4(&q[0][0].x), ay = simd::load4(&q[1][0].x), az = simd::load4(&q[2][0].x),
        aw = simd::load4(&q[3][0].x);
     f4 bx = simd::load4(&q[0][1].x), by = simd::load4(&q[1][1].x), bz = simd::load4(&q[2][1].x),
        bw = simd::load4(&q[3][1].x);
     simd::transpose(ax, ay, az, aw);
     simd::transpose(bx, by, bz, bw);
+    return slerp4_lanes(ax, ay, az, aw, bx, by, bz, bw, simd::load4(s), out);
+}
+
+SINEW_SIMD_INLINE bool slerp4_lanes(simd::f4 ax, simd::f4 ay, simd::f4 az, simd::f4 aw, simd::f4 bx, simd::f4 by,
+                                    simd::f4 bz, simd::f4 bw, const simd::f4 t, Transform* out) {
+    using simd::f4;
+    using simd::i4;
     f4 x = aw * bw + ax * bx + ay * by + az * bz;
     const i4 negative = x < f4{};
     const f4 sign = simd::select(negative, simd::splat(1.0f), simd::splat(-1.0f));
@@ -184,7 +194,6 @@ inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transfor
     constexpr float u[8] = {1.f / (1 * 3), 1.f / (2 * 5), 1.f / (3 * 7),  1.f / (4 * 9),
                             1.f / (5 * 11), 1.f / (6 * 13), 1.f / (7 * 15), mu / (8 * 17)};
     constexpr float v[8] = {1.f / 3, 2.f / 5, 3.f / 7, 4.f / 9, 5.f / 11, 6.f / 13, 7.f / 15, mu * 8 / 17};
-    const f4 t = simd::load4(s);
     const f4 one = simd::splat(1.0f);
     const f4 xm1 = x - one, d = one - t, tt = t * t, dd = d * d;
     f4 bt = one, bd = one;
@@ -426,6 +435,96 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
     }
 }
 
+// Key `key` of a quantized track as lanes x, y, z (lane 3 is junk): the same arithmetic as
+// decode3, so the same bits. values() is padded so the 4-float loads stay inside.
+SINEW_SIMD_INLINE simd::f4 decode_lanes(const CompressedTrack& track, const float* values, const std::uint8_t* packed,
+                                        std::uint32_t key) {
+    const std::uint32_t bits = track.bits;
+    const std::uint64_t at = std::uint64_t(track.bit_offset) + std::uint64_t(key) * 3u * bits;
+    const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
+    const std::uint32_t mask = (1u << bits) - 1u;
+    const simd::i4 q{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
+                     std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
+    const float* range = values + track.values;
+    return simd::load4(range) + __builtin_convertvector(q, simd::f4) * simd::load4(range + 3);
+}
+
+// Whether 4 joints' 12 tracks take the fast path: each quantized (linear, every key kept) on
+// one time array, constant, or at rest. The first timed track, or nullptr when none.
+SINEW_SIMD_INLINE bool fast_group(const CompressedTrack* h, const CompressedTrack*& timed) {
+    timed = nullptr;
+    for (int i = 0; i < 12; ++i) {
+        const CompressedTrack& t = h[i];
+        if (t.format == CompressedTrack::rest || t.format == CompressedTrack::constant) continue;
+        if (t.format != CompressedTrack::quantized || t.reduced || t.interpolation != Interpolation::linear) return false;
+        if (!timed)
+            timed = &t;
+        else if (t.first_time != timed->first_time || t.frames != timed->frames)
+            return false;
+    }
+    return true;
+}
+
+// 4 joints on the fast path: one key for all, translations and scales lerped from their
+// decoded lanes, the 4 rotations rebuilt (w from x, y, z) and slerped in lanes.
+SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key,
+                                    const Transform* rest, Transform* out) {
+    using simd::f4;
+    using simd::i4;
+    const float* values = clip.values().data();
+    const std::uint8_t* packed = clip.packed().data();
+    const f4 s = simd::splat(key.s);
+    f4 qa[4], qb[4];
+    i4 rebuilt{};
+    alignas(16) float sr[4];
+    for (int i = 0; i < 4; ++i) {
+        for (int c = 0; c < 3; c += 2) {
+            const CompressedTrack& t = h[3 * i + c];
+            float* o = c == 0 ? &out[i].translation.x : &out[i].scale.x;
+            if (t.format == CompressedTrack::quantized) {
+                const f4 a = decode_lanes(t, values, packed, key.k), b = decode_lanes(t, values, packed, key.k + 1);
+                simd::store3(o, a + (b - a) * s);
+            } else {
+                std::memcpy(o, t.format == CompressedTrack::constant ? values + t.values : c == 0 ? &rest[i].translation.x : &rest[i].scale.x,
+                            3 * sizeof(float));
+            }
+        }
+        const CompressedTrack& r = h[3 * i + 1];
+        if (r.format == CompressedTrack::quantized) {
+            qa[i] = decode_lanes(r, values, packed, key.k);
+            qb[i] = decode_lanes(r, values, packed, key.k + 1);
+            rebuilt[i] = -1;
+            sr[i] = key.s;
+        } else {
+            qa[i] = qb[i] = simd::load4(r.format == CompressedTrack::constant ? values + r.values : &rest[i].rotation.x);
+            sr[i] = 1.0f;
+        }
+    }
+    simd::transpose(qa[0], qa[1], qa[2], qa[3]);
+    simd::transpose(qb[0], qb[1], qb[2], qb[3]);
+    // w = sqrt(1 - x^2 - y^2 - z^2) in the decoded lanes, as detail::rotation_from_xyz.
+    auto rebuild = [&](f4 (&q)[4]) {
+        const f4 n = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+        const f4 one = simd::splat(1.0f);
+        const i4 outside = (n >= one) & rebuilt;
+        if (outside[0] | outside[1] | outside[2] | outside[3]) {
+            const f4 inv = one / simd::sqrt4(simd::select(outside, one, n));
+            for (int c = 0; c < 3; ++c) q[c] = simd::select(outside, q[c], q[c] * inv);
+        }
+        const f4 w = simd::select(outside, simd::sqrt4(one - n), f4{});
+        q[3] = simd::select(rebuilt, q[3], w);
+    };
+    rebuild(qa);
+    rebuild(qb);
+    if (slerp4_lanes(qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3], simd::load4(sr), out)) return;
+    simd::transpose(qa[0], qa[1], qa[2], qa[3]);
+    simd::transpose(qb[0], qb[1], qb[2], qb[3]);
+    for (int i = 0; i < 4; ++i) {
+        const glm::quat a(qa[i][3], qa[i][0], qa[i][1], qa[i][2]), b(qb[i][3], qb[i][0], qb[i][1], qb[i][2]);
+        out[i].rotation = sr[i] == 1.0f ? b : slerp_shortest(a, b, sr[i]);
+    }
+}
+
 SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
     const CompressedClip& clip = *job.compressed;
     const float t = wrap_time(job.time, clip.duration(), job.wrap);
@@ -450,6 +549,13 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
     };
     for (std::size_t j = 0; j < n; j += 4) {
         const std::size_t lanes = std::min<std::size_t>(4, n - j);
+        const CompressedTrack* timed;
+        if (lanes == 4 && fast_group(tracks + 3 * j, timed)) {
+            std::uint32_t& cursor = cursors[timed ? timed - tracks : 0];
+            const Key key = timed ? key_for(*timed, cursor) : Key{0, 1.0f};
+            sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j);
+            continue;
+        }
         alignas(16) glm::quat r[4][2];
         float ta[4][3], tb[4][3], sa[4][3], sb[4][3];
         float st[4], sr[4], ss[4];

@@ -32,7 +32,12 @@ SINEW_SIMD_INLINE void load_pair3(const float* p, f4& first, f4& second) {
     second = __builtin_shufflevector(tail, tail, 1, 2, 3, 3);
 }
 SINEW_SIMD_INLINE void store4(float* p, const f4& v) { std::memcpy(p, &v, sizeof v); }
-SINEW_SIMD_INLINE void store3(float* p, const f4& v) { std::memcpy(p, &v, 3 * sizeof(float)); }
+// x, y as one 8-byte store and z from its lane (a 12-byte memcpy goes through the stack).
+SINEW_SIMD_INLINE void store3(float* p, const f4& v) {
+    std::memcpy(p, &v, 2 * sizeof(float));
+    const float z = v[2];
+    std::memcpy(p + 2, &z, sizeof(float));
+}
 SINEW_SIMD_INLINE f4 splat(float x) { return f4{x, x, x, x}; }
 
 // Lanes of b where mask is set, else of a.
