@@ -1,8 +1,9 @@
 // sinew info (MODEL | --demo): what the importer makes of a file (joints, clips with their
-// float tracks and events, meshes, materials).
+// float tracks and events and their runtime clip's size and error, meshes, materials).
 #include "commands.hpp"
 #include "model_file.hpp"
 
+#include <sinew/animation/compressed_clip.hpp>
 #include <sinew/animation/track_triggering.hpp>
 #include <sinew/demo/character.hpp>
 #include <sinew/import/load.hpp>
@@ -41,6 +42,13 @@ int info_command(cli::Args& args) {
                     c.name().c_str(), double(c.duration()), animated, c.key_count(animation::Channel::translation),
                     c.key_count(animation::Channel::rotation), c.key_count(animation::Channel::scale),
                     c.key_bytes() + c.header_bytes());
+        // The runtime clip at the default tolerance: its size against the float clip's and
+        // its measured error.
+        const animation::CompressedClip runtime = animation::compress_clip(c, skeleton);
+        const animation::ClipError error = animation::measure_clip_error(c, runtime, skeleton);
+        const std::size_t raw = c.key_bytes() + c.header_bytes();
+        std::printf("    runtime clip: %zu bytes (%.2f : 1), max error %.3g (tolerance %.3g)\n", runtime.bytes(),
+                    double(raw) / double(runtime.bytes()), double(error.max), double(runtime.tolerance()));
         // Events: each float track's edges through 0.5 over one loop, as the triggering job
         // reports them to a game playing the clip forward.
         for (const animation::FloatTrack& track : c.float_tracks()) {

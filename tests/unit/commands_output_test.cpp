@@ -135,6 +135,8 @@ TEST(PoseCommand, ObjIsPoseModelLinearAndDualQuaternion) {
 TEST(InfoCommand, JointTreeClipsAndMeshesOfAKnownFile) {
     // simple_skin.gltf, read by hand: three nodes in a chain, one clip of 5.5 s turning the
     // middle node (12 rotation keys), one mesh of 10 vertices and 8 triangles on two joints.
+    // The runtime clip's line: its bytes, the float clip's bytes over them, and its error
+    // against the tolerance (5.6e-5 of the bind-pose height, which is 1 here).
     const std::string path = models + "/glTF2/simple_skin/simple_skin.gltf";
     int status = 0;
     const std::string out = run("info '" + path + "'", status);
@@ -147,6 +149,9 @@ TEST(InfoCommand, JointTreeClipsAndMeshesOfAKnownFile) {
                        "     2     nodes[2]\n"
                        "clips 1\n"
                        "  0 'clip 0' 5.5 s, 1 joints animated, keys T 0 R 12 S 0, 384 bytes\n"
+                       // 9 track headers of 24 bytes, 12 times, 12 rotation keys of 3 x 9 bits
+                       // and their range: a clip this small is mostly headers.
+                       "    runtime clip: 353 bytes (1.09 : 1), max error 4.7e-05 (tolerance 5.6e-05)\n"
                        "meshes 1\n"
                        "  0 'meshes[0]' node 'nodes[0]': 10 vertices, 8 triangles, 2 joints used, max 2 influences, "
                        "material 0\n"
@@ -167,6 +172,22 @@ TEST(InfoCommand, ListsEveryClipByName) {
     for (std::size_t c = 0; c < model.clips.size(); ++c)
         EXPECT_NE(out.find("  " + std::to_string(c) + " '" + model.clips[c].name() + "' "), std::string::npos)
             << model.clips[c].name();
+    // Each clip's runtime clip, within its tolerance; the two moving clips at less than 2/3 of
+    // the float clip's bytes (Wuson_Bind, one key a track, is mostly track headers: 24 bytes
+    // each against the float clip's 16).
+    std::size_t lines = 0;
+    std::vector<float> ratios;
+    for (std::size_t at = out.find("    runtime clip: "); at != std::string::npos; at = out.find("    runtime clip: ", at + 1)) {
+        ++lines;
+        float bytes = 0, ratio = 0, error = 0, tolerance = 0;
+        ASSERT_EQ(std::sscanf(out.c_str() + at, "    runtime clip: %f bytes (%f : 1), max error %f (tolerance %f)", &bytes,
+                              &ratio, &error, &tolerance), 4) << out.substr(at, 80);
+        ratios.push_back(ratio);
+        EXPECT_LE(error, tolerance);
+    }
+    ASSERT_EQ(lines, model.clips.size());
+    EXPECT_GT(ratios[0], 1.5f);
+    EXPECT_GT(ratios[1], 1.5f);
 }
 
 TEST(ContactSheetCommand, SizeAndCellPlacement) {
