@@ -891,16 +891,21 @@ bool check_runtime_clips() {
                 frames = std::max(frames, n);
             }
             const double raw = 40.0 * double(animated) * double(frames);
-            CompressionSettings settings;
-            settings.reduce_keys = true;
-            const CompressedClip c = compress_clip(clip, model.skeleton, settings);
-            const ClipError e = measure_clip_error(clip, c, model.skeleton);
-            std::printf("runtime clip, %s: %zu animated joints x %zu frames, raw %.2f MB, float clip %.2f MB, runtime "
-                        "%.3f MB (keys reduced): %.2f : 1, max error %.2e (tolerance %.2e), p99 %.2e\n",
-                        file, animated, frames, raw / 1e6, double(clip.key_bytes() + clip.header_bytes()) / 1e6,
-                        double(c.bytes()) / 1e6, raw / double(c.bytes()), double(e.max), double(c.tolerance()),
-                        double(e.p99));
-            ok &= e.max <= c.tolerance();
+            // The default tolerance, then ACL's published one (0.05 cm on 1.8 m) for comparison.
+            for (const float tolerance : {CompressionSettings{}.tolerance, 2.8e-4f}) {
+                CompressionSettings settings;
+                settings.reduce_keys = true;
+                settings.tolerance = tolerance;
+                const CompressedClip c = compress_clip(clip, model.skeleton, settings);
+                const ClipError e = measure_clip_error(clip, c, model.skeleton);
+                std::printf("runtime clip, %s: %zu animated joints x %zu frames, raw %.2f MB, float clip %.2f MB, "
+                            "runtime %.3f MB at %.1e of the height (keys reduced): %.2f : 1, max error %.2e "
+                            "(tolerance %.2e), p99 %.2e\n",
+                            file, animated, frames, raw / 1e6, double(clip.key_bytes() + clip.header_bytes()) / 1e6,
+                            double(c.bytes()) / 1e6, double(tolerance), raw / double(c.bytes()), double(e.max),
+                            double(c.tolerance()), double(e.p99));
+                ok &= e.max <= c.tolerance();
+            }
         }
     }
     if (!ok) std::fprintf(stderr, "check failed: a runtime clip's error is over its tolerance\n");
