@@ -469,10 +469,10 @@ CompressedClip ClipCompressor::build(const Clip& clip, const Skeleton& skeleton,
             s.interpolation = h.interpolation;
             s.times = clip.times().subspan(h.first_time, h.key_count);
             const std::size_t count = h.key_count * (h.interpolation == Interpolation::cubic ? 3u : 1u);
+            if (!count) continue;
             const float* v = c == 0   ? &clip.translations()[h.first_value].x
                              : c == 1 ? &clip.rotations()[h.first_value].x
                                       : &clip.scales()[h.first_value].x;
-            if (!count) continue;
             s.values.assign(v, v + count * std::size_t(s.C));
             for (std::size_t k = 0; k < s.values.size(); ++k)
                 if (!std::isfinite(s.values[k]))
