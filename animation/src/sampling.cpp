@@ -1,15 +1,25 @@
 #include <sinew/animation/sampling.hpp>
+#include <sinew/animation/compressed_clip.hpp>
 
+#include "quantize.hpp"
 #include "simd4.hpp"
 
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace sinew::animation {
 
 void SamplingContext::bind(const Clip& clip) {
     clip_ = &clip;
+    compressed_ = nullptr;
+    cursors_.assign(clip.track_count(), 0u);
+}
+
+void SamplingContext::bind(const CompressedClip& clip) {
+    clip_ = nullptr;
+    compressed_ = &clip;
     cursors_.assign(clip.track_count(), 0u);
 }
 
@@ -155,15 +165,25 @@ inline Key locate(const float* ts, std::uint32_t keys, float t, std::uint32_t cu
 // else all 8 (both at float precision). false, writing nothing, when a pair turns by more
 // than about 100 degrees (the polynomial's range): the caller takes the scalar path for those.
 // s == 1 gives the second key exactly, as the scalar path does.
+// The same on quaternions already in lanes: a* and b* hold x, y, z, w of the 4 joints.
+SINEW_SIMD_INLINE bool slerp4_lanes(simd::f4 ax, simd::f4 ay, simd::f4 az, simd::f4 aw, simd::f4 bx, simd::f4 by,
+                                    simd::f4 bz, simd::f4 bw, const simd::f4 t, Transform* out);
+
 inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transform* out) {
     using simd::f4;
-    using simd::i4;
     f4 ax = simd::load4(&q[0][0].x), ay = simd::load4(&q[1][0].x), az = simd::load4(&q[2][0].x),
        aw = simd::load4(&q[3][0].x);
     f4 bx = simd::load4(&q[0][1].x), by = simd::load4(&q[1][1].x), bz = simd::load4(&q[2][1].x),
        bw = simd::load4(&q[3][1].x);
     simd::transpose(ax, ay, az, aw);
     simd::transpose(bx, by, bz, bw);
+    return slerp4_lanes(ax, ay, az, aw, bx, by, bz, bw, simd::load4(s), out);
+}
+
+SINEW_SIMD_INLINE bool slerp4_lanes(simd::f4 ax, simd::f4 ay, simd::f4 az, simd::f4 aw, simd::f4 bx, simd::f4 by,
+                                    simd::f4 bz, simd::f4 bw, const simd::f4 t, Transform* out) {
+    using simd::f4;
+    using simd::i4;
     f4 x = aw * bw + ax * bx + ay * by + az * bz;
     const i4 negative = x < f4{};
     const f4 sign = simd::select(negative, simd::splat(1.0f), simd::splat(-1.0f));
@@ -174,7 +194,6 @@ inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transfor
     constexpr float u[8] = {1.f / (1 * 3), 1.f / (2 * 5), 1.f / (3 * 7),  1.f / (4 * 9),
                             1.f / (5 * 11), 1.f / (6 * 13), 1.f / (7 * 15), mu / (8 * 17)};
     constexpr float v[8] = {1.f / 3, 2.f / 5, 3.f / 7, 4.f / 9, 5.f / 11, 6.f / 13, 7.f / 15, mu * 8 / 17};
-    const f4 t = simd::load4(s);
     const f4 one = simd::splat(1.0f);
     const f4 xm1 = x - one, d = one - t, tt = t * t, dd = d * d;
     f4 bt = one, bd = one;
@@ -209,7 +228,13 @@ inline bool slerp4(const glm::quat* const (&q)[4], const float (&s)[4], Transfor
 }  // namespace
 
 bool SamplingJob::validate() const {
-    if (!clip || !context || context->clip() != clip) return false;
+    if (!context || (clip == nullptr) == (compressed == nullptr)) return false;
+    if (compressed) {
+        const std::size_t n = compressed->joint_count();
+        return context->compressed() == compressed && rest.size() >= n && output.size() >= n &&
+               context->cursors().size() == compressed->track_count();
+    }
+    if (context->clip() != clip) return false;
     std::size_t n = clip->joint_count();
     return rest.size() >= n && output.size() >= n && context->cursors().size() == clip->track_count();
 }
@@ -293,11 +318,276 @@ SINEW_SIMD_INLINE void run_job(const SamplingJob& job) {
     }
 }
 
+
+// ---- The runtime clip (CompressedClip) ----
+
+SINEW_SIMD_INLINE std::uint64_t read64(const std::uint8_t* p) {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
+// Key `key` of a quantized track: 3 components of `bits` bits from one unaligned 64-bit read
+// (3 x 19 bits plus a 7-bit shift fit), each min + q * step.
+SINEW_SIMD_INLINE void decode3(const CompressedTrack& track, const float* values, const std::uint8_t* packed,
+                               std::uint32_t key, float* out) {
+    const std::uint32_t bits = track.bits;
+    const std::uint64_t at = std::uint64_t(track.bit_offset) + std::uint64_t(key) * 3u * bits;
+    const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
+    const std::uint32_t mask = (1u << bits) - 1u;
+    const float* range = values + track.values;  // min x, y, z, step x, y, z
+    out[0] = detail::dequantize(range[0], std::uint32_t(word) & mask, range[3]);
+    out[1] = detail::dequantize(range[1], std::uint32_t(word >> bits) & mask, range[4]);
+    out[2] = detail::dequantize(range[2], std::uint32_t(word >> (2 * bits)) & mask, range[5]);
+}
+
+struct StoredPair {
+    std::uint32_t a, b;  // stored key indices
+    float s;
+};
+
+// The stored keys around a frame interval of the track's time array. Unreduced: the interval
+// itself. Reduced: the last kept key at or before its start and the first kept one after it
+// (frame 0 and the last frame are always kept), by the key mask and its running counts.
+SINEW_SIMD_INLINE StoredPair stored_pair(const CompressedTrack& track, const CompressedClip& clip, const float* ts,
+                                         const Key& key, float t) {
+    if (!track.reduced) return {key.k, key.k + 1, key.s};
+    const std::uint64_t* words = clip.keep_words().data() + track.keep;
+    const std::uint32_t* ranks = clip.keep_ranks().data() + track.keep;
+    const std::uint32_t k = key.k;
+    std::uint32_t w = k >> 6;
+    std::uint64_t m = words[w] & (~std::uint64_t(0) >> (63u - (k & 63u)));
+    while (!m) m = words[--w];
+    const std::uint32_t a = w * 64u + 63u - std::uint32_t(__builtin_clzll(m));
+    const std::uint32_t stored = ranks[w] + std::uint32_t(__builtin_popcountll(m)) - 1u;
+    const std::uint32_t next = k + 1;
+    w = next >> 6;
+    m = words[w] & (~std::uint64_t(0) << (next & 63u));
+    while (!m) m = words[++w];
+    const std::uint32_t b = w * 64u + std::uint32_t(__builtin_ctzll(m));
+    const float tc = std::clamp(t, ts[0], ts[track.frames - 1]);
+    const float dt = ts[b] - ts[a];
+    return {stored, stored + 1, dt > 0.0f ? std::clamp((tc - ts[a]) / dt, 0.0f, 1.0f) : 1.0f};
+}
+
+// One track at t as the pair of values the interpolation takes: a, b (C floats each) and s.
+// Values that need no interpolation (rest, constant, step, cubic) come back as a == b, s = 1,
+// which the lerp and slerp give back exactly.
+template <int C>
+SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const CompressedClip& clip, const float* times,
+                                  const Key& key, float t, const float* rest, float* a, float* b, float& s) {
+    const float* values = clip.values().data();
+    auto both = [&](const float* v) {
+        for (int c = 0; c < C; ++c) a[c] = b[c] = v[c];
+        s = 1.0f;
+    };
+    switch (track.format) {
+    case CompressedTrack::rest:
+        return both(rest);
+    case CompressedTrack::constant:
+        return both(values + track.values);
+    case CompressedTrack::raw: {
+        const float* ts = times + track.first_time;
+        const float* v = values + track.values;
+        const std::uint32_t n = track.frames;
+        if (track.interpolation == Interpolation::cubic) {
+            if (n == 1 || t <= ts[0]) return both(v + C);
+            if (t >= ts[n - 1]) return both(v + (3 * (n - 1) + 1) * C);
+            const float dt = ts[key.k + 1] - ts[key.k];
+            const float* k0 = v + 3 * key.k * C;  // in, value, out of key k; then key k + 1
+            float r[C];
+            const float u = key.s, u2 = u * u, u3 = u2 * u;
+            const float h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+            for (int c = 0; c < C; ++c)
+                r[c] = h00 * k0[C + c] + h10 * (k0[2 * C + c] * dt) + h01 * k0[4 * C + c] + h11 * (k0[3 * C + c] * dt);
+            if constexpr (C == 4) {
+                const float len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+                for (int c = 0; c < C; ++c) r[c] /= len;
+            }
+            return both(r);
+        }
+        if (n == 1) return both(v);
+        const StoredPair p{key.k, key.k + 1, key.s};
+        if (track.interpolation == Interpolation::step) return both(v + (p.s >= 1.0f ? p.b : p.a) * C);
+        for (int c = 0; c < C; ++c) a[c] = v[p.a * C + c], b[c] = v[p.b * C + c];
+        s = p.s;
+        return;
+    }
+    case CompressedTrack::quantized: {
+        const StoredPair p = stored_pair(track, clip, times + track.first_time, key, t);
+        const std::uint8_t* packed = clip.packed().data();
+        if (track.interpolation == Interpolation::step) {
+            decode3(track, values, packed, p.s >= 1.0f ? p.b : p.a, a);
+            if constexpr (C == 4) detail::rotation_from_xyz(a);
+            for (int c = 0; c < C; ++c) b[c] = a[c];
+            s = 1.0f;
+            return;
+        }
+        decode3(track, values, packed, p.a, a);
+        decode3(track, values, packed, p.b, b);
+        if constexpr (C == 4) {
+            detail::rotation_from_xyz(a);
+            detail::rotation_from_xyz(b);
+        }
+        s = p.s;
+        return;
+    }
+    }
+}
+
+// Key `key` of a quantized track as lanes x, y, z (lane 3 is junk): the same arithmetic as
+// decode3, so the same bits. values() is padded so the 4-float loads stay inside.
+SINEW_SIMD_INLINE simd::f4 decode_lanes(const CompressedTrack& track, const float* values, const std::uint8_t* packed,
+                                        std::uint32_t key) {
+    const std::uint32_t bits = track.bits;
+    const std::uint64_t at = std::uint64_t(track.bit_offset) + std::uint64_t(key) * 3u * bits;
+    const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
+    const std::uint32_t mask = (1u << bits) - 1u;
+    const simd::i4 q{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
+                     std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
+    const float* range = values + track.values;
+    return simd::load4(range) + __builtin_convertvector(q, simd::f4) * simd::load4(range + 3);
+}
+
+// Whether 4 joints' 12 tracks take the fast path: each quantized (linear, every key kept) on
+// one time array, constant, or at rest. The first timed track, or nullptr when none.
+SINEW_SIMD_INLINE bool fast_group(const CompressedTrack* h, const CompressedTrack*& timed) {
+    timed = nullptr;
+    for (int i = 0; i < 12; ++i) {
+        const CompressedTrack& t = h[i];
+        if (t.format == CompressedTrack::rest || t.format == CompressedTrack::constant) continue;
+        if (t.format != CompressedTrack::quantized || t.reduced || t.interpolation != Interpolation::linear) return false;
+        if (!timed)
+            timed = &t;
+        else if (t.first_time != timed->first_time || t.frames != timed->frames)
+            return false;
+    }
+    return true;
+}
+
+// 4 joints on the fast path: one key for all, translations and scales lerped from their
+// decoded lanes, the 4 rotations rebuilt (w from x, y, z) and slerped in lanes.
+SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key,
+                                    const Transform* rest, Transform* out) {
+    using simd::f4;
+    using simd::i4;
+    const float* values = clip.values().data();
+    const std::uint8_t* packed = clip.packed().data();
+    const f4 s = simd::splat(key.s);
+    f4 qa[4], qb[4];
+    i4 rebuilt{};
+    alignas(16) float sr[4];
+    for (int i = 0; i < 4; ++i) {
+        for (int c = 0; c < 3; c += 2) {
+            const CompressedTrack& t = h[3 * i + c];
+            float* o = c == 0 ? &out[i].translation.x : &out[i].scale.x;
+            if (t.format == CompressedTrack::quantized) {
+                const f4 a = decode_lanes(t, values, packed, key.k), b = decode_lanes(t, values, packed, key.k + 1);
+                simd::store3(o, a + (b - a) * s);
+            } else {
+                std::memcpy(o, t.format == CompressedTrack::constant ? values + t.values : c == 0 ? &rest[i].translation.x : &rest[i].scale.x,
+                            3 * sizeof(float));
+            }
+        }
+        const CompressedTrack& r = h[3 * i + 1];
+        if (r.format == CompressedTrack::quantized) {
+            qa[i] = decode_lanes(r, values, packed, key.k);
+            qb[i] = decode_lanes(r, values, packed, key.k + 1);
+            rebuilt[i] = -1;
+            sr[i] = key.s;
+        } else {
+            qa[i] = qb[i] = simd::load4(r.format == CompressedTrack::constant ? values + r.values : &rest[i].rotation.x);
+            sr[i] = 1.0f;
+        }
+    }
+    simd::transpose(qa[0], qa[1], qa[2], qa[3]);
+    simd::transpose(qb[0], qb[1], qb[2], qb[3]);
+    // w = sqrt(1 - x^2 - y^2 - z^2) in the decoded lanes, as detail::rotation_from_xyz.
+    auto rebuild = [&](f4 (&q)[4]) {
+        const f4 n = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+        const f4 one = simd::splat(1.0f);
+        const i4 outside = (n >= one) & rebuilt;
+        if (outside[0] | outside[1] | outside[2] | outside[3]) {
+            const f4 inv = one / simd::sqrt4(simd::select(outside, one, n));
+            for (int c = 0; c < 3; ++c) q[c] = simd::select(outside, q[c], q[c] * inv);
+        }
+        const f4 w = simd::select(outside, simd::sqrt4(one - n), f4{});
+        q[3] = simd::select(rebuilt, q[3], w);
+    };
+    rebuild(qa);
+    rebuild(qb);
+    if (slerp4_lanes(qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3], simd::load4(sr), out)) return;
+    simd::transpose(qa[0], qa[1], qa[2], qa[3]);
+    simd::transpose(qb[0], qb[1], qb[2], qb[3]);
+    for (int i = 0; i < 4; ++i) {
+        const glm::quat a(qa[i][3], qa[i][0], qa[i][1], qa[i][2]), b(qb[i][3], qb[i][0], qb[i][1], qb[i][2]);
+        out[i].rotation = sr[i] == 1.0f ? b : slerp_shortest(a, b, sr[i]);
+    }
+}
+
+SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
+    const CompressedClip& clip = *job.compressed;
+    const float t = wrap_time(job.time, clip.duration(), job.wrap);
+    const CompressedTrack* tracks = clip.tracks().data();
+    const float* times = clip.times().data();
+    std::uint32_t* cursors = job.context->cursors().data();
+    const std::size_t n = clip.joint_count();
+    Transform* out = job.output.data();
+    // Tracks on one time array find their key once, as in run_job.
+    std::uint32_t last_first = ~0u, last_count = 0;
+    Key last_key{0, 0.0f};
+    auto key_for = [&](const CompressedTrack& h, std::uint32_t& cursor) {
+        if (h.format == CompressedTrack::rest || h.format == CompressedTrack::constant || h.frames < 2)
+            return Key{0, 1.0f};
+        if (h.first_time != last_first || h.frames != last_count) {
+            last_key = locate(times + h.first_time, h.frames, t, cursor);
+            last_first = h.first_time;
+            last_count = h.frames;
+        }
+        cursor = last_key.k;
+        return last_key;
+    };
+    for (std::size_t j = 0; j < n; j += 4) {
+        const std::size_t lanes = std::min<std::size_t>(4, n - j);
+        const CompressedTrack* timed;
+        if (lanes == 4 && fast_group(tracks + 3 * j, timed)) {
+            std::uint32_t& cursor = cursors[timed ? timed - tracks : 0];
+            const Key key = timed ? key_for(*timed, cursor) : Key{0, 1.0f};
+            sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j);
+            continue;
+        }
+        alignas(16) glm::quat r[4][2];
+        float ta[4][3], tb[4][3], sa[4][3], sb[4][3];
+        float st[4], sr[4], ss[4];
+        for (std::size_t i = 0; i < lanes; ++i) {
+            const CompressedTrack* h = tracks + 3 * (j + i);
+            std::uint32_t* c = cursors + 3 * (j + i);
+            const Transform& rest = job.rest[j + i];
+            track_pair<3>(h[0], clip, times, key_for(h[0], c[0]), t, &rest.translation.x, ta[i], tb[i], st[i]);
+            track_pair<4>(h[1], clip, times, key_for(h[1], c[1]), t, &rest.rotation.x, &r[i][0].x, &r[i][1].x, sr[i]);
+            track_pair<3>(h[2], clip, times, key_for(h[2], c[2]), t, &rest.scale.x, sa[i], sb[i], ss[i]);
+            const glm::vec3 t0(ta[i][0], ta[i][1], ta[i][2]), t1(tb[i][0], tb[i][1], tb[i][2]);
+            const glm::vec3 s0(sa[i][0], sa[i][1], sa[i][2]), s1(sb[i][0], sb[i][1], sb[i][2]);
+            out[j + i].translation = t0 + (t1 - t0) * st[i];
+            out[j + i].scale = s0 + (s1 - s0) * ss[i];
+        }
+        if (lanes == 4) {
+            const glm::quat* const q[4] = {r[0], r[1], r[2], r[3]};
+            if (slerp4(q, sr, out + j)) continue;
+        }
+        for (std::size_t i = 0; i < lanes; ++i)
+            out[j + i].rotation = sr[i] == 1.0f ? r[i][1] : slerp_shortest(r[i][0], r[i][1], sr[i]);
+    }
+}
+
 }  // namespace
 
 bool SamplingJob::run() const {
     if (!validate()) return false;
-    run_job(*this);
+    if (compressed)
+        run_compressed(*this);
+    else
+        run_job(*this);
     return true;
 }
 
