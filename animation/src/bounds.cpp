@@ -53,11 +53,18 @@ std::vector<Aabb> slot_bounds(const SkinnedMesh& mesh) {
     return slots;
 }
 
-Aabb skinned_bounds(std::span<const Aabb> slots, std::span<const AffineRows> palette) {
+Aabb skinned_bounds(std::span<const Aabb> slots, std::span<const AffineRows> palette, SkinningMethod method) {
     Aabb box;
     const std::size_t n = std::min(slots.size(), palette.size());
-    for (std::size_t s = 0; s < n; ++s) box.add(transform(palette[s], slots[s]));
-    return box;
+    if (method == SkinningMethod::linear) {
+        for (std::size_t s = 0; s < n; ++s) box.add(transform(palette[s], slots[s]));
+        return box;
+    }
+    for (std::size_t s = 0; s < n; ++s)
+        if (!slots[s].empty()) box.add(transform(to_rows(to_matrix(dual_quat_from_rows(palette[s]))), slots[s]));
+    if (box.empty()) return box;
+    const glm::vec3 grow(0.5f * glm::length(box.max - box.min));
+    return {box.min - grow, box.max + grow};
 }
 
 bool encloses_volume(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {

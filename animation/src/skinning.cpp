@@ -28,20 +28,59 @@ inline f4 splat(float x) { return f4{x, x, x, x}; }
 
 }  // namespace
 
+namespace {
+
+// A unit vector orthogonal to unit u: u crossed with the axis least along it.
+glm::vec3 any_orthogonal(const glm::vec3& u) {
+    const glm::vec3 a = glm::abs(u);
+    const glm::vec3 axis = a.x <= a.y && a.x <= a.z ? glm::vec3(1, 0, 0) : a.y <= a.z ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
+    return glm::normalize(glm::cross(u, axis));
+}
+
+}  // namespace
+
+DualQuat to_dual_quaternion(const glm::mat4& affine) {
+    const glm::mat3 a(affine);
+    // Gram-Schmidt, a = R U: R's columns x, y, z, U's diagonal the scale. A column of (near)
+    // zero length has no direction of its own: any one orthogonal to the others will do.
+    constexpr float tiny = 1e-12f;
+    const float l0 = glm::dot(a[0], a[0]);
+    const glm::vec3 x = l0 > tiny ? a[0] / std::sqrt(l0) : glm::vec3(1, 0, 0);
+    const glm::vec3 y1 = a[1] - x * glm::dot(x, a[1]);
+    const float l1 = glm::dot(y1, y1);
+    const glm::vec3 y = l1 > tiny ? y1 / std::sqrt(l1) : any_orthogonal(x);
+    const glm::vec3 z = glm::cross(x, y);
+    DualQuat out;
+    out.real = glm::normalize(glm::quat_cast(glm::mat3(x, y, z)));
+    out.scale = glm::vec3(glm::dot(x, a[0]), glm::dot(y, a[1]), glm::dot(z, a[2]));
+    const glm::vec3 t(affine[3]);
+    out.dual = glm::quat(0.0f, t.x, t.y, t.z) * out.real * 0.5f;
+    return out;
+}
+
 bool to_dual_quaternions(std::span<const glm::mat4> palette, std::span<DualQuat> out) {
     if (out.size() < palette.size()) return false;
-    for (std::size_t i = 0; i < palette.size(); ++i) {
-        glm::mat3 a(palette[i]);
-        // Orthonormalise (Gram-Schmidt) so scale does not leak into the rotation.
-        glm::vec3 x = glm::normalize(a[0]);
-        glm::vec3 y = glm::normalize(a[1] - x * glm::dot(x, a[1]));
-        glm::vec3 z = glm::cross(x, y);
-        glm::quat r = glm::normalize(glm::quat_cast(glm::mat3(x, y, z)));
-        glm::vec3 t(palette[i][3]);
-        out[i].real = r;
-        out[i].dual = glm::quat(0.0f, t.x, t.y, t.z) * r * 0.5f;
-    }
+    for (std::size_t i = 0; i < palette.size(); ++i) out[i] = to_dual_quaternion(palette[i]);
     return true;
+}
+
+glm::mat4 to_matrix(const DualQuat& dq) {
+    const glm::mat3 r = glm::mat3_cast(dq.real);
+    const glm::quat t = dq.dual * glm::conjugate(dq.real) * 2.0f;
+    glm::mat4 m(1.0f);
+    for (int c = 0; c < 3; ++c) m[c] = glm::vec4(r[c] * dq.scale[c], 0.0f);
+    m[3] = glm::vec4(t.x, t.y, t.z, 1.0f);
+    return m;
+}
+
+AffineRows to_rows(const DualQuat& dq) {
+    return {{glm::vec4(dq.real.x, dq.real.y, dq.real.z, dq.real.w), glm::vec4(dq.dual.x, dq.dual.y, dq.dual.z, dq.dual.w),
+             glm::vec4(dq.scale, 0.0f)}};
+}
+
+DualQuat dual_quat_from_rows(const AffineRows& r) {
+    const glm::vec4 &a = r.rows[0], &b = r.rows[1];
+    return {glm::quat(a.w, a.x, a.y, a.z), glm::quat(b.w, b.x, b.y, b.z), glm::vec3(r.rows[2])};
 }
 
 namespace {
@@ -489,6 +528,8 @@ void skin_linear(const SkinningJob& job, const Layout& l) {
         skin_linear_k<8>(a);
 }
 
+// The blend, in the same steps as skinning.glsl's SINEW_SKINNING_DQ path (the reference it is
+// checked against): quaternions as (x, y, z, w) vectors, Kavan's closed forms for the motion.
 void skin_dual_quaternion(const SkinningJob& job, const Layout& l) {
     const std::uint32_t last = std::uint32_t(job.dual_quaternions.size() - 1);
     const int k_in = l.influences;
@@ -506,35 +547,50 @@ void skin_dual_quaternion(const SkinningJob& job, const Layout& l) {
             std::memcpy(&handedness, l.tan + l.tan_stride * v + 12, sizeof handedness);
         }
         const DualQuat& d0 = job.dual_quaternions[std::min<std::uint32_t>(s[0], last)];
-        glm::quat real = d0.real * w[0], dual = d0.dual * w[0];
+        const glm::vec4 first(d0.real.x, d0.real.y, d0.real.z, d0.real.w);
+        glm::vec4 real = first * w[0], dual = glm::vec4(d0.dual.x, d0.dual.y, d0.dual.z, d0.dual.w) * w[0];
+        glm::vec3 scale = d0.scale * w[0];
         for (int i = 1; i < k_in; ++i) {
             if (w[i] == 0.0f) continue;
             const DualQuat& d = job.dual_quaternions[std::min<std::uint32_t>(s[i], last)];
+            const glm::vec4 r(d.real.x, d.real.y, d.real.z, d.real.w);
             // Antipodal quaternions: blend along the short way round.
-            float wi = glm::dot(d0.real, d.real) < 0.0f ? -w[i] : w[i];
-            real = real + d.real * wi;
-            dual = dual + d.dual * wi;
+            const float wi = glm::dot(first, r) < 0.0f ? -w[i] : w[i];
+            real += r * wi;
+            dual += glm::vec4(d.dual.x, d.dual.y, d.dual.z, d.dual.w) * wi;
+            scale += d.scale * w[i];
         }
         float len = glm::length(real);
         if (!(len > 0.0f)) {
-            real = glm::quat(1, 0, 0, 0);
-            dual = glm::quat(0, 0, 0, 0);
+            real = glm::vec4(0, 0, 0, 1);
+            dual = glm::vec4(0.0f);
             len = 1.0f;
         }
-        real = real / len;
-        dual = dual / len;
-        // Translation t = 2 * dual * conjugate(real), after removing dual's part along real.
-        const glm::quat tr = dual * glm::conjugate(real) * 2.0f;
-        const glm::vec3 out_p = real * p + glm::vec3(tr.x, tr.y, tr.z);
+        real /= len;
+        dual /= len;
+        const glm::vec3 rv(real), dv(dual);
+        const auto rotate = [&](const glm::vec3& x) { return x + 2.0f * glm::cross(rv, glm::cross(rv, x) + real.w * x); };
+        // The translation 2 (dual * conjugate(real)).xyz, written out.
+        const glm::vec3 move = 2.0f * (real.w * dv - dual.w * rv + glm::cross(rv, dv));
+        const glm::vec3 out_p = rotate(scale * p) + move;
         std::memcpy(l.out_p + l.out_p_stride * v, &out_p, sizeof out_p);
+        // The scale's cofactor turns normals (its inverse transpose, up to length), sign-corrected
+        // where it mirrors; a degenerate scale leaves a zero normal.
+        const float det = scale.x * scale.y * scale.z;
+        const auto unit_or_zero = [](const glm::vec3& x) {
+            const float len2 = glm::dot(x, x);
+            return len2 > 0.0f ? x / std::sqrt(len2) : glm::vec3(0.0f);
+        };
         if (l.nrm) {
-            const glm::vec3 out_n = glm::normalize(real * n);
+            const glm::vec3 c = glm::vec3(scale.y * scale.z, scale.x * scale.z, scale.x * scale.y) * n;
+            const glm::vec3 out_n = unit_or_zero(rotate(det < 0.0f ? -c : c));
             std::memcpy(l.out_n + l.out_n_stride * v, &out_n, sizeof out_n);
         }
         if (l.tan) {
-            const glm::vec3 out_t = glm::normalize(real * t);
+            const glm::vec3 out_t = unit_or_zero(rotate(scale * t));
+            const float out_w = det < 0.0f ? -handedness : handedness;
             std::memcpy(l.out_t + l.out_t_stride * v, &out_t, sizeof out_t);
-            std::memcpy(l.out_t + l.out_t_stride * v + 12, &handedness, sizeof handedness);
+            std::memcpy(l.out_t + l.out_t_stride * v + 12, &out_w, sizeof out_w);
         }
     }
 }

@@ -678,6 +678,84 @@ TEST(Skinning, StreamsOfOneToEightInfluencesMatchTheReference) {
     force_isa(Isa::automatic);
 }
 
+// A joint's scale goes through dual-quaternion skinning as a per-axis scale in bind space
+// before the rigid motion (DualQuat). Where the palette is exactly that (any rotation times a
+// scale along the bind axes, a mirror among them) and the joints blended share their rigid
+// motion, linear blend is exact too: the two methods must agree on positions, normals and
+// tangents with their handedness.
+TEST(Skinning, DualQuaternionsCarryTheJointsScale) {
+    const glm::mat4 rigid = glm::translate(glm::mat4(1.0f), {1, -2, 0.5f}) *
+                            glm::mat4_cast(glm::angleAxis(0.7f, glm::normalize(glm::vec3(1, 2, 3))));
+    const glm::vec3 scales[] = {{2, 2, 2}, {0.5f, 1, 3}, {1, 1, -1}, {-2, 0.5f, 1.5f}};
+    std::vector<glm::mat4> palette;
+    for (const auto& s : scales) palette.push_back(rigid * glm::scale(glm::mat4(1.0f), s));
+    std::vector<DualQuat> dqs(palette.size());
+    ASSERT_TRUE(to_dual_quaternions(palette, dqs));
+    // Gram-Schmidt keeps x's direction and puts a mirror on z: -2 along x is 2 along x turned
+    // by 180 degrees about y, then -1.5 along z.
+    const glm::vec3 expected[] = {scales[0], scales[1], scales[2], {2, 0.5f, -1.5f}};
+    for (std::size_t i = 0; i < palette.size(); ++i) {
+        expect_near(dqs[i].scale, expected[i], 1e-5f);
+        for (int c = 0; c < 4; ++c) expect_near(glm::vec3(to_matrix(dqs[i])[c]), glm::vec3(palette[i][c]), 1e-5f);
+        const DualQuat back = dual_quat_from_rows(to_rows(dqs[i]));
+        EXPECT_EQ(back.real, dqs[i].real);
+        EXPECT_EQ(back.dual, dqs[i].dual);
+        EXPECT_EQ(back.scale, dqs[i].scale);
+    }
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    const int n = 64;
+    std::vector<Vertex> in(n), lin(n), dq(n);
+    std::vector<Influences> inf(n);
+    for (int v = 0; v < n; ++v) {
+        in[v].position = {2 * u(rng), 2 * u(rng), 2 * u(rng)};
+        in[v].normal = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0.01f));
+        // A unit tangent orthogonal to the normal, either handedness.
+        const glm::vec3 t = glm::normalize(glm::cross(in[v].normal, glm::vec3(0.3f, 1, -0.2f)));
+        in[v].tangent = glm::vec4(t, v % 2 ? 1.0f : -1.0f);
+        // One joint (each of the four), or two of the first three blended: those share their
+        // rotation (the fourth's negative x scale turns its Gram-Schmidt rotation by 180
+        // degrees, which linear blend and dual quaternions rightly blend differently).
+        if (v < 32)
+            inf[v] = Influences{{std::uint16_t(v % 4)}, {1.0f}};
+        else
+            inf[v] = Influences{{std::uint16_t(v % 3), std::uint16_t((v + 1) % 3)}, {0.3f, 0.7f}};
+    }
+    ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {},
+                             streams_of(2, in, inf, lin, true, true)}.run()));
+    ASSERT_TRUE((SkinningJob{SkinningMethod::dual_quaternion, {}, dqs, {}, {}, {}, {}, {}, {},
+                             streams_of(2, in, inf, dq, true, true)}.run()));
+    for (int v = 0; v < n; ++v) {
+        SCOPED_TRACE(v);
+        expect_near(dq[v].position, lin[v].position, 1e-4f);
+        expect_near(dq[v].normal, lin[v].normal, 1e-4f);
+        expect_near(glm::vec3(dq[v].tangent), glm::vec3(lin[v].tangent), 1e-4f);
+        EXPECT_EQ(dq[v].tangent.w, lin[v].tangent.w);
+    }
+}
+
+// What DualQuat drops and what it survives: shear goes (the rotation and the diagonal of the
+// Gram-Schmidt factor stay), and a joint scaled to nothing gives no NaN but every vertex on its
+// translation, with a zero normal.
+TEST(Skinning, DualQuaternionsDropShearAndSurviveZeroScale) {
+    glm::mat4 shear(1.0f);
+    shear[1][0] = 0.5f;  // y leans along x
+    const glm::mat4 turn = glm::mat4_cast(glm::angleAxis(0.4f, glm::vec3(0, 0, 1)));
+    const DualQuat d = to_dual_quaternion(turn * shear);
+    expect_near(d.scale, glm::vec3(1.0f), 1e-5f);
+    EXPECT_NEAR(std::abs(glm::dot(d.real, glm::angleAxis(0.4f, glm::vec3(0, 0, 1)))), 1.0f, 1e-6f);
+
+    const glm::mat4 gone = glm::translate(glm::mat4(1.0f), {3, 4, 5}) * glm::scale(glm::mat4(1.0f), glm::vec3(0.0f));
+    std::vector<DualQuat> dqs{to_dual_quaternion(gone)};
+    expect_near(dqs[0].scale, glm::vec3(0.0f));
+    std::vector<glm::u16vec4> slots{{0, 0, 0, 0}};
+    std::vector<glm::vec4> weights{{1, 0, 0, 0}};
+    std::vector<glm::vec3> p{{1, 2, 3}}, n{{0, 1, 0}}, out_p(1), out_n(1);
+    ASSERT_TRUE((SkinningJob{SkinningMethod::dual_quaternion, {}, dqs, slots, weights, p, n, out_p, out_n}.run()));
+    expect_near(out_p[0], {3, 4, 5});
+    EXPECT_EQ(out_n[0], glm::vec3(0.0f));
+}
+
 TEST(Skinning, AMirrorFlipsTheTangentHandedness) {
     // Mirror in x: n = z, t = x, w = +1 (bitangent y). Skinned: n' = z, t' = -x, and the
     // bitangent stays y = w' * cross(z, -x), so w' = -1.

@@ -3,6 +3,7 @@
 // palette, cheap enough to compute every frame, for culling and shadow footprints); and whether
 // a triangle mesh encloses a volume (so a depth pass may cull its back faces).
 #include <sinew/animation/palette.hpp>
+#include <sinew/animation/skinning.hpp>
 
 #include <glm/glm.hpp>
 
@@ -35,8 +36,16 @@ std::vector<Aabb> slot_bounds(const SkinnedMesh& mesh);
 // The model-space box that holds the mesh skinned by `palette` with linear blend skinning (the
 // GPU path, SkinningMethod::linear): a skinned vertex is a convex combination of its slots'
 // transforms of it, and each of those lies in that slot's transformed box. Conservative for any
-// palette, as tight as the slots' boxes allow. Dual quaternion skinning can leave it slightly.
-Aabb skinned_bounds(std::span<const Aabb> slots, std::span<const AffineRows> palette);
+// palette, as tight as the slots' boxes allow.
+// SkinningMethod::dual_quaternion: `palette` holds the DualQuat rows (to_rows) and a blended
+// vertex is no convex combination: it swings out along the screw motion between its joints'
+// transforms of it (what keeps a twisted joint's volume). The box of the slots' boxes moved by
+// their own DualQuat, grown on every side by half its diagonal: for a vertex of two rigid joints
+// the blend lies on the screw's arc of at most 180 degrees between the two transforms, within
+// half their distance of the chord, and that distance is at most the diagonal. Loose, and for
+// more influences or a blended scale a guard band rather than a proof.
+Aabb skinned_bounds(std::span<const Aabb> slots, std::span<const AffineRows> palette,
+                    SkinningMethod method = SkinningMethod::linear);
 
 // True when the triangles, with vertices welded by equal position, form closed surfaces wound
 // counter-clockwise seen from outside: every edge is run as often one way as the other (closed

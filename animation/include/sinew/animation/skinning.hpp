@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_precision.hpp>
+#include <sinew/animation/palette.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -13,19 +14,35 @@ namespace sinew::animation {
 
 enum class SkinningMethod : std::uint8_t {
     linear,           // p' = (sum w_i M_i) p
-    dual_quaternion,  // rigid part of each palette matrix as a dual quaternion, blended;
-                      // scale and shear of the palette are ignored (rigid skeletons only)
+    dual_quaternion,  // p' = D(sum w_i S_i p): each palette matrix as a scale S_i along the
+                      // bind-space axes, then a rigid motion; the rigid parts blended as dual
+                      // quaternions D, the scales linearly (see DualQuat for what is dropped)
 };
 
-// A rigid transform: real part the rotation, dual part 0.5 * (0, t) * real.
+// An affine palette matrix for dual-quaternion skinning: p' = R (scale * p) + t, a per-axis
+// scale in bind space and then a rigid motion, real part the rotation R, dual part
+// 0.5 * (0, t) * real. From a matrix A = [M | t] by Gram-Schmidt, M = R U with U upper
+// triangular: scale is U's diagonal (column lengths, the last one signed, so a mirror is a
+// negative z scale), U's off-diagonal (shear, and a non-uniform scale along axes other than
+// the bind pose's) is dropped. Exact when M's columns are orthogonal: any rotation times a
+// uniform scale, or a scale along the bind axes. A zero column (a joint scaled to nothing)
+// gives scale 0 there and a rotation that keeps the other columns.
 struct DualQuat {
     glm::quat real{1.0f, 0.0f, 0.0f, 0.0f};
     glm::quat dual{0.0f, 0.0f, 0.0f, 0.0f};
+    glm::vec3 scale{1.0f};
 };
 
-// The rigid part of each affine matrix (rotation from its orthonormalised 3x3, translation).
-// No allocation, no throw; out.size() must be >= palette.size().
+// One palette matrix as a DualQuat (above). No allocation, no throw.
+DualQuat to_dual_quaternion(const glm::mat4& affine);
+// Each palette matrix as a DualQuat; out.size() must be >= palette.size(). No allocation, no throw.
 bool to_dual_quaternions(std::span<const glm::mat4> palette, std::span<DualQuat> out);
+// The affine matrix a DualQuat stands for: R * diag(scale), then t.
+glm::mat4 to_matrix(const DualQuat& dq);
+// The GPU's 3 vec4 for a joint under dual-quaternion skinning (skinning.glsl with
+// SINEW_SKINNING_DQ): real (x, y, z, w), dual (x, y, z, w), (scale, 0); and back.
+AffineRows to_rows(const DualQuat& dq);
+DualQuat dual_quat_from_rows(const AffineRows& rows);
 
 // Vertex data for SkinningJob::streams: any number of influences from 1 to 8 and interleaved
 // buffers. Each stream is a pointer to the first vertex's element and a stride in bytes from
@@ -60,8 +77,11 @@ struct SkinningStreams {
 // transpose of the blended matrix (its cofactor, sign-corrected; exact for any scale),
 // tangents through the blended 3x3 like positions; a blend that mirrors (negative
 // determinant) flips each tangent's handedness w, so that w * cross(normal, tangent) still
-// points along the skinned bitangent. Dual quaternion: normals and tangents through the
-// blended rotation (handedness kept). Normals and tangents come out unit length (0 for a
+// points along the skinned bitangent. Dual quaternion: the quaternions are flipped to the
+// hemisphere of the first slot's (the short way round), blended and divided by the blended
+// real part's length; the scales are blended with the weights; positions scaled then moved,
+// normals through the blended scale's cofactor then the rotation, tangents through the scale
+// and the rotation (handedness flipped where the blended scale mirrors). Normals and tangents come out unit length (0 for a
 // degenerate blend). Slots out of range are clamped to the last entry by run() (validate()
 // reports them). Outputs may be the inputs' memory (in place). Linear runs 4 vertices at a
 // time, 8 where the CPU has AVX2 and FMA (picked at run time; the results agree to float
