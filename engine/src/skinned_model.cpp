@@ -42,8 +42,9 @@ std::size_t ModelPalettes::bytes() const {
     return total;
 }
 
-ModelPalettes make_palettes(const animation::Model& model) {
+ModelPalettes make_palettes(const animation::Model& model, animation::SkinningMethod method) {
     ModelPalettes p;
+    p.method = method;
     for (const auto& mesh : model.meshes) p.meshes.emplace_back(mesh.joints.size());
     return p;
 }
@@ -57,23 +58,33 @@ void compute_palettes(const animation::Model& model, std::span<const glm::mat4> 
         job.inverse_bind = mesh.inverse_bind;
         job.rows = out.meshes[i];
         job.run();
+        if (out.method == animation::SkinningMethod::dual_quaternion)
+            for (auto& rows : out.meshes[i]) rows = animation::to_rows(animation::to_dual_quaternion(animation::from_rows(rows)));
     }
+}
+
+std::string skinning_defines(int max_joints, animation::SkinningMethod method) {
+    return "#define SINEW_MAX_JOINTS " + std::to_string(max_joints) + "\n" +
+           (method == animation::SkinningMethod::dual_quaternion ? "#define SINEW_SKINNING_DQ 1\n" : "");
 }
 
 namespace {
 
-std::string max_joints_define(int joints) { return "#define SINEW_MAX_JOINTS " + std::to_string(joints) + "\n"; }
+const char* method_name(animation::SkinningMethod method) {
+    return method == animation::SkinningMethod::linear ? "linear" : "dual-quaternion";
+}
 
 }  // namespace
 
-SkinnedModel::SkinnedModel(Context& context, const animation::Model& model) : model_(&model) {
+SkinnedModel::SkinnedModel(Context& context, const animation::Model& model, animation::SkinningMethod method)
+    : model_(&model), method_(method) {
     for (const auto& mesh : model.meshes) max_joints_ = std::max(max_joints_, int(mesh.joints.size()));
     const int capacity = palette_capacity();
     if (max_joints_ > capacity)
         throw Error("skinning: " + model.source + ": a mesh needs " + std::to_string(max_joints_) +
                     " joints in one draw, this context holds " + std::to_string(capacity) +
                     " (import with a palette limit to split it)");
-    defines_ = max_joints_define(max_joints_);
+    defines_ = engine::skinning_defines(max_joints_, method_);
 
     // Textures: a file beside the model, or one embedded in it; a missing one is a warning.
     std::vector<int> material_texture(model.materials.size(), -1);
@@ -119,8 +130,19 @@ SkinnedModel::SkinnedModel(Context& context, const animation::Model& model) : mo
 SkinningUniforms::SkinningUniforms(const Program& program)
     : palette(program.uniform("uPalette")), model(program.uniform("uModel")) {}
 
+void SkinnedModel::check(const ModelPalettes& palettes) const {
+    if (palettes.method != method_)
+        throw Error("skinning: " + model_->source + ": palettes made for " + method_name(palettes.method) +
+                    " skinning, the model draws with " + method_name(method_) + " (make_palettes(model, method))");
+    bool fits = palettes.meshes.size() == meshes_.size();
+    for (std::size_t i = 0; fits && i < meshes_.size(); ++i)
+        fits = palettes.meshes[i].size() == model_->meshes[i].joints.size();
+    if (!fits) throw Error("skinning: " + model_->source + ": the palettes were made for another model");
+}
+
 int SkinnedModel::draw_with(const SkinningUniforms& uniforms, const ModelPalettes& palettes, const glm::mat4& world,
                             bool cull_closed) const {
+    check(palettes);
     glUniformMatrix4fv(uniforms.model, 1, GL_FALSE, glm::value_ptr(world));
     int drawn = 0;
     // No glGet here: it would stall a threaded driver once per draw. The caller owns the state

@@ -38,7 +38,7 @@ shadows::CascadeSettings ShadowSettings::cascade_settings() const {
 
 // A lit program (lit.vert or skinned.vert, then lit.frag) and its locations, looked up once.
 struct FrameRenderer::Lit {
-    int max_joints = 0;  // 0: static meshes
+    std::string skinning_defines;  // SkinnedModel::skinning_defines(); empty: static meshes
     bool shadowed = false;
     engine::Program program;
     std::int32_t model = -1, model_view = -1, view = -1, projection = -1, normal = -1, light = -1, color = -1,
@@ -74,9 +74,9 @@ struct FrameRenderer::Lit {
     }
 };
 
-// shadow_depth.vert/.frag, static (max_joints 0) or skinned for a palette size.
+// shadow_depth.vert/.frag, static (no skinning defines) or skinned for a palette size and method.
 struct FrameRenderer::Depth {
-    int max_joints = 0;
+    std::string skinning_defines;
     engine::Program program;
     std::int32_t light_view_proj = -1;
     engine::SkinningUniforms skinning;  // uModel and, when skinned, uPalette
@@ -85,11 +85,6 @@ struct FrameRenderer::Depth {
 namespace {
 
 constexpr int shadow_unit = 1;  // the material texture is on unit 0
-
-std::string joints_define(int max_joints) {
-    return max_joints > 0 ? "#define SINEW_MAX_JOINTS " + std::to_string(max_joints) + "\n#define SINEW_SKINNED 1\n"
-                          : std::string();
-}
 
 // Front faces counter-clockwise, flipped by a mirroring world matrix.
 void cull_back_faces(const glm::mat4& world, bool closed) {
@@ -167,31 +162,30 @@ std::string FrameRenderer::lit_defines(bool shadowed) const {
            (view_.texel_density ? "#define SINEW_SHOW_TEXEL_DENSITY 1\n" : "");
 }
 
-FrameRenderer::Lit& FrameRenderer::lit_program(int max_joints, bool shadowed) {
+FrameRenderer::Lit& FrameRenderer::lit_program(const std::string& skinning, bool shadowed) {
     shadowed = shadowed && maps_ != nullptr;
     for (auto& lit : lit_)
-        if (lit->max_joints == max_joints && lit->shadowed == shadowed) return *lit;
+        if (lit->skinning_defines == skinning && lit->shadowed == shadowed) return *lit;
     auto lit = std::make_unique<Lit>();
-    lit->max_joints = max_joints;
+    lit->skinning_defines = skinning;
     lit->shadowed = shadowed;
-    const std::string defines =
-        (max_joints > 0 ? "#define SINEW_MAX_JOINTS " + std::to_string(max_joints) + "\n" : std::string()) +
-        lit_defines(shadowed);
     lit->program = engine::build_program(*shaders_, context_->api(),
-                                         {max_joints > 0 ? "skinned.vert" : "lit.vert", "lit.frag", defines});
+                                         {skinning.empty() ? "lit.vert" : "skinned.vert", "lit.frag",
+                                          skinning + lit_defines(shadowed)});
     lit->locate();
     ++programs_built_;
     lit_.push_back(std::move(lit));
     return *lit_.back();
 }
 
-FrameRenderer::Depth& FrameRenderer::depth_program(int max_joints) {
+FrameRenderer::Depth& FrameRenderer::depth_program(const std::string& skinning) {
     for (auto& depth : depth_)
-        if (depth->max_joints == max_joints) return *depth;
+        if (depth->skinning_defines == skinning) return *depth;
     auto depth = std::make_unique<Depth>();
-    depth->max_joints = max_joints;
-    depth->program = engine::build_program(*shaders_, context_->api(),
-                                           {"shadow_depth.vert", "shadow_depth.frag", joints_define(max_joints)});
+    depth->skinning_defines = skinning;
+    depth->program = engine::build_program(
+        *shaders_, context_->api(),
+        {"shadow_depth.vert", "shadow_depth.frag", skinning.empty() ? skinning : skinning + "#define SINEW_SKINNED 1\n"});
     depth->light_view_proj = depth->program.uniform("uLightViewProj");
     depth->skinning = engine::SkinningUniforms(depth->program);
     ++programs_built_;
@@ -201,14 +195,16 @@ FrameRenderer::Depth& FrameRenderer::depth_program(int max_joints) {
 
 void FrameRenderer::render(const Frame& frame) {
     const float aspect = float(std::max(1, frame.width)) / float(std::max(1, frame.height));
-    // This frame's character boxes, from the palettes (conservative for linear blend skinning).
+    // This frame's character boxes, from the palettes (animation::skinned_bounds for their method).
     character_boxes_.resize(frame.characters.size());
     for (std::size_t c = 0; c < frame.characters.size(); ++c) {
         const Character& character = frame.characters[c];
+        character.model->check(*character.palettes);
         animation::Aabb box;
         const auto parts = character.model->parts();
         for (std::size_t i = 0; i < parts.size(); ++i)
-            box.add(animation::skinned_bounds(parts[i].slot_bounds, character.palettes->meshes[i]));
+            box.add(animation::skinned_bounds(parts[i].slot_bounds, character.palettes->meshes[i],
+                                              character.palettes->method));
         character_boxes_[c] = world_box(box, character.world);
     }
     if (maps_) {
@@ -327,8 +323,8 @@ unsigned FrameRenderer::choose_layers(const Frame& frame) {
 }
 
 void FrameRenderer::depth_pass(const Frame& frame, unsigned layers) {
-    Depth& static_depth = depth_program(0);
-    for (const Character& c : frame.characters) depth_program(c.model->max_joints());
+    Depth& static_depth = depth_program({});
+    for (const Character& c : frame.characters) depth_program(c.model->skinning_defines());
     for (int i = 0; i < set_.count; ++i) {
         CascadeStats& stats = stats_[std::size_t(i)];
         if (!(layers & (1u << i))) stats = {0, 0, false, stats.age};
@@ -350,7 +346,7 @@ void FrameRenderer::depth_pass(const Frame& frame, unsigned layers) {
         for (std::size_t c = 0; c < frame.characters.size(); ++c) {
             const Character& character = frame.characters[c];
             if (!character.casts || !admit(layer, character_boxes_[c])) continue;
-            Depth& depth = depth_program(character.model->max_joints());
+            Depth& depth = depth_program(character.model->skinning_defines());
             depth.program.use();
             glUniformMatrix4fv(depth.light_view_proj, 1, GL_FALSE, glm::value_ptr(light_view_proj));
             stats.draws += character.model->draw_with(depth.skinning, *character.palettes, character.world, true);
@@ -377,7 +373,7 @@ void FrameRenderer::lit_pass(const Frame& frame) {
     // Nearest first, as a game would sort: the characters, then the static meshes in the order
     // given, so early depth rejection spares the ground the pixels in front of it.
     for (const Character& character : frame.characters) {
-        Lit& lit = lit_program(character.model->max_joints(), character.receives);
+        Lit& lit = lit_program(character.model->skinning_defines(), character.receives);
         lit.program.use();
         if (lit.shadowed) lit.shadow.apply(set_, *maps_, shadow_unit, sampling);
         glUniformMatrix4fv(lit.model, 1, GL_FALSE, glm::value_ptr(character.world));
@@ -402,7 +398,7 @@ void FrameRenderer::lit_pass(const Frame& frame) {
     const Lit* current = nullptr;
     for (const StaticMesh& m : frame.meshes) {
         if (!m.visible) continue;
-        Lit& lit = lit_program(0, m.receives);
+        Lit& lit = lit_program({}, m.receives);
         if (&lit != current) {
             current = &lit;
             lit.program.use();

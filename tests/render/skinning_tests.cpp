@@ -1,8 +1,11 @@
 // The GPU skins exactly where the CPU reference does: positions and normals captured from the
-// vertex stage by transform feedback against SkinningJob, on both APIs, for the demo character
-// and real files, at several times. Tolerance 1e-4 of the bounding-box diagonal for positions
-// (float rounding of a 4-term blend, far below a pixel), 1e-4 for the unit normals.
+// vertex stage by transform feedback against SkinningJob, on both APIs, by both methods (linear
+// blend and dual quaternions), for the demo character and real files, at several times, and
+// again with every joint scaled. Tolerance 1e-4 of the bounding-box diagonal for positions
+// (float rounding of a 4-term blend, far below a pixel), 1e-4 for the unit normals. Then the
+// candy-wrapper case: a twisted tube that linear blend collapses and dual quaternions keep.
 #include <sinew/animation/animator.hpp>
+#include <sinew/animation/error.hpp>
 #include <sinew/animation/model_pose.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/skinning.hpp>
@@ -14,14 +17,19 @@
 #include <sinew/engine/skinned_model.hpp>
 #include <sinew/import/load.hpp>
 #include <sinew/platform/context.hpp>
+#include <sinew/raster/text.hpp>
 #include <sinew/renderer/frame_renderer.hpp>
 #include <sinew/tooling/image_compare.hpp>
 #include <sinew/tooling/skinning_capture.hpp>
 
 #include <epoxy/gl.h>
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
+#include <functional>
 #include <limits>
 
 namespace {
@@ -31,9 +39,16 @@ using namespace sinew;
 struct Case {
     std::string model;  // path under the assimp models, or "demo"
     engine::Api api;
+    animation::SkinningMethod method;
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << c.model << " on " << engine::api_name(c.api); }
+const char* method_name(animation::SkinningMethod method) {
+    return method == animation::SkinningMethod::linear ? "linear" : "dq";
+}
+
+void PrintTo(const Case& c, std::ostream* os) {
+    *os << c.model << " on " << engine::api_name(c.api) << ", " << method_name(c.method);
+}
 
 animation::Model load(const std::string& name, std::size_t palette_limit = 1024) {
     if (name == "demo") return demo::make_character();
@@ -42,12 +57,13 @@ animation::Model load(const std::string& name, std::size_t palette_limit = 1024)
     return import::load(std::string(SINEW_ASSIMP_MODELS) + "/" + name, options);
 }
 
-// CPU reference for one mesh: its palette as mat4 and the linear skinning job, positions and
-// normals (the exact cofactor transform, unit length).
+// CPU reference for one mesh: its palette as mat4 (and as DualQuat) and the skinning job,
+// positions and unit normals.
 struct CpuSkinned {
     std::vector<glm::vec3> positions, normals;
 };
-CpuSkinned cpu_skin(const animation::SkinnedMesh& mesh, std::span<const glm::mat4> joint_models) {
+CpuSkinned cpu_skin(const animation::SkinnedMesh& mesh, std::span<const glm::mat4> joint_models,
+                    animation::SkinningMethod method = animation::SkinningMethod::linear) {
     std::vector<glm::mat4> palette(mesh.joints.size());
     animation::PaletteJob palette_job;
     palette_job.models = joint_models;
@@ -55,9 +71,13 @@ CpuSkinned cpu_skin(const animation::SkinnedMesh& mesh, std::span<const glm::mat
     palette_job.inverse_bind = mesh.inverse_bind;
     palette_job.palette = palette;
     EXPECT_TRUE(palette_job.run());
+    std::vector<animation::DualQuat> dqs(palette.size());
+    EXPECT_TRUE(animation::to_dual_quaternions(palette, dqs));
     CpuSkinned out{std::vector<glm::vec3>(mesh.vertex_count()), std::vector<glm::vec3>(mesh.vertex_count())};
     animation::SkinningJob job;
+    job.method = method;
     job.palette = palette;
+    job.dual_quaternions = dqs;
     job.joint_slots = mesh.joint_slots;
     job.weights = mesh.weights;
     job.positions = mesh.positions;
@@ -71,15 +91,15 @@ CpuSkinned cpu_skin(const animation::SkinnedMesh& mesh, std::span<const glm::mat
 class GpuSkinning : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GpuSkinning, TransformFeedbackPositionsAndNormalsMatchCpuSkinning) {
-    const auto& [name, api] = GetParam();
+    const auto& [name, api, method] = GetParam();
     engine::ContextDesc desc;
     desc.api = api;
     auto context = platform::create_headless_context(desc);
     const engine::ShaderLibrary shaders;
     const animation::Model model = load(name);
-    engine::SkinnedModel gpu(*context, model);
+    engine::SkinnedModel gpu(*context, model, method);
     const tooling::SkinningCapture capture(shaders, api, gpu);
-    auto palettes = engine::make_palettes(model);
+    auto palettes = engine::make_palettes(model, method);
     animation::Animator animator(model);
     // Surfaceless EGL has no default framebuffer; draws need a complete one even when nothing
     // is rasterized.
@@ -87,13 +107,26 @@ TEST_P(GpuSkinning, TransformFeedbackPositionsAndNormalsMatchCpuSkinning) {
     target.bind();
 
     const float duration = model.clips.empty() ? 0.0f : model.clips[0].duration();
+    std::vector<glm::mat4> joint_models;
+    for (const bool scaled : {false, true})
     for (float fraction : {0.0f, 0.27f, 0.5f, 0.83f}) {
+        SCOPED_TRACE(scaled ? "every joint scaled" : "as animated");
         animation::AnimatorInput input;
         input.base = {model.clips.empty() ? -1 : 0, fraction * duration, animation::Wrap::loop};
         animator.update(input);
-        engine::compute_palettes(model, animator.models(), palettes);
+        joint_models.assign(animator.models().begin(), animator.models().end());
+        // The scaled-joint case: each joint's matrix scaled in its own frame, uniformly for some
+        // and along its axes for others (positive: a blend through a mirror has no stable normal).
+        if (scaled)
+            for (std::size_t j = 0; j < joint_models.size(); ++j) {
+                const float a = float(j);
+                const glm::vec3 s = j % 3 == 0 ? glm::vec3(1.0f + 0.3f * std::sin(a))
+                                               : glm::vec3(1.0f + 0.35f * std::sin(a), 1.0f, 1.0f + 0.25f * std::cos(a));
+                joint_models[j] = joint_models[j] * glm::scale(glm::mat4(1.0f), s);
+            }
+        engine::compute_palettes(model, joint_models, palettes);
         for (std::size_t m = 0; m < model.meshes.size(); ++m) {
-            const CpuSkinned cpu = cpu_skin(model.meshes[m], animator.models());
+            const CpuSkinned cpu = cpu_skin(model.meshes[m], joint_models, method);
             const auto gpu_skinned = capture.skin(palettes, m);
             ASSERT_EQ(gpu_skinned.positions.size(), cpu.positions.size());
             ASSERT_EQ(gpu_skinned.normals.size(), cpu.normals.size());
@@ -128,12 +161,15 @@ std::vector<Case> cases() {
     std::vector<Case> out;
     for (const char* model : {"demo", "glTF2/simple_skin/simple_skin.gltf", "FBX/huesitos.fbx", "X/anim_test.x",
                               "X/BCN_Epileptic.X", "FBX/animation_with_skeleton.fbx"})
-        for (auto api : {engine::Api::gl33, engine::Api::gles30}) out.push_back({model, api});
+        for (auto api : {engine::Api::gl33, engine::Api::gles30})
+            for (auto method : {animation::SkinningMethod::linear, animation::SkinningMethod::dual_quaternion})
+                out.push_back({model, api, method});
     return out;
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-    std::string name = info.param.model + "_" + std::string(engine::api_name(info.param.api));
+    std::string name = info.param.model + "_" + std::string(engine::api_name(info.param.api)) + "_" +
+                       method_name(info.param.method);
     for (auto& c : name)
         if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
     return name;
@@ -200,6 +236,257 @@ TEST(PaletteSplit, SplitMeshRendersLikeTheUnsplitOne) {
             << engine::api_name(api) << ": " << c.failing_pixels << " pixels differ, max " << c.max_error;
         EXPECT_EQ(context->error_count(), 0);
     }
+}
+
+}  // namespace
+
+namespace {
+
+// The candy-wrapper case: a tube along y of radius 0.3 from y = -1 to 1 and two joints, the
+// root at the bottom and the twist joint at the middle, the twist joint's weight rising
+// smoothly from 0 at y = -0.5 to 1 at y = 0.5. Twisting that joint about the tube's axis, linear
+// blend averages the two rotations' images of each vertex, a chord of its circle: at 180
+// degrees the middle ring (half and half) falls onto the axis. Dual quaternions blend the
+// rotations themselves (90 degrees for the middle ring), so the ring keeps its radius. Two
+// meshes of alternate stripes in two colours make the twist visible in a picture too.
+constexpr float tube_radius = 0.3f;
+constexpr int tube_rings = 41;  // ring 20 is the middle, y = 0
+constexpr int tube_sectors = 24;
+
+animation::Model candy_wrapper() {
+    animation::Model model;
+    model.source = "candy_wrapper";
+    animation::Transform root, twist;
+    root.translation = {0, -1, 0};
+    twist.translation = {0, 1, 0};  // the middle, from the root
+    model.skeleton = animation::Skeleton({"root", "twist"}, {animation::Skeleton::no_parent, 0}, {root, twist});
+    model.materials.resize(2);
+    model.materials[0].name = "orange";
+    model.materials[0].base_color = {0.95f, 0.42f, 0.08f, 1.0f};
+    model.materials[1].name = "cream";
+    model.materials[1].base_color = {0.92f, 0.88f, 0.78f, 1.0f};
+    for (int stripe = 0; stripe < 2; ++stripe) {
+        animation::SkinnedMesh mesh;
+        mesh.name = stripe ? "odd stripes" : "even stripes";
+        mesh.material = stripe;
+        mesh.joints = {0, 1};
+        // Bind pose: the root at y = -1, the twist joint at the origin.
+        mesh.inverse_bind = {glm::translate(glm::mat4(1.0f), {0, 1, 0}), glm::mat4(1.0f)};
+        for (int sector = stripe; sector < tube_sectors; sector += 2) {
+            const auto base = std::uint32_t(mesh.positions.size());
+            for (int ring = 0; ring < tube_rings; ++ring) {
+                const float y = -1.0f + 2.0f * float(ring) / float(tube_rings - 1);
+                const float t = glm::clamp(y + 0.5f, 0.0f, 1.0f);
+                const float w = t * t * (3.0f - 2.0f * t);  // the twist joint's weight
+                for (int side = 0; side < 2; ++side) {
+                    const float a = 2.0f * 3.14159265f * float(sector + side) / float(tube_sectors);
+                    const glm::vec3 out(std::cos(a), 0.0f, std::sin(a));
+                    mesh.positions.push_back(out * tube_radius + glm::vec3(0, y, 0));
+                    mesh.normals.push_back(out);
+                    mesh.uvs.emplace_back(0.0f);
+                    // Largest weight first, as imported meshes have them.
+                    if (w >= 0.5f) {
+                        mesh.joint_slots.emplace_back(1, 0, 0, 0);
+                        mesh.weights.emplace_back(w, 1.0f - w, 0.0f, 0.0f);
+                    } else {
+                        mesh.joint_slots.emplace_back(0, 1, 0, 0);
+                        mesh.weights.emplace_back(1.0f - w, w, 0.0f, 0.0f);
+                    }
+                }
+            }
+            // Counter-clockwise seen from outside.
+            for (std::uint32_t ring = 0; ring + 1 < std::uint32_t(tube_rings); ++ring) {
+                const std::uint32_t a = base + 2 * ring, b = a + 1, c = a + 2, d = a + 3;
+                mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
+            }
+        }
+        model.meshes.push_back(std::move(mesh));
+    }
+    return model;
+}
+
+// The joints' model matrices with the twist joint turned by `degrees` about the tube's axis.
+std::vector<glm::mat4> twisted(float degrees) {
+    const glm::mat4 root = glm::translate(glm::mat4(1.0f), {0, -1, 0});
+    return {root, root * glm::translate(glm::mat4(1.0f), {0, 1, 0}) *
+                      glm::mat4_cast(glm::angleAxis(glm::radians(degrees), glm::vec3(0, 1, 0)))};
+}
+
+// Smallest and largest distance from the axis of the middle ring's skinned vertices.
+struct Radii {
+    float min = std::numeric_limits<float>::max(), max = 0.0f;
+};
+Radii middle_ring(const animation::SkinnedMesh& mesh, std::span<const glm::vec3> skinned) {
+    Radii r;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        if (mesh.positions[v].y != 0.0f) continue;
+        const float d = glm::length(glm::vec2(skinned[v].x, skinned[v].z));
+        r.min = std::min(r.min, d);
+        r.max = std::max(r.max, d);
+    }
+    return r;
+}
+
+// What each method must do to the middle ring: linear's chord, |cos(angle / 2)| of the radius
+// (0.707 at 90 degrees, 0 at 180), dual quaternions' full radius; both within 2% of it.
+void expect_middle_ring(const Radii& r, animation::SkinningMethod method, float degrees, const std::string& where) {
+    const float expected = method == animation::SkinningMethod::linear
+                               ? tube_radius * std::abs(std::cos(glm::radians(degrees) * 0.5f))
+                               : tube_radius;
+    const float tolerance = 0.02f * tube_radius;
+    EXPECT_NEAR(r.min, expected, tolerance) << where;
+    EXPECT_NEAR(r.max, expected, tolerance) << where;
+}
+
+TEST(CandyWrapper, LinearCollapsesTheTwistedMiddleDualQuaternionsKeepIt) {
+    const animation::Model model = candy_wrapper();
+    ASSERT_EQ(model.meshes.size(), 2u);
+    for (const float degrees : {90.0f, 180.0f}) {
+        const std::vector<glm::mat4> joints = twisted(degrees);
+        for (const auto method : {animation::SkinningMethod::linear, animation::SkinningMethod::dual_quaternion})
+            for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+                const CpuSkinned cpu = cpu_skin(model.meshes[m], joints, method);
+                expect_middle_ring(middle_ring(model.meshes[m], cpu.positions), method, degrees,
+                                   "CPU, " + std::string(method_name(method)) + ", " + std::to_string(degrees) + " degrees");
+            }
+    }
+
+    for (const auto api : {engine::Api::gl33, engine::Api::gles30}) {
+        engine::ContextDesc desc;
+        desc.api = api;
+        auto context = platform::create_headless_context(desc);
+        const engine::ShaderLibrary shaders;
+        const engine::SkinnedModel linear(*context, model, animation::SkinningMethod::linear);
+        const engine::SkinnedModel dq(*context, model, animation::SkinningMethod::dual_quaternion);
+        auto linear_palettes = engine::make_palettes(model, animation::SkinningMethod::linear);
+        auto dq_palettes = engine::make_palettes(model, animation::SkinningMethod::dual_quaternion);
+
+        // On the GPU, captured by transform feedback: the same radii.
+        {
+            engine::RenderTarget target(4, 4);
+            target.bind();
+            for (const float degrees : {90.0f, 180.0f}) {
+                const std::vector<glm::mat4> joints = twisted(degrees);
+                for (const engine::SkinnedModel* gpu : {&linear, &dq}) {
+                    auto& palettes = gpu == &linear ? linear_palettes : dq_palettes;
+                    engine::compute_palettes(model, joints, palettes);
+                    const tooling::SkinningCapture capture(shaders, api, *gpu);
+                    for (std::size_t m = 0; m < model.meshes.size(); ++m) {
+                        const auto skinned = capture.skin(palettes, m);
+                        expect_middle_ring(middle_ring(model.meshes[m], skinned.positions), gpu->method(), degrees,
+                                           "GPU " + std::string(engine::api_name(api)) + ", " +
+                                               method_name(gpu->method()) + ", " + std::to_string(degrees) + " degrees");
+                        // The renderer's box for the method holds what the GPU drew.
+                        const animation::Aabb box = animation::skinned_bounds(gpu->parts()[m].slot_bounds,
+                                                                              palettes.meshes[m], palettes.method);
+                        for (const glm::vec3& p : skinned.positions)
+                            ASSERT_TRUE(glm::all(glm::greaterThanEqual(p, box.min)) && glm::all(glm::lessThanEqual(p, box.max)))
+                                << method_name(gpu->method()) << " vertex outside its box";
+                    }
+                }
+            }
+        }
+
+        // Side by side at 180 degrees, linear on the left, dual quaternions on the right, lit, seen
+        // from a little above so the pinch shows.
+        const std::vector<glm::mat4> joints = twisted(180.0f);
+        engine::compute_palettes(model, joints, linear_palettes);
+        engine::compute_palettes(model, joints, dq_palettes);
+        constexpr int width = 480, height = 360;
+        const glm::vec3 left(-0.6f, 0, 0), right(0.6f, 0, 0);
+        engine::Camera camera;
+        camera.position = {0.0f, 1.1f, 3.6f};
+        camera.target = {0.0f, 0.0f, 0.0f};
+        camera.near_plane = 0.5f;
+        camera.far_plane = 10.0f;
+        const glm::vec4 background{0.16f, 0.17f, 0.2f, 1.0f};
+        renderer::FrameRenderer frame(*context, shaders, {.cascades = 0}, {.clear_color = background});
+        const renderer::Character characters[] = {
+            {&linear, &linear_palettes, glm::translate(glm::mat4(1.0f), left)},
+            {&dq, &dq_palettes, glm::translate(glm::mat4(1.0f), right)},
+        };
+        engine::RenderTarget target(width, height);
+        target.bind();
+        renderer::Light light;
+        light.position = {-2.0f, 3.0f, 5.0f};
+        frame.render({.camera = camera, .light = light, .width = width, .height = height, .characters = characters});
+        const raster::Image image = target.read();
+
+        // In the picture: the tube's width at the middle's row against its width near the top,
+        // each tube in its half of the frame.
+        const glm::mat4 view_projection = camera.view_projection(float(width) / float(height));
+        const auto row_of = [&](const glm::vec3& p) {
+            const glm::vec4 clip = view_projection * glm::vec4(p, 1.0f);
+            return int((0.5f - 0.5f * clip.y / clip.w) * float(height));
+        };
+        const auto covered = [&](int row, int from, int to) {
+            int n = 0;
+            for (int x = from; x < to; ++x) {
+                const std::uint8_t* px = &image.rgba[(std::size_t(row) * width + std::size_t(x)) * 4];
+                n += std::abs(int(px[0]) - int(background.r * 255.0f + 0.5f)) > 8 ||
+                     std::abs(int(px[2]) - int(background.b * 255.0f + 0.5f)) > 8;
+            }
+            return n;
+        };
+        const int middle_row = row_of(left), top_row = row_of(left + glm::vec3(0, 0.8f, 0));
+        const int linear_middle = covered(middle_row, 0, width / 2), linear_top = covered(top_row, 0, width / 2);
+        const int dq_middle = covered(middle_row, width / 2, width), dq_top = covered(top_row, width / 2, width);
+        EXPECT_GT(linear_top, 40) << "the tube is in the frame";
+        EXPECT_LT(linear_middle, linear_top / 3) << engine::api_name(api) << ": linear's middle is pinched";
+        EXPECT_GT(dq_middle, dq_top * 9 / 10) << engine::api_name(api) << ": the dual-quaternion tube keeps its width";
+
+        // Labelled below the tubes (after the measuring), for the picture in docs/images.
+        raster::Image labelled = image;
+        const raster::Color ink{220, 220, 225, 255};
+        for (const auto& [text, x] : {std::pair{"linear blend", width / 4}, std::pair{"dual quaternions", 3 * width / 4}})
+            raster::draw_text(labelled, x - raster::text_width(text, 2) / 2, height - 36, text, ink, 2);
+        std::filesystem::create_directories(SINEW_TEST_OUT);
+        engine::save_image(labelled, std::string(SINEW_TEST_OUT) + "/candy_wrapper_" + std::string(engine::api_name(api)) + ".png");
+        EXPECT_EQ(context->error_count(), 0);
+    }
+}
+
+// Palettes that do not suit the model they are drawn with (made for the other method, or for
+// another model) are one sinew::Error line wherever they are drawn, before anything is drawn
+// with them: the frame renderer, draw_with, the capture.
+TEST(CandyWrapper, PalettesThatDoNotSuitTheModelAreOneClearError) {
+    engine::ContextDesc desc;
+    desc.api = engine::Api::gl33;
+    auto context = platform::create_headless_context(desc);
+    const engine::ShaderLibrary shaders;
+    const animation::Model model = candy_wrapper(), other = demo::make_character();
+    const engine::SkinnedModel dq(*context, model, animation::SkinningMethod::dual_quaternion);
+    auto linear_palettes = engine::make_palettes(model);
+    auto other_palettes = engine::make_palettes(other, animation::SkinningMethod::dual_quaternion);
+    engine::compute_palettes(model, twisted(90.0f), linear_palettes);
+    engine::RenderTarget target(16, 16);
+    target.bind();
+    renderer::FrameRenderer frame(*context, shaders, {.cascades = 2, .resolution = 256});
+    const tooling::SkinningCapture capture(shaders, engine::Api::gl33, dq);
+    const engine::Program flat = engine::build_program(shaders, engine::Api::gl33,
+                                                       {"skinned.vert", "color.frag", dq.skinning_defines()});
+    flat.use();
+    const auto refused = [](const std::function<void()>& draw, const std::string& expected) {
+        try {
+            draw();
+            ADD_FAILURE() << "accepted: " << expected;
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find(expected), std::string::npos) << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+        }
+    };
+    const std::string wrong_method =
+        "skinning: candy_wrapper: palettes made for linear skinning, the model draws with dual-quaternion";
+    const std::string wrong_model = "skinning: candy_wrapper: the palettes were made for another model";
+    for (const engine::ModelPalettes* palettes : {&linear_palettes, &other_palettes}) {
+        const std::string& expected = palettes == &linear_palettes ? wrong_method : wrong_model;
+        const renderer::Character character{&dq, palettes};
+        refused([&] { frame.render({.width = 16, .height = 16, .characters = {&character, 1}}); }, expected);
+        refused([&] { dq.draw_with(engine::SkinningUniforms(flat), *palettes, glm::mat4(1.0f)); }, expected);
+        refused([&] { (void)capture.skin(*palettes, 0); }, expected);
+    }
+    EXPECT_EQ(context->error_count(), 0);
 }
 
 }  // namespace

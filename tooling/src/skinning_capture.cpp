@@ -16,6 +16,7 @@ SkinningCapture::SkinningCapture(const engine::ShaderLibrary& shaders, engine::A
 }
 
 SkinningCapture::Skinned SkinningCapture::skin(const engine::ModelPalettes& palettes, std::size_t mesh) const {
+    model_->check(palettes);
     const auto& source = model_->model().meshes.at(mesh);
     const auto count = GLsizei(source.vertex_count());
     Skinned out;

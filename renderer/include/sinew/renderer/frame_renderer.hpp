@@ -185,8 +185,9 @@ public:
 private:
     struct Lit;
     struct Depth;
-    Lit& lit_program(int max_joints, bool shadowed);
-    Depth& depth_program(int max_joints);
+    // `skinning`: the model's SkinnedModel::skinning_defines(), empty for static meshes.
+    Lit& lit_program(const std::string& skinning, bool shadowed);
+    Depth& depth_program(const std::string& skinning);
     void depth_pass(const Frame& frame, unsigned layers);
     void lit_pass(const Frame& frame);
     void draw_skeletons(const Frame& frame, const glm::mat4& view_projection);
