@@ -13,6 +13,7 @@
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
 #include <sinew/engine/framebuffer.hpp>
+#include <sinew/engine/geometry.hpp>
 #include <sinew/engine/image.hpp>
 #include <sinew/engine/skinned_model.hpp>
 #include <sinew/import/load.hpp>
@@ -442,6 +443,78 @@ TEST(CandyWrapper, LinearCollapsesTheTwistedMiddleDualQuaternionsKeepIt) {
             raster::draw_text(labelled, x - raster::text_width(text, 2) / 2, height - 36, text, ink, 2);
         std::filesystem::create_directories(SINEW_TEST_OUT);
         engine::save_image(labelled, std::string(SINEW_TEST_OUT) + "/candy_wrapper_" + std::string(engine::api_name(api)) + ".png");
+        EXPECT_EQ(context->error_count(), 0);
+    }
+}
+
+// The shadows skin as the lit pass does: the two tubes lie along x above a ground plane, the
+// sun straight above, and the shadow each casts is measured across its width on the ground,
+// under the middle and near the end: linear's is pinched, dual quaternions' is not. (A depth
+// program that skinned dual-quaternion palettes as matrices would throw the shadow elsewhere.)
+TEST(CandyWrapper, ShadowsSkinByTheModelsMethod) {
+    const animation::Model model = candy_wrapper();
+    for (const auto api : {engine::Api::gl33, engine::Api::gles30}) {
+        engine::ContextDesc desc;
+        desc.api = api;
+        auto context = platform::create_headless_context(desc);
+        const engine::ShaderLibrary shaders;
+        const engine::SkinnedModel linear(*context, model, animation::SkinningMethod::linear);
+        const engine::SkinnedModel dq(*context, model, animation::SkinningMethod::dual_quaternion);
+        auto linear_palettes = engine::make_palettes(model, animation::SkinningMethod::linear);
+        auto dq_palettes = engine::make_palettes(model, animation::SkinningMethod::dual_quaternion);
+        engine::compute_palettes(model, twisted(180.0f), linear_palettes);
+        engine::compute_palettes(model, twisted(180.0f), dq_palettes);
+        const engine::Mesh ground = engine::upload(engine::make_plane(3.0f));
+        // Lying along x, 1.2 above the ground, one each side of x = 0.
+        const auto lying = [](float x) {
+            return glm::translate(glm::mat4(1.0f), {x, 1.2f, 0.0f}) *
+                   glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), glm::vec3(0, 0, 1));
+        };
+        const renderer::Character characters[] = {{&linear, &linear_palettes, lying(-1.3f)}, {&dq, &dq_palettes, lying(1.3f)}};
+        renderer::StaticMesh floor;
+        floor.mesh = &ground;
+        floor.bounds = {{-3, 0, -3}, {3, 0, 3}};
+        constexpr int width = 480, height = 320;
+        renderer::Frame frame;
+        frame.camera.position = {0.0f, 2.6f, 4.2f};
+        frame.camera.target = {0.0f, 0.3f, 0.0f};
+        frame.light.position = {0.0f, 20.0f, 0.0f};
+        frame.light.direction = {0.0f, -1.0f, 0.0f};
+        frame.width = width;
+        frame.height = height;
+        frame.characters = characters;
+        frame.meshes = {&floor, 1};
+        renderer::FrameRenderer renderer(*context, shaders, {.cascades = 1, .resolution = 2048});
+        engine::RenderTarget target(width, height);
+        target.bind();
+        renderer.render(frame);
+        const raster::Image image = target.read();
+        std::filesystem::create_directories(SINEW_TEST_OUT);
+        engine::save_image(image, std::string(SINEW_TEST_OUT) + "/candy_wrapper_shadows_" + std::string(engine::api_name(api)) + ".png");
+
+        const glm::mat4 view_projection = frame.camera.view_projection(float(width) / float(height));
+        const auto luminance = [&](const glm::vec3& world) {
+            const glm::vec4 clip = view_projection * glm::vec4(world, 1.0f);
+            const int x = int((clip.x / clip.w * 0.5f + 0.5f) * float(width));
+            const int y = int((0.5f - clip.y / clip.w * 0.5f) * float(height));
+            EXPECT_TRUE(x >= 0 && y >= 0 && x < width && y < height) << "check point off screen";
+            const auto* p = image.pixel(std::clamp(x, 0, width - 1), std::clamp(y, 0, height - 1));
+            return (0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]) / 255.0f;
+        };
+        // The ground's shadowed width (in 1 cm samples across z) under a point of a tube's axis:
+        // darker than halfway from the open ground to the shadow under the tube's end.
+        const auto shadow_width = [&](float x, float end) {
+            const float open = luminance({x, 0.0f, 1.2f}), umbra = luminance({end, 0.0f, 0.0f});
+            EXPECT_GT(open - umbra, 0.2f) << engine::api_name(api) << ": the tube's end shadows the ground";
+            int shadowed = 0;
+            for (int i = -60; i <= 60; ++i) shadowed += luminance({x, 0.0f, 0.01f * float(i)}) < 0.5f * (open + umbra);
+            return shadowed;
+        };
+        const int linear_middle = shadow_width(-1.3f, -2.1f), linear_end = shadow_width(-2.1f, -2.1f);
+        const int dq_middle = shadow_width(1.3f, 2.1f), dq_end = shadow_width(2.1f, 2.1f);
+        EXPECT_GT(linear_end, 40) << engine::api_name(api) << ": the tube shadows the ground (2 r = 60 samples)";
+        EXPECT_LT(linear_middle, linear_end / 3) << engine::api_name(api) << ": linear's shadow is pinched";
+        EXPECT_GT(dq_middle, dq_end * 9 / 10) << engine::api_name(api) << ": the dual-quaternion tube's shadow keeps its width";
         EXPECT_EQ(context->error_count(), 0);
     }
 }
