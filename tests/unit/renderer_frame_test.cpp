@@ -503,7 +503,9 @@ TEST_P(Renderer, EveryKernelAndCascadeCountRendersItsShadow) {
 }
 
 // A mesh whose palette does not fit one draw of this context is refused at creation, with one
-// line that says what to do (the importer splits meshes to a palette limit).
+// line that says what to do (the importer splits meshes to a palette limit). Dual quaternions
+// take the same 3 vec4 a joint: the same limit, and a palette at the limit builds the lit and
+// the depth programs of either method.
 TEST_P(Renderer, APaletteTooLargeForTheContextIsOneError) {
     World world(GetParam());
     const int capacity = engine::palette_capacity();
@@ -522,21 +524,38 @@ TEST_P(Renderer, APaletteTooLargeForTheContextIsOneError) {
     mesh.joints.assign(std::size_t(capacity) + 1, 0);
     mesh.inverse_bind.assign(std::size_t(capacity) + 1, glm::mat4(1.0f));
     model.meshes.push_back(mesh);
-    try {
-        const engine::SkinnedModel gpu(*world.context, model);
-        ADD_FAILURE() << "a palette of " << capacity + 1 << " joints was accepted";
-    } catch (const Error& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("too_many_joints: a mesh needs " + std::to_string(capacity + 1) + " joints in one draw"),
-                  std::string::npos)
-            << what;
-        EXPECT_NE(what.find("palette limit"), std::string::npos) << what;
-        EXPECT_EQ(what.find('\n'), std::string::npos);
+    for (const auto method : {animation::SkinningMethod::linear, animation::SkinningMethod::dual_quaternion}) {
+        try {
+            const engine::SkinnedModel gpu(*world.context, model, method);
+            ADD_FAILURE() << "a palette of " << capacity + 1 << " joints was accepted";
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("too_many_joints: a mesh needs " + std::to_string(capacity + 1) + " joints in one draw"),
+                      std::string::npos)
+                << what;
+            EXPECT_NE(what.find("palette limit"), std::string::npos) << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos);
+        }
     }
-    // One joint fewer fits.
+    // One joint fewer fits, and draws by either method. Without shadows: the shadowed lit
+    // program's other uniforms take more than the 16 vectors palette_capacity() leaves them, so
+    // at the very limit it fails to link, for either method (a limit of palette_capacity(),
+    // not of the method).
     model.meshes[0].joints.pop_back();
     model.meshes[0].inverse_bind.pop_back();
-    EXPECT_NO_THROW(engine::SkinnedModel(*world.context, model));
+    renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 0});
+    for (const auto method : {animation::SkinningMethod::linear, animation::SkinningMethod::dual_quaternion}) {
+        std::unique_ptr<engine::SkinnedModel> gpu;
+        ASSERT_NO_THROW(gpu = std::make_unique<engine::SkinnedModel>(*world.context, model, method));
+        auto palettes = engine::make_palettes(model, method);
+        const glm::mat4 joint(1.0f);
+        engine::compute_palettes(model, {&joint, 1}, palettes);
+        const renderer::Character character{gpu.get(), &palettes};
+        renderer::Frame frame = world.frame;
+        frame.characters = {&character, 1};
+        world.target.bind();
+        EXPECT_NO_THROW(r.render(frame));
+    }
     EXPECT_EQ(world.context->check_errors("palette capacity"), 0);
 }
 
