@@ -1,5 +1,6 @@
 // Headless frame time on llvmpipe for 1, 10 and 50 demo characters at 1280x720, with the CPU
-// animation work and the palette upload timed separately.
+// animation work and the palette upload timed separately, skinned by linear blend (dq:0) and by
+// dual quaternions (dq:1) in the same run, so their ratio is measured under the same load.
 //
 // Each frame: every character samples its clip (its own phase), runs local-to-model and its
 // palette; then the library's frame renderer draws every character (no shadows), each with one
@@ -46,16 +47,16 @@ struct Crowd {
     std::vector<glm::mat4> worlds;
     std::vector<float> phases;
 
-    explicit Crowd(int count) {
+    Crowd(int count, animation::SkinningMethod method) {
         context = platform::create_headless_context({});
-        gpu = std::make_unique<engine::SkinnedModel>(*context, model);
+        gpu = std::make_unique<engine::SkinnedModel>(*context, model, method);
         frame = std::make_unique<renderer::FrameRenderer>(*context, shaders, renderer::ShadowSettings{.cascades = 0},
                                                           renderer::View{.clear_color = {0.5f, 0.6f, 0.7f, 1.0f}});
         upload_program = engine::build_program(shaders, context->api(), {"skinned.vert", "lit.frag", gpu->skinning_defines()});
         target = std::make_unique<engine::RenderTarget>(1280, 720);
         for (int i = 0; i < count; ++i) {
             animators.emplace_back(model);
-            palettes.push_back(engine::make_palettes(model));
+            palettes.push_back(engine::make_palettes(model, method));
             // A grid of 10 a row, 1.2 apart, facing the camera.
             const float x = float(i % 10) * 1.2f - 5.4f, z = -float(i / 10) * 1.5f;
             worlds.push_back(glm::translate(glm::mat4(1.0f), {x, 0.0f, z}));
@@ -66,7 +67,7 @@ struct Crowd {
 
 void BM_CrowdFrame(benchmark::State& state) {
     const int count = int(state.range(0));
-    Crowd crowd(count);
+    Crowd crowd(count, state.range(1) ? animation::SkinningMethod::dual_quaternion : animation::SkinningMethod::linear);
     engine::Camera camera;
     camera.position = {0.0f, 3.0f, 9.0f};
     camera.target = {0.0f, 0.9f, -3.0f};
@@ -116,7 +117,11 @@ void BM_CrowdFrame(benchmark::State& state) {
     if (crowd.context->check_errors("bench") > 0) state.SkipWithError("GL errors");
 }
 
-BENCHMARK(BM_CrowdFrame)->Arg(1)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CrowdFrame)
+    ->ArgNames({"characters", "dq"})
+    ->ArgsProduct({{1, 10, 50}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
