@@ -148,18 +148,26 @@ class Renderer : public ::testing::TestWithParam<engine::Api> {};
 TEST_P(Renderer, AllocatesNothingPerFrameOnceWarm) {
     World world(GetParam());
     renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 4, .resolution = 512}, {.skeleton = true});
-    renderer::Character hero = world.pose(0.0f);
-    world.frame.characters = {&hero, 1};
+    // The hero twice: skinned by linear blend and, beside it, by dual quaternions.
+    const engine::SkinnedModel dq(*world.context, world.hero, animation::SkinningMethod::dual_quaternion);
+    auto dq_palettes = engine::make_palettes(world.hero, animation::SkinningMethod::dual_quaternion);
+    renderer::Character heroes[2];
+    const auto pose = [&](float t) {
+        heroes[0] = world.pose(t);
+        engine::compute_palettes(world.hero, world.animator.models(), dq_palettes);
+        heroes[1] = {&dq, &dq_palettes, glm::translate(glm::mat4(1.0f), {-1.2f, 0.0f, 0.0f})};
+    };
+    world.frame.characters = heroes;
     // The first frames meet every program variant and grow the footprint lists; llvmpipe also
     // JIT-compiles rasterizer variants (with LLVM, in C++) over its first ten frames or so.
     for (int i = 0; i < 15; ++i) {
-        hero = world.pose(float(i) / 30.0f);
+        pose(float(i) / 30.0f);
         world.draw(r);
     }
     allocations = 0;
     counting = true;
     for (int i = 15; i < 35; ++i) {
-        hero = world.pose(float(i) / 30.0f);  // the game's part of the frame: animation, palettes
+        pose(float(i) / 30.0f);  // the game's part of the frame: animation, palettes
         world.target.bind();
         r.render(world.frame);
     }
@@ -207,6 +215,16 @@ TEST_P(Renderer, CompilesEachVariantOnceAndRebuildsOnlyWhatChanged) {
     EXPECT_EQ(r.programs_built(), 10);
     EXPECT_EQ(r.shadow_maps()->layers(), 5);
     EXPECT_EQ(r.cascades().count, 5);
+    // A character skinned by dual quaternions: its own lit and depth programs, once.
+    const engine::SkinnedModel dq(*world.context, world.hero, animation::SkinningMethod::dual_quaternion);
+    auto dq_palettes = engine::make_palettes(world.hero, animation::SkinningMethod::dual_quaternion);
+    engine::compute_palettes(world.hero, world.animator.models(), dq_palettes);
+    const renderer::Character both[] = {hero, {&dq, &dq_palettes}};
+    world.frame.characters = both;
+    world.draw(r);
+    EXPECT_EQ(r.programs_built(), 12);
+    world.draw(r);
+    EXPECT_EQ(r.programs_built(), 12);
     EXPECT_EQ(world.context->check_errors("rebuilds"), 0);
 }
 

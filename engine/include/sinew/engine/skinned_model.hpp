@@ -96,9 +96,10 @@ public:
 
     // Draws every mesh with the bound program (which includes skinning.glsl), setting uModel
     // and uploading each mesh's palette to uPalette: the depth passes, and games with their own
-    // shaders. Throws sinew::Error when the palettes do not suit the model (check()). With cull_closed, the back faces of closed meshes are culled (front faces
-    // counter-clockwise, flipped when `world` mirrors), then face culling is left off (GL_BACK,
-    // GL_CCW). Returns the meshes drawn (those with a palette).
+    // shaders. Throws sinew::Error when the palettes do not suit the model (check()). With
+    // cull_closed, the back faces of closed meshes are culled (front faces counter-clockwise,
+    // flipped when `world` mirrors), then face culling is left off (GL_BACK, GL_CCW). Returns
+    // the meshes drawn (those with a palette).
     int draw_with(const SkinningUniforms& uniforms, const ModelPalettes& palettes, const glm::mat4& world,
                   bool cull_closed = false) const;
     // Does mesh i enclose a volume (animation::encloses_volume)?
