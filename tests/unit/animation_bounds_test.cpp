@@ -139,6 +139,54 @@ TEST(Bounds, SkinnedBoundsHoldForArbitraryPalettes) {
     EXPECT_TRUE(slot_bounds(mesh).back().empty());
 }
 
+// Dual quaternions: a blended vertex swings out of the linear box (the candy wrapper keeps its
+// radius where linear blend pinches it), so skinned_bounds grows the DQ box. Random rigid motions
+// turning up to 180 degrees apart, two influences a vertex: every DQ-skinned vertex inside,
+// where the linear box of the same palette leaves some out.
+TEST(Bounds, DualQuaternionBoundsHoldTwoInfluenceBlends) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    SkinnedMesh mesh;
+    const int slot_count = 4;
+    mesh.joints.resize(slot_count);
+    for (int v = 0; v < 2000; ++v) {
+        mesh.positions.push_back({u(rng), u(rng), u(rng)});
+        const float w = 0.5f + 0.5f * u(rng);
+        const auto a = std::uint16_t(rng() % slot_count), b = std::uint16_t((a + 1 + rng() % (slot_count - 1)) % slot_count);
+        mesh.joint_slots.push_back({a, b, 0, 0});
+        mesh.weights.push_back({w, 1.0f - w, 0.0f, 0.0f});
+    }
+    const std::vector<Aabb> slots = slot_bounds(mesh);
+    std::vector<DualQuat> dqs(slot_count);
+    std::vector<AffineRows> rows(slot_count), linear_rows(slot_count);
+    std::vector<glm::vec3> skinned(mesh.positions.size());
+    int outside_linear = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+        for (int s = 0; s < slot_count; ++s) {
+            const glm::mat4 m = glm::translate(glm::mat4(1.0f), {u(rng), u(rng), u(rng)}) *
+                                glm::mat4_cast(glm::angleAxis(3.14159f * u(rng), glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + 0.01f)));
+            dqs[std::size_t(s)] = to_dual_quaternion(m);
+            rows[std::size_t(s)] = to_rows(dqs[std::size_t(s)]);
+            linear_rows[std::size_t(s)] = to_rows(m);
+        }
+        SkinningJob job;
+        job.method = SkinningMethod::dual_quaternion;
+        job.dual_quaternions = dqs;
+        job.joint_slots = mesh.joint_slots;
+        job.weights = mesh.weights;
+        job.positions = mesh.positions;
+        job.out_positions = skinned;
+        ASSERT_TRUE(job.run());
+        const Aabb box = skinned_bounds(slots, rows, SkinningMethod::dual_quaternion);
+        const Aabb linear_box = skinned_bounds(slots, linear_rows);
+        for (const glm::vec3& p : skinned) {
+            ASSERT_TRUE(inside(box, p, 1e-4f)) << trial;
+            outside_linear += !inside(linear_box, p, 1e-4f);
+        }
+    }
+    EXPECT_GT(outside_linear, 0) << "the linear box would have held every DQ vertex: the test proves nothing";
+}
+
 // A unit cube as 8 shared corners (bit 0: x, bit 1: y, bit 2: z), or 24 with each face's own
 // copies (as a mesh with per-face normals has), counter-clockwise seen from outside.
 std::vector<glm::vec3> cube_corners() {
