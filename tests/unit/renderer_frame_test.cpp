@@ -98,18 +98,26 @@ class Renderer : public ::testing::TestWithParam<engine::Api> {};
 TEST_P(Renderer, AllocatesNothingPerFrameOnceWarm) {
     World world(GetParam());
     renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 4, .resolution = 512}, {.skeleton = true});
-    renderer::Character hero = world.pose(0.0f);
-    world.frame.characters = {&hero, 1};
+    // The hero twice: skinned by linear blend and, beside it, by dual quaternions.
+    const engine::SkinnedModel dq(*world.context, world.hero, animation::SkinningMethod::dual_quaternion);
+    auto dq_palettes = engine::make_palettes(world.hero, animation::SkinningMethod::dual_quaternion);
+    renderer::Character heroes[2];
+    const auto pose = [&](float t) {
+        heroes[0] = world.pose(t);
+        engine::compute_palettes(world.hero, world.animator.models(), dq_palettes);
+        heroes[1] = {&dq, &dq_palettes, glm::translate(glm::mat4(1.0f), {-1.2f, 0.0f, 0.0f})};
+    };
+    world.frame.characters = heroes;
     // The first frames meet every program variant and grow the footprint lists; llvmpipe also
     // JIT-compiles rasterizer variants (with LLVM, in C++) over its first ten frames or so.
     for (int i = 0; i < 15; ++i) {
-        hero = world.pose(float(i) / 30.0f);
+        pose(float(i) / 30.0f);
         world.draw(r);
     }
     allocations = 0;
     counting = true;
     for (int i = 15; i < 35; ++i) {
-        hero = world.pose(float(i) / 30.0f);  // the game's part of the frame: animation, palettes
+        pose(float(i) / 30.0f);  // the game's part of the frame: animation, palettes
         world.target.bind();
         r.render(world.frame);
     }
@@ -157,6 +165,16 @@ TEST_P(Renderer, CompilesEachVariantOnceAndRebuildsOnlyWhatChanged) {
     EXPECT_EQ(r.programs_built(), 10);
     EXPECT_EQ(r.shadow_maps()->layers(), 5);
     EXPECT_EQ(r.cascades().count, 5);
+    // A character skinned by dual quaternions: its own lit and depth programs, once.
+    const engine::SkinnedModel dq(*world.context, world.hero, animation::SkinningMethod::dual_quaternion);
+    auto dq_palettes = engine::make_palettes(world.hero, animation::SkinningMethod::dual_quaternion);
+    engine::compute_palettes(world.hero, world.animator.models(), dq_palettes);
+    const renderer::Character both[] = {hero, {&dq, &dq_palettes}};
+    world.frame.characters = both;
+    world.draw(r);
+    EXPECT_EQ(r.programs_built(), 12);
+    world.draw(r);
+    EXPECT_EQ(r.programs_built(), 12);
     EXPECT_EQ(world.context->check_errors("rebuilds"), 0);
 }
 
@@ -453,7 +471,9 @@ TEST_P(Renderer, EveryKernelAndCascadeCountRendersItsShadow) {
 }
 
 // A mesh whose palette does not fit one draw of this context is refused at creation, with one
-// line that says what to do (the importer splits meshes to a palette limit).
+// line that says what to do (the importer splits meshes to a palette limit). Dual quaternions
+// take the same 3 vec4 a joint: the same limit, and a palette at the limit builds the lit and
+// the depth programs of either method.
 TEST_P(Renderer, APaletteTooLargeForTheContextIsOneError) {
     World world(GetParam());
     const int capacity = engine::palette_capacity();
@@ -472,21 +492,38 @@ TEST_P(Renderer, APaletteTooLargeForTheContextIsOneError) {
     mesh.joints.assign(std::size_t(capacity) + 1, 0);
     mesh.inverse_bind.assign(std::size_t(capacity) + 1, glm::mat4(1.0f));
     model.meshes.push_back(mesh);
-    try {
-        const engine::SkinnedModel gpu(*world.context, model);
-        ADD_FAILURE() << "a palette of " << capacity + 1 << " joints was accepted";
-    } catch (const Error& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("too_many_joints: a mesh needs " + std::to_string(capacity + 1) + " joints in one draw"),
-                  std::string::npos)
-            << what;
-        EXPECT_NE(what.find("palette limit"), std::string::npos) << what;
-        EXPECT_EQ(what.find('\n'), std::string::npos);
+    for (const auto method : {animation::SkinningMethod::linear, animation::SkinningMethod::dual_quaternion}) {
+        try {
+            const engine::SkinnedModel gpu(*world.context, model, method);
+            ADD_FAILURE() << "a palette of " << capacity + 1 << " joints was accepted";
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("too_many_joints: a mesh needs " + std::to_string(capacity + 1) + " joints in one draw"),
+                      std::string::npos)
+                << what;
+            EXPECT_NE(what.find("palette limit"), std::string::npos) << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos);
+        }
     }
-    // One joint fewer fits.
+    // One joint fewer fits, and draws by either method. Without shadows: the shadowed lit
+    // program's other uniforms take more than the 16 vectors palette_capacity() leaves them, so
+    // at the very limit it fails to link, for either method (a limit of palette_capacity(),
+    // not of the method).
     model.meshes[0].joints.pop_back();
     model.meshes[0].inverse_bind.pop_back();
-    EXPECT_NO_THROW(engine::SkinnedModel(*world.context, model));
+    renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 0});
+    for (const auto method : {animation::SkinningMethod::linear, animation::SkinningMethod::dual_quaternion}) {
+        std::unique_ptr<engine::SkinnedModel> gpu;
+        ASSERT_NO_THROW(gpu = std::make_unique<engine::SkinnedModel>(*world.context, model, method));
+        auto palettes = engine::make_palettes(model, method);
+        const glm::mat4 joint(1.0f);
+        engine::compute_palettes(model, {&joint, 1}, palettes);
+        const renderer::Character character{gpu.get(), &palettes};
+        renderer::Frame frame = world.frame;
+        frame.characters = {&character, 1};
+        world.target.bind();
+        EXPECT_NO_THROW(r.render(frame));
+    }
     EXPECT_EQ(world.context->check_errors("palette capacity"), 0);
 }
 
