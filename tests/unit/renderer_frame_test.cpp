@@ -505,14 +505,15 @@ TEST_P(Renderer, APaletteTooLargeForTheContextIsOneError) {
             EXPECT_EQ(what.find('\n'), std::string::npos);
         }
     }
-    // One joint fewer fits, and draws by either method. Without shadows: the shadowed lit
-    // program's other uniforms take more than the 16 vectors palette_capacity() leaves them, so
-    // at the very limit it fails to link, for either method (a limit of palette_capacity(),
-    // not of the method).
+    // One joint fewer fits, and draws by either method, with the lit program at its largest
+    // (every cascade) and without shadows: the reserve palette_capacity() leaves covers the
+    // program's other uniforms.
     model.meshes[0].joints.pop_back();
     model.meshes[0].inverse_bind.pop_back();
-    renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 0});
+    for (const int cascades : {0, shadows::max_cascades})
     for (const auto method : {animation::SkinningMethod::linear, animation::SkinningMethod::dual_quaternion}) {
+        SCOPED_TRACE(std::to_string(cascades) + " cascades");
+        renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = cascades});
         std::unique_ptr<engine::SkinnedModel> gpu;
         ASSERT_NO_THROW(gpu = std::make_unique<engine::SkinnedModel>(*world.context, model, method));
         auto palettes = engine::make_palettes(model, method);

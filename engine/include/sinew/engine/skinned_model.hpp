@@ -39,8 +39,11 @@ Mesh upload_skinned(const animation::SkinnedMesh& mesh);
 
 // How many joints one draw's palette may hold in the current context: the vertex stage's
 // uniform vectors (GL_MAX_VERTEX_UNIFORM_COMPONENTS / 4) less `reserved_vectors` for the
-// other uniforms, 3 vectors a joint. Import splits meshes to this (import::Options).
-int palette_capacity(int reserved_vectors = 16);
+// other uniforms, 3 vectors a joint. Import splits meshes to this (import::Options). The
+// default reserve covers the renderer's lit program at its largest: the matrices (12 vectors),
+// 8 cascades' scales, offsets and normal offsets (24), the light space and direction (5) and
+// the single shadow light (8) are 49 vectors.
+int palette_capacity(int reserved_vectors = 64);
 
 // One glUniform4fv for the whole palette.
 void upload_palette(std::int32_t location, std::span<const animation::AffineRows> rows);
