@@ -42,8 +42,9 @@ private:
 // Wraps a time in seconds onto [0, duration] the way SamplingJob does.
 float wrap_time(float seconds, float duration, Wrap wrap);
 
-// Samples `clip` (or `compressed`: exactly one of the two is set) at `time` seconds. Joints whose track has no keys take the component from
-// `rest` (usually Skeleton::rest(), or identity transforms for an additive clip).
+// Samples `clip` (or `compressed`: exactly one of the two is set) at `time` seconds. Joints
+// whose track has no keys take the component from `rest` (usually Skeleton::rest(), or
+// identity transforms for an additive clip).
 // Clamped at both ends of each track: before the first key its value, after the last key its.
 // No allocation, no throw.
 struct SamplingJob {
