@@ -3,6 +3,11 @@ include(GoogleTest)
 
 set(SINEW_ASSIMP_MODELS /usr/share/assimp/models CACHE PATH "assimp-testmodels folder")
 
+# The modules whose tests make no GL context: under the sanitizers they run with LeakSanitizer
+# (scripts/test turns it off for the rest: every process that loads Mesa's llvmpipe through glvnd
+# ends with 112 bytes it cannot name, the driver being unloaded first).
+set(sinew_leak_checked animation import raster engine cli)
+
 # One GoogleTest binary per module, from the files named <module>_*.cpp in tests/unit/. The
 # renderer module holds the tests that need a GL context of the engine, the renderer and adoption.
 function(sinew_unit_test module)
@@ -16,7 +21,12 @@ function(sinew_unit_test module)
     SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SINEW_ASSIMP_MODELS="${SINEW_ASSIMP_MODELS}"
     SINEW_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
-  gtest_discover_tests(${module}_tests TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  set(properties LABELS unit)
+  if(SINEW_SANITIZE AND module IN_LIST sinew_leak_checked)
+    # Appended to the ASAN_OPTIONS the run sets; the last setting of an option wins.
+    list(APPEND properties ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=1")
+  endif()
+  gtest_discover_tests(${module}_tests TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 sinew_unit_test(animation sinew::animation sinew::demo)
