@@ -50,6 +50,12 @@ std::vector<Aabb> slot_bounds(const SkinnedMesh& mesh) {
             const std::size_t slot = mesh.joint_slots[v][k];
             if (mesh.weights[v][k] > 0.0f && slot < slots.size()) slots[slot].add(mesh.positions[v]);
         }
+    // A vertex with more influences moves with all of them (CPU skinning of the wide arrays).
+    const std::size_t k = std::size_t(std::max(mesh.wide_influences, 0));
+    for (std::size_t i = 0; k && i < std::min(mesh.wide_weights.size(), mesh.wide_joint_slots.size()); ++i) {
+        const std::size_t slot = mesh.wide_joint_slots[i];
+        if (mesh.wide_weights[i] > 0.0f && slot < slots.size() && i / k < mesh.positions.size()) slots[slot].add(mesh.positions[i / k]);
+    }
     return slots;
 }
 

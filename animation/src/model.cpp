@@ -6,6 +6,14 @@ namespace sinew::animation {
 
 int SkinnedMesh::max_influences() const {
     int most = 0;
+    if (wide_influences > 0) {
+        const std::size_t k = std::size_t(wide_influences);
+        for (std::size_t v = 0; v + k <= wide_weights.size(); v += k)
+            most = std::max(most, int(std::count_if(wide_weights.begin() + std::ptrdiff_t(v),
+                                                    wide_weights.begin() + std::ptrdiff_t(v + k),
+                                                    [](float w) { return w > 0.0f; })));
+        return most;
+    }
     for (const glm::vec4& w : weights) {
         int n = int(w.x > 0.0f) + int(w.y > 0.0f) + int(w.z > 0.0f) + int(w.w > 0.0f);
         most = std::max(most, n);

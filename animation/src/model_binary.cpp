@@ -150,6 +150,9 @@ std::vector<std::uint8_t> to_bytes(const Model& model) {
         w.array(m.indices);
         w.array(m.joints);
         w.array(m.inverse_bind);
+        w.put(std::int32_t(m.wide_influences));
+        w.array(m.wide_joint_slots);
+        w.array(m.wide_weights);
     }
 
     w.put(std::uint32_t(model.materials.size()));
@@ -256,6 +259,9 @@ Model model_from_bytes(std::span<const std::uint8_t> bytes, const std::string& w
             m.indices = r.array<std::uint32_t>("indices");
             m.joints = r.array<std::uint16_t>("palette joints");
             m.inverse_bind = r.array<glm::mat4>("palette inverse binds");
+            m.wide_influences = r.get<std::int32_t>("wide influences");
+            m.wide_joint_slots = r.array<std::uint16_t>("wide joint slots");
+            m.wide_weights = r.array<float>("wide weights");
             const std::string mesh = "mesh " + std::to_string(i);
             const std::size_t n = m.positions.size();
             if (m.node < 0 || std::size_t(m.node) >= model.skeleton.size()) r.fail(mesh + ": node " + std::to_string(m.node) + " is not a joint");
@@ -272,8 +278,18 @@ Model model_from_bytes(std::span<const std::uint8_t> bytes, const std::string& w
                     if (slots[k] >= std::max<std::size_t>(m.joints.size(), 1))
                         r.fail(mesh + ": palette slot " + std::to_string(slots[k]) + " is past its " +
                                std::to_string(m.joints.size()) + " joints");
+            const std::size_t wide = m.wide_influences == 0 ? 0 : std::size_t(m.wide_influences) * n;
+            if ((m.wide_influences != 0 && (m.wide_influences < 5 || m.wide_influences > 8)) ||
+                m.wide_joint_slots.size() != wide || m.wide_weights.size() != wide)
+                r.fail(mesh + ": wide influences " + std::to_string(m.wide_influences) + " with " +
+                       std::to_string(m.wide_joint_slots.size()) + " slots and " + std::to_string(m.wide_weights.size()) +
+                       " weights for " + std::to_string(n) + " vertices");
+            for (std::uint16_t slot : m.wide_joint_slots)
+                if (slot >= std::max<std::size_t>(m.joints.size(), 1))
+                    r.fail(mesh + ": palette slot " + std::to_string(slot) + " is past its " +
+                           std::to_string(m.joints.size()) + " joints");
             if (!finite_all(m.positions) || !finite_all(m.normals) || !finite_all(m.uvs) || !finite_all(m.weights) ||
-                !finite_all(m.inverse_bind))
+                !finite_all(m.wide_weights) || !finite_all(m.inverse_bind))
                 r.fail(mesh + ": a value is not finite");
             model.meshes.push_back(std::move(m));
         }

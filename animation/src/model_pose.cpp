@@ -45,6 +45,18 @@ std::vector<PosedMesh> pose_model(const Model& model, std::span<const glm::mat4>
         out[m].normals.resize(mesh.vertex_count());
         SkinningJob skinning{method, palette, dqs, mesh.joint_slots, mesh.weights, mesh.positions,
                              mesh.normals, out[m].positions, out[m].normals};
+        if (mesh.wide_influences > 0) {
+            // Every influence the import kept (the 4-influence arrays are the GPU's).
+            SkinningStreams& s = skinning.streams;
+            s.vertex_count = mesh.vertex_count();
+            s.influences = mesh.wide_influences;
+            s.joint_slots = mesh.wide_joint_slots.data();
+            s.weights = mesh.wide_weights.data();
+            s.positions = &mesh.positions[0].x;
+            s.normals = &mesh.normals[0].x;
+            s.out_positions = &out[m].positions[0].x;
+            s.out_normals = &out[m].normals[0].x;
+        }
         if (!skinning.validate() || !skinning.run()) throw Error("pose: mesh '" + mesh.name + "': skinning failed");
     }
     return out;

@@ -16,13 +16,15 @@ namespace sinew::viewer {
 int info_command(cli::Args& args) {
     const bool demo = args.flag("--demo");
     const auto max_palette = args.value("--max-palette");
+    const auto influences = args.value("--influences");
     auto path = args.positional();
     args.finish();
     if (demo && path) throw Error("give a MODEL file or --demo, not both");
     if (!demo && !path) throw Error("needs a model file or --demo: sinew info (MODEL | --demo)");
-    if (demo && max_palette) throw Error("--max-palette: only for a MODEL file");
+    if (demo && (max_palette || influences)) throw Error(std::string(max_palette ? "--max-palette" : "--influences") + ": only for a MODEL file");
     import::Options options;
     if (max_palette) options.max_palette_joints = std::size_t(cli::parse_int("--max-palette", *max_palette, 2, 65535));
+    if (influences) options.max_influences = cli::parse_int("--influences", *influences, 1, 8);
     const animation::Model model = demo ? sinew::demo::make_character() : load_model_file(*path, options);
     const animation::Skeleton& skeleton = model.skeleton;
 

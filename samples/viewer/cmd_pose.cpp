@@ -113,10 +113,12 @@ int pose_command(cli::Args& args) {
     const auto pole_text = args.value("--pole");
     const auto retarget = args.value("--retarget");
     const auto map = args.value("--map");
+    const auto influences = args.value("--influences");
     auto path = args.positional();
     args.finish();
     if (demo && path) throw Error("give a MODEL file or --demo, not both");
     if (!demo && !path) throw Error("needs a model file or --demo: sinew pose (MODEL | --demo) --obj OUT.obj");
+    if (demo && influences) throw Error("--influences: only for a MODEL file");
     if (!obj && !joints_json) throw Error("--obj or --joints: needed (where to write the pose)");
     if (root_joint && !root_motion) throw Error("--root-joint: only with --root-motion");
     if (pole_text && !ik) throw Error("--pole: only with --ik");
@@ -141,7 +143,9 @@ int pose_command(cli::Args& args) {
     const std::optional<glm::vec3> pole =
         pole_text ? std::optional<glm::vec3>(parse_vector("--pole", *pole_text)) : std::nullopt;
 
-    animation::Model model = demo ? sinew::demo::make_character() : load_model_file(*path);
+    import::Options options;
+    if (influences) options.max_influences = cli::parse_int("--influences", *influences, 1, 8);
+    animation::Model model = demo ? sinew::demo::make_character() : load_model_file(*path, options);
     const animation::Skeleton& skeleton = model.skeleton;
     // --retarget: --clip picks SOURCE's clip, which becomes the model's only one.
     const std::string retarget_note =

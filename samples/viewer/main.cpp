@@ -26,7 +26,7 @@ constexpr Command commands[] = {
     {"compare", sinew::viewer::compare_command,
      "compare A.png B.png [--fail T] [--fail-percent P] [--hard-fail H] [--diff OUT.png]"},
     {"contact-sheet", sinew::viewer::contact_sheet_command, "contact-sheet OUT.png IMAGE... [--columns N] [--cell WIDTH]"},
-    {"info", sinew::viewer::info_command, "info (MODEL [--max-palette N] | --demo)"},
+    {"info", sinew::viewer::info_command, "info (MODEL [--max-palette N] [--influences 1..8] | --demo)"},
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
      "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
@@ -39,8 +39,8 @@ constexpr Command commands[] = {
     {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},
     {"pose", sinew::viewer::pose_command,
      "pose (MODEL | --demo) (--obj OUT.obj | --joints OUT.json)... [--clip INDEX|NAME] [--time SECONDS]\n"
-     "        [--skinning linear|dq] [--root-motion [--root-joint NAME]] [--ik JOINT=x,y,z [--pole x,y,z]]\n"
-     "        [--retarget SOURCE [--map MAP.json]]"},
+     "        [--skinning linear|dq] [--influences 1..8] [--root-motion [--root-joint NAME]]\n"
+     "        [--ik JOINT=x,y,z [--pole x,y,z]] [--retarget SOURCE [--map MAP.json]]"},
 };
 
 void print_usage(std::FILE* to) {

@@ -77,18 +77,21 @@ Obj read_obj(const std::string& path) {
 }
 
 void check_pose_command(const std::string& file, int clip, float seconds, const char* skinning,
-                        animation::SkinningMethod method) {
+                        animation::SkinningMethod method, int influences = 4) {
     const std::string path = models + "/" + file;
-    SCOPED_TRACE(path + " " + skinning);
+    SCOPED_TRACE(path + " " + skinning + " " + std::to_string(influences));
     const std::string obj_path = out_dir() + "/pose_" + skinning + ".obj";
     std::filesystem::remove(obj_path);
     int status = 0;
-    char args[64];
-    std::snprintf(args, sizeof args, " --clip %d --time %.9g --skinning %s", clip, double(seconds), skinning);
+    char args[96];
+    std::snprintf(args, sizeof args, " --clip %d --time %.9g --skinning %s --influences %d", clip, double(seconds),
+                  skinning, influences);
     const std::string out = run("pose '" + path + "' --obj '" + obj_path + "'" + args, status);
     ASSERT_EQ(status, 0) << out;
 
-    const animation::Model model = import::load(path);
+    import::Options options;
+    options.max_influences = influences;
+    const animation::Model model = import::load(path, options);
     const auto posed = animation::pose_model(model, clip, seconds, method);
     const Obj obj = read_obj(obj_path);
     ASSERT_EQ(obj.objects.size(), model.meshes.size());
@@ -130,6 +133,13 @@ TEST(PoseCommand, ObjIsPoseModelLinearAndDualQuaternion) {
     for (std::size_t m = 0; m < a.size(); ++m)
         for (std::size_t v = 0; v < a[m].positions.size(); ++v) most = std::max(most, glm::length(a[m].positions[v] - b[m].positions[v]));
     EXPECT_GT(most, 1e-4f);
+}
+
+TEST(PoseCommand, EightInfluencesSkinEveryWeightTheFileGives) {
+    // animation_with_skeleton.fbx weights vertices to up to 6 bones (ImportInfluences checks
+    // the import against Assimp's scene).
+    check_pose_command("FBX/animation_with_skeleton.fbx", 0, 0.5f, "linear", animation::SkinningMethod::linear, 8);
+    check_pose_command("FBX/animation_with_skeleton.fbx", 0, 0.5f, "dq", animation::SkinningMethod::dual_quaternion, 8);
 }
 
 TEST(InfoCommand, JointTreeClipsAndMeshesOfAKnownFile) {

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,11 +43,12 @@ struct Reference {
     Assimp::Importer importer;
     const aiScene* scene = nullptr;
 
-    explicit Reference(const std::string& path, unsigned max_palette = 64) {
+    explicit Reference(const std::string& path, unsigned max_palette = 64, int max_influences = 4) {
         // The same Assimp steps as the importer, so both see the same vertices in the same
         // order; everything after ReadFile is independent of sinew's code.
-        importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
-        importer.SetPropertyInteger(AI_CONFIG_PP_SBBC_MAX_BONES, int(std::max(max_palette - 1, 12u)));
+        importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, max_influences);
+        importer.SetPropertyInteger(AI_CONFIG_PP_SBBC_MAX_BONES,
+                                    int(std::max(max_palette - 1, 3u * unsigned(std::max(4, max_influences)))));
         importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
         scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_LimitBoneWeights |
                                             aiProcess_GenSmoothNormals | aiProcess_SplitByBoneCount |
@@ -164,11 +166,12 @@ double diagonal(const std::vector<std::vector<aiVector3D>>& meshes) {
 }
 
 // Skins with sinew at several times of every clip and compares with the reference.
-void check_against_reference(const std::string& path, unsigned max_palette = 64) {
+void check_against_reference(const std::string& path, unsigned max_palette = 64, int max_influences = 4) {
     import::Options options;
     options.max_palette_joints = max_palette;
+    options.max_influences = max_influences;
     const animation::Model model = import::load(path, options);
-    Reference reference(path, max_palette);
+    Reference reference(path, max_palette, max_influences);
     ASSERT_NE(reference.scene, nullptr) << path;
     const double diag = diagonal(reference.pose(-1, 0.0));
     ASSERT_GT(diag, 0.0);
@@ -310,6 +313,93 @@ TEST(ImportHuesitos, JointsClipsAndReference) {
     check_against_reference(path);
 }
 
+// animation_with_skeleton.fbx has 1515 of its 2464 vertices weighted to 5 or 6 bones: kept
+// whole when asked, its CPU pose matches the reference skinning all of them, while the 4
+// largest (the GPU's arrays, renormalised) land measurably elsewhere.
+TEST(ImportInfluences, EightKeepsEveryWeightOfAFileWithSix) {
+    const std::string path = models + "/FBX/animation_with_skeleton.fbx";
+    import::Options options;
+    options.max_influences = 8;
+    const animation::Model wide = import::load(path, options);
+    const animation::Model four = import::load(path);
+    ASSERT_EQ(wide.meshes.size(), four.meshes.size());
+    int widest = 0;
+    for (std::size_t m = 0; m < wide.meshes.size(); ++m) {
+        const animation::SkinnedMesh& mesh = wide.meshes[m];
+        widest = std::max(widest, mesh.max_influences());
+        EXPECT_EQ(four.meshes[m].wide_influences, 0);
+        EXPECT_LE(four.meshes[m].max_influences(), 4);
+        if (!mesh.wide_influences) continue;
+        const std::size_t k = std::size_t(mesh.wide_influences);
+        ASSERT_EQ(mesh.wide_weights.size(), k * mesh.vertex_count());
+        for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+            float sum = 0.0f;
+            for (std::size_t i = 0; i < k; ++i) {
+                sum += mesh.wide_weights[v * k + i];
+                if (i) {
+                    EXPECT_LE(mesh.wide_weights[v * k + i], mesh.wide_weights[v * k + i - 1]) << "largest first";
+                }
+            }
+            EXPECT_NEAR(sum, 1.0f, 1e-5f);
+            // The GPU's four: the same skeleton joints and weights as a 4-influence import
+            // (the palettes may number them differently: Assimp drops bones left without weights).
+            std::map<int, float> gpu, reference;
+            for (int i = 0; i < 4; ++i) {
+                if (mesh.weights[v][i] > 0.0f) gpu[mesh.joints[mesh.joint_slots[v][i]]] += mesh.weights[v][i];
+                const animation::SkinnedMesh& other = four.meshes[m];
+                if (other.weights[v][i] > 0.0f) reference[other.joints[other.joint_slots[v][i]]] += other.weights[v][i];
+            }
+            ASSERT_EQ(gpu.size(), reference.size()) << "vertex " << v;
+            for (const auto& [joint, weight] : reference) EXPECT_NEAR(gpu[joint], weight, 1e-5f) << "vertex " << v;
+        }
+    }
+    EXPECT_EQ(widest, 6);
+    check_against_reference(path, 64, 8);
+
+    // Through the child process too (the model's binary form carries the wide arrays).
+    const animation::Model isolated = import::load_isolated(path, options);
+    ASSERT_EQ(isolated.meshes.size(), wide.meshes.size());
+    for (std::size_t m = 0; m < wide.meshes.size(); ++m) {
+        EXPECT_EQ(isolated.meshes[m].wide_influences, wide.meshes[m].wide_influences);
+        EXPECT_EQ(isolated.meshes[m].wide_joint_slots, wide.meshes[m].wide_joint_slots);
+        EXPECT_EQ(isolated.meshes[m].wide_weights, wide.meshes[m].wide_weights);
+    }
+
+    // The 4 largest alone are not the file's skin: somewhere they miss by more than the
+    // reference tolerance (so the comparison above is not passing on the first four alone).
+    Reference reference(path, 64, 8);
+    ASSERT_NE(reference.scene, nullptr);
+    const double tolerance = 1e-4 * diagonal(reference.pose(-1, 0.0));
+    double worst = 0.0;
+    for (int clip = 0; clip < int(four.clips.size()); ++clip)
+        for (double f : {0.25, 0.5, 0.77}) {
+            const double t = f * std::max(double(four.clips[std::size_t(clip)].duration()), 1.0);
+            const auto mine = animation::pose_model(four, clip, float(t));
+            const auto theirs = reference.pose(clip, t);
+            for (std::size_t m = 0; m < mine.size(); ++m)
+                for (std::size_t v = 0; v < theirs[m].size(); ++v) {
+                    const glm::vec3& a = mine[m].positions[v];
+                    worst = std::max(worst, double((aiVector3D(a.x, a.y, a.z) - theirs[m][v]).Length()));
+                }
+        }
+    EXPECT_GT(worst, 10.0 * tolerance);
+}
+
+TEST(ImportInfluences, OutsideOneToEightIsRefused) {
+    for (int n : {0, 9, -1}) {
+        import::Options options;
+        options.max_influences = n;
+        try {
+            import::load(models + "/glTF2/simple_skin/simple_skin.gltf", options);
+            ADD_FAILURE() << n << " was accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("options.max_influences is " + std::to_string(n) + ", it must be 1 to 8"),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+}
+
 TEST(ImportSplit, SplitForASmallPaletteStillMatches) {
     // Testwuson.X skins one mesh with 37 bones; with 16 slots it has to be split.
     const std::string path = models + "/X/Testwuson.X";
@@ -367,16 +457,20 @@ TEST(ImportFiles, MoreFilesMatchTheReference) {
 }
 
 // The per-frame skinned box (animation::skinned_bounds, what shadow culling and footprints use)
-// holds every vertex pose_model puts out, for real files' clips; and which meshes are closed.
+// holds every vertex pose_model puts out, for real files' clips (animation_with_skeleton.fbx
+// also with its 6 influences kept); and which meshes are closed.
 TEST(ImportFiles, SkinnedBoundsHoldEveryPosedVertex) {
     int meshes = 0, closed = 0;
     for (const char* file : {"glTF2/simple_skin/simple_skin.gltf", "FBX/huesitos.fbx", "X/anim_test.x", "X/BCN_Epileptic.X",
                              "X/Testwuson.X", "FBX/animation_with_skeleton.fbx", "CSM/ThomasFechten.csm",
-                             "Collada/anims_with_full_rotations_between_keys.DAE"}) {
-        const std::string path = models + "/" + file;
+                             "Collada/anims_with_full_rotations_between_keys.DAE", "8:FBX/animation_with_skeleton.fbx"}) {
+        const bool wide = std::string_view(file).starts_with("8:");
+        const std::string path = models + "/" + (file + (wide ? 2 : 0));
         if (!std::filesystem::exists(path)) continue;
-        SCOPED_TRACE(path);
-        const animation::Model model = import::load(path);
+        SCOPED_TRACE(path + (wide ? " with 8 influences" : ""));
+        import::Options options;
+        options.max_influences = wide ? 8 : 4;
+        const animation::Model model = import::load(path, options);
         std::vector<std::vector<animation::Aabb>> slots;
         for (const auto& mesh : model.meshes) {
             slots.push_back(animation::slot_bounds(mesh));

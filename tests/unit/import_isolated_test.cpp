@@ -212,9 +212,10 @@ TEST(ModelBinary, EveryTruncationAndEveryDamagedByteIsRefused) {
         ASSERT_EQ(e.rfind("test: model data: ", 0), 0u) << "byte " << at << ": " << e;
     }
     std::vector<std::uint8_t> future = bytes;
-    future[8] = 2;
+    future[8] = std::uint8_t(animation::model_binary_version + 1);
     EXPECT_EQ(error_of([&] { return animation::model_from_bytes(future, "test"); }),
-              "test: model data: version 2, this build reads 1");
+              "test: model data: version " + std::to_string(animation::model_binary_version + 1) +
+                  ", this build reads " + std::to_string(animation::model_binary_version));
 }
 
 // The checksum is not the only guard: a payload that passes it (written by a buggy or hostile
@@ -228,4 +229,16 @@ TEST(ModelBinary, InvariantsAreCheckedBehindAGoodChecksum) {
     model.meshes[0].joint_slots[0][0] = 7;
     EXPECT_EQ(error_of([&] { return animation::model_from_bytes(animation::to_bytes(model), "test"); }),
               "test: model data: mesh 0: palette slot 7 is past its 2 joints");
+    model = import::load(models + "/glTF2/simple_skin/simple_skin.gltf");
+    model.meshes[0].wide_influences = 5;
+    model.meshes[0].wide_joint_slots.assign(5 * 10 - 1, 0);
+    model.meshes[0].wide_weights.assign(5 * 10, 0.2f);
+    EXPECT_EQ(error_of([&] { return animation::model_from_bytes(animation::to_bytes(model), "test"); }),
+              "test: model data: mesh 0: wide influences 5 with 49 slots and 50 weights for 10 vertices");
+    model.meshes[0].wide_joint_slots.assign(5 * 10, 0);
+    model.meshes[0].wide_joint_slots[13] = 2;
+    EXPECT_EQ(error_of([&] { return animation::model_from_bytes(animation::to_bytes(model), "test"); }),
+              "test: model data: mesh 0: palette slot 2 is past its 2 joints");
+    model.meshes[0].wide_joint_slots[13] = 1;
+    EXPECT_NO_THROW(animation::model_from_bytes(animation::to_bytes(model), "test"));
 }

@@ -363,7 +363,9 @@ void build_meshes(Context& c) {
                 std::int32_t slot;
                 float weight;
             };
-            std::vector<std::array<Influence, 4>> influences(n, {{{0, 0.f}, {0, 0.f}, {0, 0.f}, {0, 0.f}}});
+            const int kept = c.options.max_influences;
+            std::vector<std::array<Influence, 8>> influences(n);
+            for (auto& list : influences) list.fill({0, 0.0f});
             std::vector<std::uint8_t> counts(n, 0);
             bool bad_weight = false;
             for (unsigned b = 0; b < mesh->mNumBones; ++b) {
@@ -410,11 +412,11 @@ void build_meshes(Context& c) {
                             merged = true;
                         }
                     if (merged) continue;
-                    if (count < 4) {
+                    if (count < kept) {
                         list[count++] = {slot, vw.mWeight};
                     } else {
-                        // LimitBoneWeights already keeps 4; stay safe if it did not.
-                        auto smallest = std::min_element(list.begin(), list.end(),
+                        // LimitBoneWeights already keeps `kept`; stay safe if it did not.
+                        auto smallest = std::min_element(list.begin(), list.begin() + kept,
                                                          [](auto& a, auto& b2) { return a.weight < b2.weight; });
                         if (smallest->weight < vw.mWeight) *smallest = {slot, vw.mWeight};
                     }
@@ -423,6 +425,12 @@ void build_meshes(Context& c) {
             if (bad_weight) c.warn("mesh '" + out.name + "': weights out of range or not finite, ignored");
             out.joint_slots.resize(n);
             out.weights.resize(n);
+            const int widest = n ? int(*std::max_element(counts.begin(), counts.end())) : 0;
+            if (widest > 4) {
+                out.wide_influences = widest;
+                out.wide_joint_slots.assign(std::size_t(widest) * n, 0);
+                out.wide_weights.assign(std::size_t(widest) * n, 0.0f);
+            }
             for (unsigned v = 0; v < n; ++v) {
                 auto& list = influences[v];
                 int count = counts[v];
@@ -434,6 +442,15 @@ void build_meshes(Context& c) {
                     total = 1.0f;
                 }
                 std::sort(list.begin(), list.begin() + count, [](auto& a, auto& b2) { return a.weight > b2.weight; });
+                for (int i = 0; i < count && out.wide_influences; ++i) {
+                    out.wide_joint_slots[std::size_t(v) * std::size_t(widest) + std::size_t(i)] = std::uint16_t(list[i].slot);
+                    out.wide_weights[std::size_t(v) * std::size_t(widest) + std::size_t(i)] = list[i].weight / total;
+                }
+                // The GPU's four: the largest, renormalised.
+                if (count > 4) {
+                    count = 4;
+                    total = list[0].weight + list[1].weight + list[2].weight + list[3].weight;
+                }
                 glm::u16vec4 slots(0);
                 glm::vec4 weights(0.0f);
                 for (int i = 0; i < count; ++i) {
@@ -570,13 +587,17 @@ Model load(const std::string& path, const Options& options) {
     if (options.max_palette_joints < 2)
         throw Error("import: " + path + ": options.max_palette_joints is " +
                     std::to_string(options.max_palette_joints) + ", at least 2 are needed");
+    if (options.max_influences < 1 || options.max_influences > 8)
+        throw Error("import: " + path + ": options.max_influences is " + std::to_string(options.max_influences) +
+                    ", it must be 1 to 8");
     Assimp::Importer importer;
-    importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
+    importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, options.max_influences);
     // One slot stays free for the mesh's own node (unweighted vertices). Assimp 5.2.5's
     // SplitByBoneCount never finishes (allocating without end) when one triangle has more
-    // bones than the limit, and a triangle can have 3 x 4; below that the check after
-    // conversion refuses with the numbers instead.
-    const std::size_t split_limit = std::clamp<std::size_t>(options.max_palette_joints - 1, 12, 1 << 20);
+    // bones than the limit, and a triangle can have 3 x 4 (3 x max_influences above 4); below
+    // that the check after conversion refuses with the numbers instead.
+    const std::size_t split_limit = std::clamp<std::size_t>(options.max_palette_joints - 1,
+                                                            3 * std::size_t(std::max(4, options.max_influences)), 1 << 20);
     importer.SetPropertyInteger(AI_CONFIG_PP_SBBC_MAX_BONES, int(split_limit));
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     const unsigned flags = aiProcess_Triangulate | aiProcess_LimitBoneWeights | aiProcess_GenSmoothNormals |

@@ -21,7 +21,8 @@ namespace sinew::animation {
 //    (it is placed by global(node)); a mesh referenced by several nodes appears once per node.
 //  - Vertices of a skinned mesh with no weight use a slot for the mesh's node (identity).
 //  - A mesh split for a palette limit becomes several SkinnedMesh with their own `joints`.
-// Unused influences have weight 0 and slot 0.
+// Unused influences have weight 0 and slot 0. An import that keeps more than 4 influences
+// (import::Options::max_influences) also fills the wide arrays below.
 struct SkinnedMesh {
     std::string name;
     std::int32_t node = 0;      // skeleton joint of the node that references the mesh
@@ -34,12 +35,20 @@ struct SkinnedMesh {
     std::vector<glm::vec4> weights;         // per vertex: sum 1, largest first
     std::vector<std::uint32_t> indices;     // triangles, 3 per face
 
+    // Every influence of every vertex, when the mesh has a vertex with more than 4 and the
+    // import kept them: `wide_influences` (5..8) slots and weights per vertex, flat, largest
+    // first, summing to 1, unused ones 0. joint_slots and weights above then hold each
+    // vertex's 4 largest, renormalised: the GPU's layout. Empty (and 0) otherwise.
+    int wide_influences = 0;
+    std::vector<std::uint16_t> wide_joint_slots;
+    std::vector<float> wide_weights;
+
     std::vector<std::uint16_t> joints;      // palette slot -> skeleton joint (the remap)
     std::vector<glm::mat4> inverse_bind;    // palette slot -> inverse bind matrix
 
     std::size_t vertex_count() const { return positions.size(); }
     std::size_t triangle_count() const { return indices.size() / 3; }
-    // Largest number of non-zero weights on one vertex.
+    // Largest number of non-zero weights on one vertex (of the wide arrays when set).
     int max_influences() const;
 };
 

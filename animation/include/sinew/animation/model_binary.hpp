@@ -17,12 +17,12 @@
 
 namespace sinew::animation {
 
-inline constexpr std::uint32_t model_binary_version = 1;
+inline constexpr std::uint32_t model_binary_version = 2;  // 2: the wide influences
 
 std::vector<std::uint8_t> to_bytes(const Model& model);
 
-// Throws sinew::Error "WHERE: model data: what" (e.g. "checksum mismatch", "version 2, this
-// build reads 1", "mesh 0 index 7 is past its 3 vertices").
+// Throws sinew::Error "WHERE: model data: what" (e.g. "checksum mismatch", "version 3, this
+// build reads 2", "mesh 0 index 7 is past its 3 vertices").
 Model model_from_bytes(std::span<const std::uint8_t> bytes, const std::string& where);
 
 }  // namespace sinew::animation

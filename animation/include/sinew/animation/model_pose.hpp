@@ -15,7 +15,8 @@ struct PosedMesh {
 };
 
 // Samples clip `clip` at `seconds` (clip < 0, or a model without clips: the rest pose), runs
-// local-to-model, each mesh's palette and the skinning job. One PosedMesh per Model::meshes.
+// local-to-model, each mesh's palette and the skinning job (over a mesh's wide influences when
+// it has them). One PosedMesh per Model::meshes.
 // Throws sinew::Error for a clip index out of range.
 std::vector<PosedMesh> pose_model(const Model& model, int clip, float seconds,
                                   SkinningMethod method = SkinningMethod::linear, Wrap wrap = Wrap::loop);

@@ -19,9 +19,14 @@ struct Options {
     // Most palette slots one mesh may use (the uniform array size of the GPU path), >= 2.
     // Meshes with more bones are split by Assimp's SplitByBoneCount to limit - 1 bones (one
     // slot stays free for the mesh's own node), but never below 12 (one triangle can carry
-    // 3 x 4 bones, and Assimp does not stop on such a triangle); a mesh that still needs more
-    // than the limit is refused with the numbers.
+    // 3 x 4 bones, and Assimp does not stop on such a triangle; 3 x max_influences above 4);
+    // a mesh that still needs more than the limit is refused with the numbers.
     std::size_t max_palette_joints = 64;
+    // Most influences kept per vertex, 1..8 (Assimp's LimitBoneWeights keeps the largest).
+    // Above 4, a mesh with a vertex that has more fills SkinnedMesh's wide arrays for the CPU
+    // skinning job (pose_model uses them); its 4-influence arrays, the GPU's, keep each
+    // vertex's 4 largest, renormalised.
+    int max_influences = 4;
     MissingBoneNode missing_bone_node = MissingBoneNode::bind_pose;
     // Key times that go backwards are sorted (stably) and reported in Model::warnings; set
     // this to refuse such files instead. Equal times are always accepted (a step).
