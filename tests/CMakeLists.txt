@@ -113,6 +113,11 @@ if(TARGET sinew)
   set(SINEW_CHECK_EXTRA -DABSENT=${out}/render_refused)
   sinew_command_test(render_refused_leaves_no_folder 2 "^sinew render: import: .*no_such_file.fbx: "
     $<TARGET_FILE:sinew> render ${out}/no_such_file.fbx --out ${out}/render_refused)
+  sinew_command_test(render_bad_skinning 2 "^sinew render: --skinning: 'quat' is not linear or dq"
+    $<TARGET_FILE:sinew> render --demo --skinning quat --out ${out}/render_refused)
+  set(SINEW_CHECK_EXTRA -DABSENT=${out}/never.obj)
+  sinew_command_test(import_pose_bad_influences 2 "^sinew pose: --influences: '9' is outside 1..8"
+    $<TARGET_FILE:sinew> pose ${SINEW_ASSIMP_MODELS}/FBX/huesitos.fbx --influences 9 --obj ${out}/never.obj)
   set(SINEW_CHECK_EXTRA "")
 
   # --help on every program and subcommand: usage on stdout, exit 0, no window (no display).

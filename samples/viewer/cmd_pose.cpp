@@ -124,13 +124,7 @@ int pose_command(cli::Args& args) {
     if (pole_text && !ik) throw Error("--pole: only with --ik");
     if (map && !retarget) throw Error("--map: only with --retarget SOURCE");
     if (!std::isfinite(seconds)) throw Error("--time: not a finite number");
-    animation::SkinningMethod method;
-    if (skinning == "linear")
-        method = animation::SkinningMethod::linear;
-    else if (skinning == "dq")
-        method = animation::SkinningMethod::dual_quaternion;
-    else
-        throw Error("--skinning: '" + skinning + "' is not linear or dq");
+    const animation::SkinningMethod method = parse_skinning("--skinning", skinning);
     std::string ik_joint;
     glm::vec3 ik_target(0.0f);
     if (ik) {

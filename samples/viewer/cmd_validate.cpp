@@ -5,7 +5,7 @@
 //   {"cases": [{"name": "demo_walk",          // also the golden's file name: DIR/NAME.png
 //               "model": "path/to/file.gltf",  // or "demo": true; relative to the spec's folder
 //               "clip": "walk", "time": 0.25, "size": [320, 240], "api": "gl33",
-//               "camera": "auto" | [x, y, z], "skeleton": false,
+//               "camera": "auto" | [x, y, z], "skeleton": false, "skinning": "linear" | "dq",
 //               "cascades": 4, "lambda": 0.75, "shadow_size": 1024, "stable": true,
 //               "show": "lit" | "cascades" | "shadowmaps",
 //               "thresholds": {"fail": 0.016, "fail_percent": 0.5, "hard_fail": 0.25},
@@ -21,6 +21,7 @@
 // thresholds and every measured value; the PNGs beside it. Exit 0 when every case passes, 1 when
 // one fails.
 #include "commands.hpp"
+#include "model_file.hpp"
 #include "progress.hpp"
 #include "report_folder.hpp"
 #include "scene.hpp"
@@ -162,6 +163,7 @@ std::vector<Case> parse_spec(const fs::path& path) {
                 k.scene.camera = glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
             }
             k.scene.skeleton = c.value("skeleton", false);
+            k.scene.skinning = parse_skinning(where + ": 'skinning'", c.value("skinning", std::string("linear")));
             k.scene.cascades = c.value("cascades", 0);
             if (k.scene.cascades < 0 || k.scene.cascades > shadows::max_cascades)
                 throw Error(where + ": 'cascades' must be 0.." + std::to_string(shadows::max_cascades));
@@ -212,7 +214,7 @@ void check_covers_pose(const Case& k, const Scene& scene, const raster::Image& f
     // Where the CPU reference puts each vertex the GPU frame must show the model: a pixel
     // (or, on the silhouette's edge, a neighbour) that differs from the frame without it.
     std::size_t inside = 0, covered = 0;
-    for (const auto& mesh : animation::pose_model(scene.model(), scene.clip(), k.time)) {
+    for (const auto& mesh : animation::pose_model(scene.model(), scene.clip(), k.time, k.scene.skinning)) {
         for (const auto& p : mesh.positions) {
             const glm::vec2 pixel = scene.project(p, k.width, k.height);
             const int x = int(std::floor(pixel.x)), y = int(std::floor(pixel.y));
@@ -340,6 +342,7 @@ std::string describe(const Case& k) {
     if (k.scene.show == SceneOptions::Show::cascades) d << ", cascade tint";
     if (k.scene.show == SceneOptions::Show::shadowmaps) d << ", shadow maps";
     if (k.scene.skeleton) d << ", skeleton";
+    if (k.scene.skinning == animation::SkinningMethod::dual_quaternion) d << ", dual-quaternion skinning";
     return d.str();
 }
 

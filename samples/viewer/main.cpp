@@ -29,12 +29,13 @@ constexpr Command commands[] = {
     {"info", sinew::viewer::info_command, "info (MODEL [--max-palette N] [--influences 1..8] | --demo)"},
     {"render", sinew::viewer::render_command,
      "render (MODEL | --demo) [--clip C] [--time T | --frames N --fps F] [--size WxH] [--api gl33|gles30]\n"
-     "        [--camera auto|x,y,z] [--skeleton] [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
+     "        [--camera auto|x,y,z] [--skeleton] [--skinning linear|dq]\n"
+     "        [--cascades M --lambda L --shadow-size R --pcf R --unstable --casters]\n"
      "        [--show lit|cascades|shadowmaps|texel-density] [--shadow-cache N] [--pcss SIZE] [--motion]\n"
      "        [--retarget SOURCE [--map MAP.json]] [--follow] --out DIR  (--follow: the camera travels with the\n"
      "        model's root; --camera is then relative to it)"},
     {"view", sinew::viewer::view_command,
-     "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--motion]\n"
+     "view (MODEL | --demo) [--clip C] [--api gl33|gles30] [--size WxH] [--skeleton] [--skinning linear|dq] [--motion]\n"
      "        [--retarget SOURCE [--map MAP.json]] [--frames N [--screenshot OUT.png]]"},
     {"validate", sinew::viewer::validate_command, "validate SPEC.json --golden DIR [--update] [--report DIR]"},
     {"pose", sinew::viewer::pose_command,

@@ -1,6 +1,8 @@
 #pragma once
 // How the sinew command reads every model file: import::load_isolated (a crash or hang inside
-// Assimp is one error line, not the command's death) unless `--in-process` was given.
+// Assimp is one error line, not the command's death) unless `--in-process` was given. And how
+// it reads a skinning method (`--skinning linear|dq`, for pose, render and view).
+#include <sinew/animation/skinning.hpp>
 #include <sinew/import/load.hpp>
 
 #include <string>
@@ -11,5 +13,8 @@ namespace sinew::viewer {
 void load_models_in_process(bool in_process);
 
 animation::Model load_model_file(const std::string& path, const import::Options& options = {});
+
+// "linear" or "dq"; anything else throws sinew::Error naming `flag`.
+animation::SkinningMethod parse_skinning(const std::string& flag, const std::string& text);
 
 }  // namespace sinew::viewer

@@ -27,6 +27,7 @@ SceneOptions parse_scene_options(cli::Args& args) {
     o.clip = args.value_or("--clip", "");
     o.camera = samples::parse_camera(args);
     o.skeleton = args.flag("--skeleton");
+    o.skinning = parse_skinning("--skinning", args.value_or("--skinning", "linear"));
     if (auto v = args.value("--cascades")) o.cascades = cli::parse_int("--cascades", *v, 0, shadows::max_cascades);
     if (auto v = args.value("--lambda")) {
         o.lambda = float(cli::parse_double("--lambda", *v));
@@ -139,8 +140,8 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
       camera_(samples::frame_camera(bounds_, options.camera, 1.25f)),
       motions_(scene_motions(model_, options)),
       animator_(model_, motions_),
-      skinned_(context, model_),
-      palettes_(engine::make_palettes(model_)),
+      skinned_(context, model_, options.skinning),
+      palettes_(engine::make_palettes(model_, options.skinning)),
       box_(engine::upload(engine::make_cube())),
       ground_texture_(checker(256, 8)),
       renderer_(context, shaders, shadow_settings(options),

@@ -30,6 +30,7 @@ struct SceneOptions {
     std::string clip;   // name or index; empty: the first clip (or the rest pose without clips)
     std::optional<glm::vec3> camera;  // position; empty: framed automatically
     bool skeleton = false;             // draw the joints as lines over the model
+    animation::SkinningMethod skinning = animation::SkinningMethod::linear;  // how the GPU skins
 
     // Cascaded shadows: 0 cascades is none. The demo gets static casters (boxes at increasing
     // distance) and a long ground whenever it has shadows, or with `casters`.
@@ -55,6 +56,7 @@ struct SceneOptions {
 using Bounds = samples::Bounds;
 
 // Parses `--demo` or a positional MODEL, `--clip`, `--camera auto|x,y,z`, `--skeleton`,
+// `--skinning linear|dq`,
 // `--cascades M --lambda L --shadow-size R --pcf R --show lit|cascades|shadowmaps|texel-density
 // --shadow-cache N --pcss SIZE --unstable
 // --casters`, `--motion` (demo only), `--retarget SOURCE [--map MAP.json]`.
