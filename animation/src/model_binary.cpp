@@ -273,21 +273,20 @@ Model model_from_bytes(std::span<const std::uint8_t> bytes, const std::string& w
             if (m.joints.size() != m.inverse_bind.size()) r.fail(mesh + ": palette joints and inverse binds differ in count");
             for (std::uint16_t j : m.joints)
                 if (j >= model.skeleton.size()) r.fail(mesh + ": palette joint " + std::to_string(j) + " is not a joint");
+            auto check_slot = [&](std::uint16_t slot) {
+                if (slot >= std::max<std::size_t>(m.joints.size(), 1))
+                    r.fail(mesh + ": palette slot " + std::to_string(slot) + " is past its " +
+                           std::to_string(m.joints.size()) + " joints");
+            };
             for (const glm::u16vec4& slots : m.joint_slots)
-                for (int k = 0; k < 4; ++k)
-                    if (slots[k] >= std::max<std::size_t>(m.joints.size(), 1))
-                        r.fail(mesh + ": palette slot " + std::to_string(slots[k]) + " is past its " +
-                               std::to_string(m.joints.size()) + " joints");
+                for (int k = 0; k < 4; ++k) check_slot(slots[k]);
             const std::size_t wide = m.wide_influences == 0 ? 0 : std::size_t(m.wide_influences) * n;
             if ((m.wide_influences != 0 && (m.wide_influences < 5 || m.wide_influences > 8)) ||
                 m.wide_joint_slots.size() != wide || m.wide_weights.size() != wide)
                 r.fail(mesh + ": wide influences " + std::to_string(m.wide_influences) + " with " +
                        std::to_string(m.wide_joint_slots.size()) + " slots and " + std::to_string(m.wide_weights.size()) +
                        " weights for " + std::to_string(n) + " vertices");
-            for (std::uint16_t slot : m.wide_joint_slots)
-                if (slot >= std::max<std::size_t>(m.joints.size(), 1))
-                    r.fail(mesh + ": palette slot " + std::to_string(slot) + " is past its " +
-                           std::to_string(m.joints.size()) + " joints");
+            for (std::uint16_t slot : m.wide_joint_slots) check_slot(slot);
             if (!finite_all(m.positions) || !finite_all(m.normals) || !finite_all(m.uvs) || !finite_all(m.weights) ||
                 !finite_all(m.wide_weights) || !finite_all(m.inverse_bind))
                 r.fail(mesh + ": a value is not finite");

@@ -339,6 +339,25 @@ void expect_middle_ring(const Radii& r, animation::SkinningMethod method, float 
     EXPECT_NEAR(r.max, expected, tolerance) << where;
 }
 
+// A context of one API with the tube on the GPU both ways, each with palettes for its method.
+struct BothMethods {
+    static engine::ContextDesc of(engine::Api api) {
+        engine::ContextDesc desc;
+        desc.api = api;
+        return desc;
+    }
+    BothMethods(engine::Api api, const animation::Model& model)
+        : context(platform::create_headless_context(of(api))),
+          linear(*context, model, animation::SkinningMethod::linear),
+          dq(*context, model, animation::SkinningMethod::dual_quaternion),
+          linear_palettes(engine::make_palettes(model, animation::SkinningMethod::linear)),
+          dq_palettes(engine::make_palettes(model, animation::SkinningMethod::dual_quaternion)) {}
+    std::unique_ptr<engine::Context> context;
+    const engine::ShaderLibrary shaders;
+    const engine::SkinnedModel linear, dq;
+    engine::ModelPalettes linear_palettes, dq_palettes;
+};
+
 TEST(CandyWrapper, LinearCollapsesTheTwistedMiddleDualQuaternionsKeepIt) {
     const animation::Model model = candy_wrapper();
     ASSERT_EQ(model.meshes.size(), 2u);
@@ -353,14 +372,11 @@ TEST(CandyWrapper, LinearCollapsesTheTwistedMiddleDualQuaternionsKeepIt) {
     }
 
     for (const auto api : {engine::Api::gl33, engine::Api::gles30}) {
-        engine::ContextDesc desc;
-        desc.api = api;
-        auto context = platform::create_headless_context(desc);
-        const engine::ShaderLibrary shaders;
-        const engine::SkinnedModel linear(*context, model, animation::SkinningMethod::linear);
-        const engine::SkinnedModel dq(*context, model, animation::SkinningMethod::dual_quaternion);
-        auto linear_palettes = engine::make_palettes(model, animation::SkinningMethod::linear);
-        auto dq_palettes = engine::make_palettes(model, animation::SkinningMethod::dual_quaternion);
+        BothMethods gpus(api, model);
+        auto& context = gpus.context;
+        const engine::ShaderLibrary& shaders = gpus.shaders;
+        const engine::SkinnedModel &linear = gpus.linear, &dq = gpus.dq;
+        engine::ModelPalettes &linear_palettes = gpus.linear_palettes, &dq_palettes = gpus.dq_palettes;
 
         // On the GPU, captured by transform feedback: the same radii.
         {
@@ -454,14 +470,11 @@ TEST(CandyWrapper, LinearCollapsesTheTwistedMiddleDualQuaternionsKeepIt) {
 TEST(CandyWrapper, ShadowsSkinByTheModelsMethod) {
     const animation::Model model = candy_wrapper();
     for (const auto api : {engine::Api::gl33, engine::Api::gles30}) {
-        engine::ContextDesc desc;
-        desc.api = api;
-        auto context = platform::create_headless_context(desc);
-        const engine::ShaderLibrary shaders;
-        const engine::SkinnedModel linear(*context, model, animation::SkinningMethod::linear);
-        const engine::SkinnedModel dq(*context, model, animation::SkinningMethod::dual_quaternion);
-        auto linear_palettes = engine::make_palettes(model, animation::SkinningMethod::linear);
-        auto dq_palettes = engine::make_palettes(model, animation::SkinningMethod::dual_quaternion);
+        BothMethods gpus(api, model);
+        auto& context = gpus.context;
+        const engine::ShaderLibrary& shaders = gpus.shaders;
+        const engine::SkinnedModel &linear = gpus.linear, &dq = gpus.dq;
+        engine::ModelPalettes &linear_palettes = gpus.linear_palettes, &dq_palettes = gpus.dq_palettes;
         engine::compute_palettes(model, twisted(180.0f), linear_palettes);
         engine::compute_palettes(model, twisted(180.0f), dq_palettes);
         const engine::Mesh ground = engine::upload(engine::make_plane(3.0f));
