@@ -70,6 +70,26 @@ TEST(CascadeSplits, ComputeUsesTheSchemeOrTheOverride) {
     EXPECT_NEAR(set.cascades[1].fit_near, 5 - s.blend_band * 3, 1e-5);
 }
 
+// The light box's world corners go back to box_min / box_max through the light view, one bit
+// per axis (what the reports draw as the box's edges).
+TEST(CascadeFit, LightBoxCornersAreTheBoxInTheWorld) {
+    const CascadeCamera camera = make_camera({1, 2, 3}, {0.3f, -0.2f, -1}, 60, 1.5f, 0.5f, 80);
+    CascadeSettings s;
+    s.count = 3;
+    const CascadeSet set = compute_cascades(s, camera, glm::normalize(glm::vec3(0.4f, -1, 0.2f)));
+    ASSERT_EQ(set.count, 3);
+    for (int c = 0; c < set.count; ++c) {
+        const Cascade& k = set.cascades[std::size_t(c)];
+        const auto corners = light_box_corners(k);
+        for (int i = 0; i < 8; ++i) {
+            const glm::vec3 l(k.light_view * glm::vec4(corners[std::size_t(i)], 1.0f));
+            const glm::vec3 want((i & 1) ? k.box_max.x : k.box_min.x, (i & 2) ? k.box_max.y : k.box_min.y,
+                                 (i & 4) ? k.box_max.z : k.box_min.z);
+            EXPECT_NEAR(glm::length(l - want), 0.0f, 1e-3f * (1.0f + glm::length(want))) << "cascade " << c << " corner " << i;
+        }
+    }
+}
+
 TEST(CascadeSettings, ValidateSaysWhatIsWrong) {
     CascadeSettings s;
     EXPECT_EQ(s.validate(), "");

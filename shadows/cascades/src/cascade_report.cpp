@@ -23,17 +23,6 @@ void append_format(std::string& out, const char* format, auto... values) {
     out += text;
 }
 
-std::array<glm::vec3, 8> box_corners_world(const Cascade& c) {
-    const glm::mat4 to_world = glm::inverse(c.light_view);
-    std::array<glm::vec3, 8> corners;
-    for (int i = 0; i < 8; ++i) {
-        const glm::vec3 l((i & 1) ? c.box_max.x : c.box_min.x, (i & 2) ? c.box_max.y : c.box_min.y,
-                          (i & 4) ? c.box_max.z : c.box_min.z);
-        corners[std::size_t(i)] = glm::vec3(to_world * glm::vec4(l, 1.0f));
-    }
-    return corners;
-}
-
 raster::Color to_color(glm::vec3 c, float scale = 1.0f) {
     auto channel = [&](float v) { return std::uint8_t(std::clamp(v * scale, 0.0f, 1.0f) * 255.0f + 0.5f); };
     return {channel(c.r), channel(c.g), channel(c.b), 255};
@@ -102,7 +91,7 @@ raster::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera
     for (const glm::vec3& p : frustum) grow(p);
     grow(glm::vec3(glm::inverse(camera.view)[3]));
     for (int i = 0; i < set.count; ++i)
-        for (const glm::vec3& p : box_corners_world(set.cascades[std::size_t(i)])) grow(p);
+        for (const glm::vec3& p : light_box_corners(set.cascades[std::size_t(i)])) grow(p);
 
     const float margin = 12.0f;
     const glm::vec2 extent = glm::max(hi - lo, glm::vec2(1e-6f));
@@ -124,7 +113,7 @@ raster::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera
     };
 
     for (int i = 0; i < set.count; ++i)
-        box_edges(box_corners_world(set.cascades[std::size_t(i)]), to_color(cascade_colors[std::size_t(i)], 0.75f));
+        box_edges(light_box_corners(set.cascades[std::size_t(i)]), to_color(cascade_colors[std::size_t(i)], 0.75f));
 
     // Split planes: the 4 corners at each split depth (projected to XZ, a segment or a quad).
     for (int i = 0; i <= set.count; ++i) {

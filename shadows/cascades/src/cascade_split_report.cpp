@@ -138,17 +138,6 @@ void label(Image& image, int x, int y, const std::string& text, Color color, flo
     raster::draw_text(image, x, y, text, color, scale);
 }
 
-std::array<glm::vec3, 8> light_box_corners(const Cascade& c) {
-    const glm::mat4 to_world = glm::inverse(c.light_view);
-    std::array<glm::vec3, 8> corners;
-    for (int i = 0; i < 8; ++i) {
-        const glm::vec3 l((i & 1) ? c.box_max.x : c.box_min.x, (i & 2) ? c.box_max.y : c.box_min.y,
-                          (i & 4) ? c.box_max.z : c.box_min.z);
-        corners[std::size_t(i)] = glm::vec3(to_world * glm::vec4(l, 1.0f));
-    }
-    return corners;
-}
-
 // Edges of a box whose corner index bits are x, y, z, through a projection to pixels.
 template <class Project>
 void box_edges(Image& image, const std::array<glm::vec3, 8>& c, Project&& project, Color color, int dash = 0) {

@@ -362,4 +362,15 @@ glm::vec3 shadow_texel_position(const Cascade& cascade, int resolution, glm::vec
     return {(ndc.x * 0.5f + 0.5f) * float(resolution), (ndc.y * 0.5f + 0.5f) * float(resolution), ndc.z * 0.5f + 0.5f};
 }
 
+std::array<glm::vec3, 8> light_box_corners(const Cascade& c) {
+    const glm::mat4 to_world = glm::inverse(c.light_view);
+    std::array<glm::vec3, 8> corners;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 l((i & 1) ? c.box_max.x : c.box_min.x, (i & 2) ? c.box_max.y : c.box_min.y,
+                          (i & 4) ? c.box_max.z : c.box_min.z);
+        corners[std::size_t(i)] = glm::vec3(to_world * glm::vec4(l, 1.0f));
+    }
+    return corners;
+}
+
 }  // namespace sinew::shadows

@@ -86,6 +86,10 @@ struct Cascade {
     float texel_world_size = 0;  // world units per shadow-map texel (the larger side if not square)
 };
 
+// The light box's 8 corners in world space; corner i takes box_max where bit 0, 1, 2 of i is
+// set for x, y, z, else box_min (so an edge joins corners that differ in one bit).
+std::array<glm::vec3, 8> light_box_corners(const Cascade& cascade);
+
 // Texels around a cascade's receivers that culling keeps. A lookup reads within 1 + PCF radius
 // + normal offset texels of its receiver: the hardware 2x2 tap, a radius up to 5
 // (max_pcf_radius) and a normal offset up to 10 texels stay inside.
