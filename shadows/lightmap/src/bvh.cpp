@@ -148,8 +148,9 @@ std::uint32_t Bvh::build(std::uint32_t first, std::uint32_t count, int depth, st
     return index;
 }
 
-bool Bvh::occluded(glm::vec3 origin, glm::vec3 direction, float t_max) const {
-    if (nodes_.empty()) return false;
+template <class OnHit>
+void Bvh::walk(glm::vec3 origin, glm::vec3 direction, const float& t_max, OnHit&& hit) const {
+    if (nodes_.empty()) return;
     const glm::vec3 inverse = 1.0f / direction;
     std::array<std::uint32_t, max_depth * 2> stack;
     int top = 0;
@@ -162,7 +163,7 @@ bool Bvh::occluded(glm::vec3 origin, glm::vec3 direction, float t_max) const {
             for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
                 float t;
                 bool back;
-                if (hits_triangle(triangles_[i], origin, direction, t_max, t, back)) return true;
+                if (hits_triangle(triangles_[i], origin, direction, t_max, t, back) && hit(i, t, back)) return;
             }
         } else {
             const std::uint32_t self = std::uint32_t(&node - nodes_.data());
@@ -170,35 +171,21 @@ bool Bvh::occluded(glm::vec3 origin, glm::vec3 direction, float t_max) const {
             stack[std::size_t(top++)] = self + 1;
         }
     }
-    return false;
+}
+
+bool Bvh::occluded(glm::vec3 origin, glm::vec3 direction, float t_max) const {
+    bool any = false;
+    walk(origin, direction, t_max, [&](std::uint32_t, float, bool) { return any = true; });
+    return any;
 }
 
 std::optional<Hit> Bvh::closest(glm::vec3 origin, glm::vec3 direction, float t_max) const {
-    if (nodes_.empty()) return std::nullopt;
-    const glm::vec3 inverse = 1.0f / direction;
     std::optional<Hit> best;
-    std::array<std::uint32_t, max_depth * 2> stack;
-    int top = 0;
-    stack[std::size_t(top++)] = 0;
-    while (top > 0) {
-        const Node& node = nodes_[stack[std::size_t(--top)]];
-        float t_near;
-        if (!hits_box(node.min, node.max, origin, inverse, t_max, t_near)) continue;
-        if (node.count > 0) {
-            for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-                float t;
-                bool back;
-                if (hits_triangle(triangles_[i], origin, direction, t_max, t, back)) {
-                    t_max = t;
-                    best = Hit{t, original_[i], back};
-                }
-            }
-        } else {
-            const std::uint32_t self = std::uint32_t(&node - nodes_.data());
-            stack[std::size_t(top++)] = node.first;
-            stack[std::size_t(top++)] = self + 1;
-        }
-    }
+    walk(origin, direction, t_max, [&](std::uint32_t i, float t, bool back) {
+        t_max = t;
+        best = Hit{t, original_[i], back};
+        return false;
+    });
     return best;
 }
 

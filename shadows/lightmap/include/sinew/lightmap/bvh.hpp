@@ -47,6 +47,10 @@ private:
     };
     std::uint32_t build(std::uint32_t first, std::uint32_t count, int depth,
                         std::vector<glm::vec3>& centroids);
+    // Calls hit(i, t, back) for each triangle i the ray hits in (0, t_max), in no set order;
+    // hit returns true to stop. t_max may shrink inside hit (closest), pruning what follows.
+    template <class OnHit>
+    void walk(glm::vec3 origin, glm::vec3 direction, const float& t_max, OnHit&& hit) const;
 
     std::vector<Node> nodes_;
     std::vector<Triangle> triangles_;      // reordered for the leaves
