@@ -3,6 +3,7 @@
 #include <sinew/animation/isa.hpp>
 
 #include <algorithm>
+#include <cfloat>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -87,11 +88,15 @@ namespace {
 
 // ---- linear blend, a block of 4 or 8 vertices at a time ----
 //
-// Each vertex blends its four palette matrices column by column as before; the blended
-// matrices of a block are then transposed so that the position, the cofactor and the
-// normalisation run one vertex per lane: no horizontal sums, one sqrt and one divide per
-// block. 4 vertices a block with the build's baseline (SSE2 on x86-64), 8 with AVX2 + FMA
-// where the CPU has them, chosen at run time, so one binary serves both.
+// Each vertex blends its palette matrices column by column (two 8-float halves, c0|c1 and
+// c2|c3, with AVX2; four 4-float columns on the baseline); the blended matrices of a block are
+// then transposed so that the position, the cofactor and the normalisation run one vertex per
+// lane: no horizontal sums, no divide, one reciprocal square root estimate and a Newton step
+// a block. 4 vertices a block with the build's baseline (SSE2 on x86-64), 8 with AVX2 + FMA
+// where the CPU has them, chosen at run time, so one binary serves both. The block is bound by
+// shuffles and multiplies rather than by memory, so every in-lane shuffle is a shufps: on
+// current Intel cores it issues on two ports where unpcklps, movlhps and vpermilps issue on
+// one (docs/DESIGN.md has the measurements).
 
 typedef std::int32_t i4 __attribute__((vector_size(16)));
 
@@ -109,20 +114,18 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 #define SINEW_HAVE_AVX2 0
 #endif
 
-// (a[i], a[j], b[k], b[l]) in each 128-bit lane, what shufps does.
+// (a[i], a[j], b[k], b[l]) in each 128-bit lane, what shufps does. The selections used here
+// are chosen so that shufps is the only instruction for them (not (0, 1, 0, 1), which GCC
+// emits as movlhps, nor unpcklps' and unpckhps' own).
 template <int i, int j, int k, int l>
 SINEW_INLINE f4 shufps(const f4& a, const f4& b) {
     return __builtin_shufflevector(a, b, i, j, 4 + k, 4 + l);
 }
-SINEW_INLINE f4 unpacklo(const f4& a, const f4& b) { return __builtin_shufflevector(a, b, 0, 4, 1, 5); }
-SINEW_INLINE f4 unpackhi(const f4& a, const f4& b) { return __builtin_shufflevector(a, b, 2, 6, 3, 7); }
 #if SINEW_HAVE_AVX2
 template <int i, int j, int k, int l>
 SINEW_INLINE f8 shufps(const f8& a, const f8& b) {
     return __builtin_shufflevector(a, b, i, j, 8 + k, 8 + l, 4 + i, 4 + j, 12 + k, 12 + l);
 }
-SINEW_INLINE f8 unpacklo(const f8& a, const f8& b) { return __builtin_shufflevector(a, b, 0, 8, 1, 9, 4, 12, 5, 13); }
-SINEW_INLINE f8 unpackhi(const f8& a, const f8& b) { return __builtin_shufflevector(a, b, 2, 10, 3, 11, 6, 14, 7, 15); }
 SINEW_INLINE f8 load8(const float* p) {
     f8 v;
     std::memcpy(&v, p, sizeof v);
@@ -133,13 +136,50 @@ SINEW_INLINE f8 low_lanes(const f8& a, const f8& b) { return __builtin_shuffleve
 SINEW_INLINE f8 high_lanes(const f8& a, const f8& b) { return __builtin_shufflevector(a, b, 4, 5, 6, 7, 12, 13, 14, 15); }
 #endif
 
-// Rows 0..2 of the 4x4 transpose of (a, b, c, d), in each 128-bit lane.
+// a * b + c, a * b - c and c - a * b: one fused instruction each in the AVX2 + FMA functions
+// (GCC contracts them there), two on the baseline.
+template <class V>
+SINEW_INLINE V madd(const V& a, const V& b, const V& c) {
+    return a * b + c;
+}
+template <class V>
+SINEW_INLINE V msub(const V& a, const V& b, const V& c) {
+    return a * b - c;
+}
+template <class V>
+SINEW_INLINE V nmadd(const V& a, const V& b, const V& c) {
+    return c - a * b;
+}
+
+// The baseline's estimate of 1 / sqrt(x) (exact on machines without one).
+SINEW_INLINE f4 rsqrt_estimate4(const f4& x) {
+#if defined(__SSE__)
+    return f4(_mm_rsqrt_ps(x));
+#else
+    f4 r;
+    for (int k = 0; k < 4; ++k) r[k] = 1.0f / std::sqrt(x[k]);
+    return r;
+#endif
+}
+
+// 1 / sqrt(x), lane by lane, for x a normal float (the callers mask out the rest): the
+// estimate (12 bits on x86) and one Newton step y (3/2 - x/2 y^2), ordered so that no
+// intermediate leaves the normal range; within 4e-7 of the exact value.
+template <class V, class Estimate>
+SINEW_INLINE V rsqrt(const V& x, Estimate estimate) {
+    const V y = estimate(x);
+    const V half_xy = (x * 0.5f) * y;
+    return y * nmadd(half_xy, y, V{} + 1.5f);
+}
+
+// Rows 0..2 of the 4x4 transpose of (a, b, c, d), in each 128-bit lane: shufps alone.
 template <class V>
 SINEW_INLINE void transpose3(const V& a, const V& b, const V& c, const V& d, V& r0, V& r1, V& r2) {
-    const V ab_lo = unpacklo(a, b), cd_lo = unpacklo(c, d), ab_hi = unpackhi(a, b), cd_hi = unpackhi(c, d);
-    r0 = shufps<0, 1, 0, 1>(ab_lo, cd_lo);
-    r1 = shufps<2, 3, 2, 3>(ab_lo, cd_lo);
-    r2 = shufps<0, 1, 0, 1>(ab_hi, cd_hi);
+    const V ab10 = shufps<1, 0, 1, 0>(a, b), cd10 = shufps<1, 0, 1, 0>(c, d);  // a1 a0 b1 b0, c1 c0 d1 d0
+    const V ab32 = shufps<3, 2, 3, 2>(a, b), cd32 = shufps<3, 2, 3, 2>(c, d);  // a3 a2 b3 b2, c3 c2 d3 d2
+    r0 = shufps<1, 3, 1, 3>(ab10, cd10);
+    r1 = shufps<0, 2, 0, 2>(ab10, cd10);
+    r2 = shufps<1, 3, 1, 3>(ab32, cd32);
 }
 
 // 4 packed vec3 (x0y0z0x1 y1z1x2y2 z2x3y3z3) <-> x, y, z of 4 vertices, in each 128-bit lane.
@@ -156,13 +196,16 @@ SINEW_INLINE void interleave(const V& x, const V& y, const V& z, V& a, V& b, V& 
     c = shufps<0, 2, 0, 2>(shufps<2, 2, 3, 3>(z, x), shufps<3, 3, 3, 3>(y, z));
 }
 
+SINEW_INLINE void store4(float* p, const f4& v) { std::memcpy(p, &v, sizeof v); }
 SINEW_INLINE void load_xyz(const float* p, f4& x, f4& y, f4& z) {
     deinterleave(load4(p), load4(p + 4), load4(p + 8), x, y, z);
 }
 SINEW_INLINE void store_xyz(float* p, const f4& x, const f4& y, const f4& z) {
-    f4 abc[3];
-    interleave(x, y, z, abc[0], abc[1], abc[2]);
-    std::memcpy(p, abc, sizeof abc);
+    f4 a, b, c;
+    interleave(x, y, z, a, b, c);
+    store4(p, a);
+    store4(p + 4, b);
+    store4(p + 8, c);
 }
 #if SINEW_HAVE_AVX2
 // 8 vertices: the low 128-bit lane holds vertices 0..3 (floats 0..11), the high one 4..7.
@@ -170,13 +213,17 @@ SINEW_INLINE void load_xyz(const float* p, f8& x, f8& y, f8& z) {
     deinterleave(join(load4(p), load4(p + 12)), join(load4(p + 4), load4(p + 16)), join(load4(p + 8), load4(p + 20)),
                  x, y, z);
 }
+SINEW_INLINE f4 low_half(const f8& a) { return __builtin_shufflevector(a, a, 0, 1, 2, 3); }
+// Each 128-bit half stored by itself.
 SINEW_INLINE void store_xyz(float* p, const f8& x, const f8& y, const f8& z) {
     f8 a, b, c;
     interleave(x, y, z, a, b, c);
-    const f4 parts[6] = {__builtin_shufflevector(a, a, 0, 1, 2, 3), __builtin_shufflevector(b, b, 0, 1, 2, 3),
-                         __builtin_shufflevector(c, c, 0, 1, 2, 3), __builtin_shufflevector(a, a, 4, 5, 6, 7),
-                         __builtin_shufflevector(b, b, 4, 5, 6, 7), __builtin_shufflevector(c, c, 4, 5, 6, 7)};
-    std::memcpy(p, parts, sizeof parts);
+    store4(p, low_half(a));
+    store4(p + 4, low_half(b));
+    store4(p + 8, low_half(c));
+    std::memcpy(p + 12, reinterpret_cast<const float*>(&a) + 4, sizeof(f4));  // vextractf128 to memory
+    std::memcpy(p + 16, reinterpret_cast<const float*>(&b) + 4, sizeof(f4));
+    std::memcpy(p + 20, reinterpret_cast<const float*>(&c) + 4, sizeof(f4));
 }
 #endif
 
@@ -200,11 +247,18 @@ struct BlockIo {
     float* out_tw;
 };
 
+// x * s, where s is 1 / |x| lane by lane, or 0 where |x|^2 = len2 is not a normal float (a
+// zero or NaN vector, or one too short or too long to normalise in floats).
+template <class V, class I, class Estimate>
+SINEW_INLINE V unit_scale(const V& len2, Estimate estimate) {
+    const I normal = I(len2 >= V{} + FLT_MIN) & I(len2 <= V{} + FLT_MAX);
+    return V(normal & I(rsqrt(len2, estimate)));
+}
+
 // Position, unit normal and unit tangent from the blended matrices e[row][column], one vertex
-// per lane. recip(len2, out) sets out = 1 / sqrt(len2) lane by lane (the caller's
-// instruction set).
-template <bool Normals, bool Tangents, class V, class I, class Recip>
-SINEW_INLINE void transform_block(const V (&e)[3][4], const BlockIo& io, Recip recip) {
+// per lane. estimate(x) is the instruction set's estimate of 1 / sqrt(x).
+template <bool Normals, bool Tangents, class V, class I, class Estimate>
+SINEW_INLINE void transform_block(const V (&e)[3][4], const BlockIo& io, Estimate estimate) {
     static_assert(Normals || !Tangents);
     V px, py, pz;
     load_xyz(io.pos, px, py, pz);
@@ -214,47 +268,76 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const BlockIo& io, Recip r
         load_xyz(io.tan, tx, ty, tz);
         loadv(io.tan_w, tw);
     }
-    const V qx = e[0][0] * px + e[0][1] * py + e[0][2] * pz + e[0][3];
-    const V qy = e[1][0] * px + e[1][1] * py + e[1][2] * pz + e[1][3];
-    const V qz = e[2][0] * px + e[2][1] * py + e[2][2] * pz + e[2][3];
+    const V qx = madd(e[0][0], px, madd(e[0][1], py, madd(e[0][2], pz, e[0][3])));
+    const V qy = madd(e[1][0], px, madd(e[1][1], py, madd(e[1][2], pz, e[1][3])));
+    const V qz = madd(e[2][0], px, madd(e[2][1], py, madd(e[2][2], pz, e[2][3])));
     if constexpr (Normals) {
-        // cofactor(A) = det(A) * inverse(A)^T, columns c1xc2, c2xc0, c0xc1: exact for any
-        // scale, where the blended 3x3 alone is right only for uniform scale.
-        const V &ax = e[0][0], &ay = e[1][0], &az = e[2][0];  // c0
-        const V &bx = e[0][1], &by = e[1][1], &bz = e[2][1];  // c1
-        const V &cx = e[0][2], &cy = e[1][2], &cz = e[2][2];  // c2
-        const V x0x = by * cz - bz * cy, x0y = bz * cx - bx * cz, x0z = bx * cy - by * cx;  // c1 x c2
-        const V x1x = cy * az - cz * ay, x1y = cz * ax - cx * az, x1z = cx * ay - cy * ax;  // c2 x c0
-        const V x2x = ay * bz - az * by, x2y = az * bx - ax * bz, x2z = ax * by - ay * bx;  // c0 x c1
-        const V rx = x0x * nx + x1x * ny + x2x * nz;
-        const V ry = x0y * nx + x1y * ny + x2y * nz;
-        const V rz = x0z * nx + x1z * ny + x2z * nz;
-        const V det = ax * x0x + ay * x0y + az * x0z;
-        const V len2 = rx * rx + ry * ry + rz * rz;
-        V inv;
-        recip(len2, inv);
-        // 0 for a zero (or NaN) length; a mirrored blend (det < 0) flips the cofactor's
-        // normal, so flip it back.
-        const V zero{};
-        const I mirrored = I(det < zero) & (I{} + INT32_MIN);  // the sign bit where det < 0
-        const V scale = V((I(len2 > zero) & I(inv)) ^ mirrored);
+        // The normal goes through cofactor(A) = det(A) inverse(A)^T (exact for any scale, where
+        // A alone is right only for a uniform one). Its i-th component is the determinant of A
+        // with row i replaced by n: with rows a, b, c, (n.(b x c), c.(a x n), -b.(a x n)), and
+        // det(A) = a.(b x c): two cross products and four dot products, 24 multiplies.
+        const V &ax = e[0][0], &ay = e[0][1], &az = e[0][2];  // row a
+        const V &bx = e[1][0], &by = e[1][1], &bz = e[1][2];  // row b
+        const V &cx = e[2][0], &cy = e[2][1], &cz = e[2][2];  // row c
+        const V ux = msub(by, cz, bz * cy), uy = msub(bz, cx, bx * cz), uz = msub(bx, cy, by * cx);  // b x c
+        const V vx = msub(ay, nz, az * ny), vy = msub(az, nx, ax * nz), vz = msub(ax, ny, ay * nx);  // a x n
+        const V rx = madd(nx, ux, madd(ny, uy, nz * uz));
+        const V ry = madd(cx, vx, madd(cy, vy, cz * vz));
+        const V rz = nmadd(bx, vx, nmadd(by, vy, nmadd(bz, vz, V{})));
+        const V det = madd(ax, ux, madd(ay, uy, az * uz));
+        const V len2 = madd(rx, rx, madd(ry, ry, rz * rz));
+        // A mirrored blend (det < 0) flips the cofactor's normal: flip it back.
+        const I mirrored = I(det < V{}) & (I{} + INT32_MIN);  // the sign bit where det < 0
+        const V scale = V(I(unit_scale<V, I>(len2, estimate)) ^ mirrored);
         store_xyz(io.out_n, rx * scale, ry * scale, rz * scale);
         if constexpr (Tangents) {
             // Like positions (the blended 3x3), normalised. The skinned frame stays
             // orthogonal (n'.t' = n.t), and a mirror turns cross(n', t') against the skinned
             // bitangent: the handedness flips with det's sign.
-            const V ux = e[0][0] * tx + e[0][1] * ty + e[0][2] * tz;
-            const V uy = e[1][0] * tx + e[1][1] * ty + e[1][2] * tz;
-            const V uz = e[2][0] * tx + e[2][1] * ty + e[2][2] * tz;
-            const V tlen2 = ux * ux + uy * uy + uz * uz;
-            V tinv;
-            recip(tlen2, tinv);
-            const V tscale = V(I(tlen2 > zero) & I(tinv));
-            store_xyz(io.out_t, ux * tscale, uy * tscale, uz * tscale);
+            const V sx = madd(ax, tx, madd(ay, ty, az * tz));
+            const V sy = madd(bx, tx, madd(by, ty, bz * tz));
+            const V sz = madd(cx, tx, madd(cy, ty, cz * tz));
+            const V tscale = unit_scale<V, I>(madd(sx, sx, madd(sy, sy, sz * sz)), estimate);
+            store_xyz(io.out_t, sx * tscale, sy * tscale, sz * tscale);
             storev(io.out_tw, V(I(tw) ^ mirrored));
         }
     }
     store_xyz(io.out_p, qx, qy, qz);
+}
+
+// Byte offsets min(slot, last) * 64 of a block's width * K slots, two slots a 32-bit lane:
+// slot 2j's in even[j], slot 2j + 1's in odd[j]. U is the 32-bit integer vector of the block.
+template <class U, int width, int K>
+SINEW_INLINE void matrix_offsets(const std::uint16_t* slots, std::uint32_t last, std::uint32_t* even,
+                                 std::uint32_t* odd) {
+    constexpr int lanes = int(sizeof(U) / 4), pairs = width * K / 2;
+    static_assert(pairs % lanes == 0);
+    const U limit = U{} + std::int32_t(std::min<std::uint32_t>(last, 0xFFFF) << 6);
+    const U field = U{} + std::int32_t(0xFFFF << 6);
+#pragma GCC unroll 4
+    for (int q = 0; q < pairs / lanes; ++q) {
+        U s;
+        std::memcpy(&s, slots + 2 * lanes * q, sizeof s);
+        U lo = (s << 6) & field, hi = (s >> 10) & field;  // every value below 2^22: signed is fine
+        lo = lo < limit ? lo : limit;
+        hi = hi < limit ? hi : limit;
+        std::memcpy(even + lanes * q, &lo, sizeof lo);
+        std::memcpy(odd + lanes * q, &hi, sizeof hi);
+    }
+}
+
+// The palette matrix of slot j of the block, from matrix_offsets.
+SINEW_INLINE const float* matrix(const float* pal, const std::uint32_t* even, const std::uint32_t* odd, int j) {
+    return reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(pal) + (j % 2 ? odd : even)[j / 2]);
+}
+
+// p, which the compiler no longer knows the origin of: the offsets just stored are read back
+// with plain loads (one each, straight into an address) rather than extracted from the
+// vector register they were computed in (two instructions each, one of them a shuffle).
+template <class T>
+SINEW_INLINE const T* opaque(const T* p) {
+    asm("" : "+r"(p));
+    return p;
 }
 
 // A block reads all of its input before it writes, so in-place skinning works. K influences
@@ -262,70 +345,88 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const BlockIo& io, Recip r
 template <int K, bool Normals, bool Tangents>
 SINEW_INLINE void skin_block4(const float* pal, std::uint32_t last, const std::uint16_t* slots, const float* weights,
                               const BlockIo& io) {
+    alignas(16) std::uint32_t even_offsets[2 * K], odd_offsets[2 * K];
+    matrix_offsets<i4, 4, K>(slots, last, even_offsets, odd_offsets);
+    const std::uint32_t *even = opaque(even_offsets), *odd = opaque(odd_offsets);
     f4 blended[4][4];  // [vertex][column]
 #pragma GCC unroll 4
     for (int k = 0; k < 4; ++k) {
-        const std::uint16_t* s = slots + K * k;
-        const float* m0 = pal + 16 * std::min<std::uint32_t>(s[0], last);
+        const float* m0 = matrix(pal, even, odd, K * k);
         const f4 w0 = splat(weights[K * k]);
 #pragma GCC unroll 4
         for (int c = 0; c < 4; ++c) blended[k][c] = load4(m0 + 4 * c) * w0;
 #pragma GCC unroll 8
         for (int i = 1; i < K; ++i) {
-            const float* m = pal + 16 * std::min<std::uint32_t>(s[i], last);
+            const float* m = matrix(pal, even, odd, K * k + i);
             const f4 w = splat(weights[K * k + i]);
 #pragma GCC unroll 4
-            for (int c = 0; c < 4; ++c) blended[k][c] += load4(m + 4 * c) * w;
+            for (int c = 0; c < 4; ++c) blended[k][c] = madd(load4(m + 4 * c), w, blended[k][c]);
         }
     }
     f4 e[3][4];
+#pragma GCC unroll 4
     for (int c = 0; c < 4; ++c)
         transpose3(blended[0][c], blended[1][c], blended[2][c], blended[3][c], e[0][c], e[1][c], e[2][c]);
-    transform_block<Normals, Tangents, f4, i4>(e, io, [](const f4& len2, f4& inv) {
-#if defined(__SSE__)
-        inv = splat(1.0f) / f4(_mm_sqrt_ps(len2));
-#else
-        for (int k = 0; k < 4; ++k) inv[k] = 1.0f / std::sqrt(len2[k]);
-#endif
-    });
+    transform_block<Normals, Tangents, f4, i4>(e, io, rsqrt_estimate4);
 }
 
 #if SINEW_HAVE_AVX2
-// 8 vertices; a vertex's blended columns as two 8-float vectors, c0|c1 and c2|c3.
+// The blended matrices e[row][column] of 8 vertices, one a lane; a vertex's blended columns as
+// two 8-float vectors, c0|c1 and c2|c3, before the transpose.
+template <int K>
+SINEW_INLINE SINEW_AVX2 void blend_block8(const float* pal, std::uint32_t last, const std::uint16_t* slots,
+                                          const float* weights, f8 (&e)[3][4]) {
+    alignas(32) std::uint32_t even_offsets[4 * K], odd_offsets[4 * K];
+    matrix_offsets<i8, 8, K>(slots, last, even_offsets, odd_offsets);
+    const std::uint32_t *even = opaque(even_offsets), *odd = opaque(odd_offsets);
+    // Vertices 0..3, then 4..7: each group transposed as soon as it is blended (a and b), so
+    // that its 8 vectors need not all stay live (or spill) while the other group blends.
+    f8 t[2][2][3];  // [group][column pair][row]; lanes: column 2 pair | column 2 pair + 1
+#pragma GCC unroll 2
+    for (int g = 0; g < 2; ++g) {
+        f8 blended[2][4];  // [column pair][vertex of the group]
+#pragma GCC unroll 4
+        for (int k = 0; k < 4; ++k) {
+            const int j0 = K * (4 * g + k);
+            const float* m0 = matrix(pal, even, odd, j0);
+            const f8 w0 = f8(_mm256_set1_ps(weights[j0]));  // a broadcast load, not a shuffle
+            f8 lo = load8(m0) * w0, hi = load8(m0 + 8) * w0;
+#pragma GCC unroll 8
+            for (int i = 1; i < K; ++i) {
+                const float* m = matrix(pal, even, odd, j0 + i);
+                const f8 w = f8(_mm256_set1_ps(weights[j0 + i]));
+                lo = madd(load8(m), w, lo);
+                hi = madd(load8(m + 8), w, hi);
+            }
+            blended[0][k] = lo;
+            blended[1][k] = hi;
+        }
+#pragma GCC unroll 2
+        for (int pair = 0; pair < 2; ++pair) {
+            const f8* m = blended[pair];
+            transpose3(m[0], m[1], m[2], m[3], t[g][pair][0], t[g][pair][1], t[g][pair][2]);
+        }
+    }
+#pragma GCC unroll 2
+    for (int pair = 0; pair < 2; ++pair)
+#pragma GCC unroll 3
+        for (int row = 0; row < 3; ++row) {
+            e[row][2 * pair] = low_lanes(t[0][pair][row], t[1][pair][row]);
+            e[row][2 * pair + 1] = high_lanes(t[0][pair][row], t[1][pair][row]);
+        }
+}
+
+template <bool Normals, bool Tangents>
+SINEW_INLINE SINEW_AVX2 void transform_block8(const f8 (&e)[3][4], const BlockIo& io) {
+    transform_block<Normals, Tangents, f8, i8>(e, io, [](const f8& x) SINEW_AVX2 { return f8(_mm256_rsqrt_ps(x)); });
+}
+
 template <int K, bool Normals, bool Tangents>
 SINEW_INLINE SINEW_AVX2 void skin_block8(const float* pal, std::uint32_t last, const std::uint16_t* slots,
                                          const float* weights, const BlockIo& io) {
-    f8 blended[2][8];  // [column pair][vertex]
-#pragma GCC unroll 8
-    for (int k = 0; k < 8; ++k) {
-        const std::uint16_t* s = slots + K * k;
-        const float* m0 = pal + 16 * std::min<std::uint32_t>(s[0], last);
-        const f8 w0 = f8{} + weights[K * k];
-        f8 lo = load8(m0) * w0, hi = load8(m0 + 8) * w0;
-#pragma GCC unroll 8
-        for (int i = 1; i < K; ++i) {
-            const float* m = pal + 16 * std::min<std::uint32_t>(s[i], last);
-            const f8 w = f8{} + weights[K * k + i];
-            lo += load8(m) * w;
-            hi += load8(m + 8) * w;
-        }
-        blended[0][k] = lo;
-        blended[1][k] = hi;
-    }
     f8 e[3][4];
-    for (int pair = 0; pair < 2; ++pair) {
-        const f8* m = blended[pair];
-        f8 a[3], b[3];  // lanes: column 2 pair | column 2 pair + 1; a for vertices 0..3, b 4..7
-        transpose3(m[0], m[1], m[2], m[3], a[0], a[1], a[2]);
-        transpose3(m[4], m[5], m[6], m[7], b[0], b[1], b[2]);
-        for (int row = 0; row < 3; ++row) {
-            e[row][2 * pair] = low_lanes(a[row], b[row]);
-            e[row][2 * pair + 1] = high_lanes(a[row], b[row]);
-        }
-    }
-    transform_block<Normals, Tangents, f8, i8>(e, io, [](const f8& len2, f8& inv) SINEW_AVX2 {
-        inv = (f8{} + 1.0f) / f8(_mm256_sqrt_ps(len2));
-    });
+    blend_block8<K>(pal, last, slots, weights, e);
+    transform_block8<Normals, Tangents>(e, io);
 }
 #endif
 
@@ -401,30 +502,30 @@ bool packed(const Layout& l, int K) {
            !l.tan;
 }
 
-// block(slots, weights, io) skins `width` vertices of K influences. The packed layout goes
-// straight through but for its last 1 to width - 1 vertices; other layouts (strides, other
-// influence counts, tangents) are gathered a block at a time into packed arrays and scattered
-// back. Short blocks are padded with copies of the last vertex, so that every vertex gets the
-// same arithmetic.
+// The block of `width` vertices from v of a packed layout (packed() true), read and written in
+// place.
+template <bool Normals>
+SINEW_INLINE BlockIo packed_io(const Layout& l, std::size_t v) {
+    return {reinterpret_cast<const float*>(l.pos + 12 * v),
+            Normals ? reinterpret_cast<const float*>(l.nrm + 12 * v) : nullptr,
+            nullptr,
+            nullptr,
+            reinterpret_cast<float*>(l.out_p + 12 * v),
+            Normals ? reinterpret_cast<float*>(l.out_n + 12 * v) : nullptr,
+            nullptr,
+            nullptr};
+}
+
+// The vertices from v on, `width` at a time through block(slots, weights, io), which skins
+// `width` vertices of K influences: the packed layout's last 1 to width - 1 vertices, and
+// every vertex of other layouts (strides, other influence counts, tangents), gathered a block
+// at a time into packed arrays and scattered back. Short blocks are padded with copies of the
+// last vertex, so that every vertex gets the same arithmetic. (The packed layout's full
+// blocks are the callers' own loop: there the block is inlined, which it cannot be through
+// this function for the AVX2 one.)
 template <int width, int K, bool Normals, bool Tangents, class Block>
-SINEW_INLINE void skin_blocks(const LinearArgs& args, Block block) {
+SINEW_INLINE void skin_gathered(const LinearArgs& args, std::size_t v, Block block) {
     const Layout l = args.l;  // a copy: the output stores could alias `args`, not locals
-    std::size_t v = 0;
-    if (packed(l, K)) {
-        const std::size_t full = l.count - l.count % width;
-        for (; v < full; v += width) {
-            const BlockIo io{reinterpret_cast<const float*>(l.pos + 12 * v),
-                             Normals ? reinterpret_cast<const float*>(l.nrm + 12 * v) : nullptr,
-                             nullptr,
-                             nullptr,
-                             reinterpret_cast<float*>(l.out_p + 12 * v),
-                             Normals ? reinterpret_cast<float*>(l.out_n + 12 * v) : nullptr,
-                             nullptr,
-                             nullptr};
-            block(reinterpret_cast<const std::uint16_t*>(l.slots + 2 * K * v),
-                  reinterpret_cast<const float*>(l.weights + 4 * K * v), io);
-        }
-    }
     const std::size_t k_in = std::size_t(l.influences);
     // Influences already K a vertex, packed: read in place (the last block excepted).
     const bool direct_influences = l.influences == K && l.slots_stride == 2 * std::size_t(K) &&
@@ -485,9 +586,16 @@ SINEW_INLINE void skin_blocks(const LinearArgs& args, Block block) {
     }
 }
 
+// Full packed blocks from the start, then the rest through skin_gathered.
 template <int K, bool Normals, bool Tangents>
 void skin_linear4(const LinearArgs& a) {
-    skin_blocks<4, K, Normals, Tangents>(a, [&](const std::uint16_t* s, const float* w, const BlockIo& io) {
+    const Layout l = a.l;  // a copy: the output stores could alias `a`, not locals
+    std::size_t v = 0;
+    if (packed(l, K))
+        for (; v + 4 <= l.count; v += 4)
+            skin_block4<K, Normals, Tangents>(a.palette, a.last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
+                                              reinterpret_cast<const float*>(l.weights) + K * v, packed_io<Normals>(l, v));
+    skin_gathered<4, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const BlockIo& io) {
         skin_block4<K, Normals, Tangents>(a.palette, a.last, s, w, io);
     });
 }
@@ -495,7 +603,23 @@ void skin_linear4(const LinearArgs& a) {
 #if SINEW_HAVE_AVX2
 template <int K, bool Normals, bool Tangents>
 SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
-    skin_blocks<8, K, Normals, Tangents>(a, [&](const std::uint16_t* s, const float* w, const BlockIo& io) SINEW_AVX2 {
+    const Layout l = a.l;
+    std::size_t v = 0;
+    if (packed(l, K)) {
+        // A run of blocks blended, then transformed: two short dependency chains a block
+        // rather than one long one, so that more blocks are in flight.
+        constexpr std::size_t run = 8;
+        f8 e[run][3][4];
+        while (v + 8 <= l.count) {
+            const std::size_t blocks = std::min(run, (l.count - v) / 8);
+            for (std::size_t b = 0; b < blocks; ++b)
+                blend_block8<K>(a.palette, a.last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * (v + 8 * b),
+                                reinterpret_cast<const float*>(l.weights) + K * (v + 8 * b), e[b]);
+            for (std::size_t b = 0; b < blocks; ++b) transform_block8<Normals, Tangents>(e[b], packed_io<Normals>(l, v + 8 * b));
+            v += 8 * blocks;
+        }
+    }
+    skin_gathered<8, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const BlockIo& io) SINEW_AVX2 {
         skin_block8<K, Normals, Tangents>(a.palette, a.last, s, w, io);
     });
 }
@@ -519,8 +643,21 @@ void skin_linear_k(const LinearArgs& a) {
         skin_linear_dispatch<K, false, false>(a);
 }
 
+// A palette matrix not 64-byte aligned straddles two cache lines, and a load across a line
+// costs about three (half of the 32-byte loads: std::vector puts a palette at 16 or 48 mod 64).
+// So a palette of up to this many slots is copied to aligned stack memory (8 KiB) first where
+// it is not aligned and the job has at least 4 vertices a slot to pay for the copy.
+constexpr std::size_t copied_palette_slots = 128;
+
 void skin_linear(const SkinningJob& job, const Layout& l) {
-    const LinearArgs a{&job.palette[0][0][0], std::uint32_t(job.palette.size() - 1), l};
+    const float* pal = &job.palette[0][0][0];
+    const std::size_t slots = job.palette.size();
+    alignas(64) float aligned[copied_palette_slots * 16];
+    if (reinterpret_cast<std::uintptr_t>(pal) % 64 != 0 && slots <= copied_palette_slots && l.count >= 4 * slots) {
+        std::memcpy(aligned, pal, slots * sizeof(glm::mat4));
+        pal = aligned;
+    }
+    const LinearArgs a{pal, std::uint32_t(slots - 1), l};
     // 1 to 4 influences run as 4 (padded with zero weights), 5 to 8 as 8.
     if (l.influences <= 4)
         skin_linear_k<4>(a);
