@@ -14,8 +14,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -550,6 +553,104 @@ TEST(Skinning, LinearEdgeCases) {
     ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, slots, weights, p, n, out_p, out_n}.run()));
     EXPECT_EQ(out_n[0], glm::vec3(0.0f));
     EXPECT_EQ(out_p[0], glm::vec3(0.0f));
+}
+
+// Normals and tangents are normalised with a reciprocal square root estimate and a Newton
+// step, which holds for squared lengths in the normal float range; outside it (a joint scaled
+// to almost nothing, or to 1e10) they come out zero, never NaN or infinite. Both instruction
+// sets, 9 vertices (a full block and a padded one on either).
+TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
+    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (float scale : {1e-10f, 1e-6f, 1e-3f, 1.0f, 1e3f, 1e6f, 1e10f}) {
+        force_isa(isa);
+        SCOPED_TRACE(testing::Message() << "scale " << scale << (isa == Isa::baseline ? " baseline" : " automatic"));
+        const SkinningCase c = random_skinning_case(9, 21);
+        std::vector<glm::mat4> palette = c.palette;
+        for (glm::mat4& m : palette) m = glm::scale(glm::mat4(1.0f), glm::vec3(scale)) * m;
+        SkinningStreams st;
+        std::vector<glm::vec4> tangents(9), out_t(9);
+        std::vector<glm::vec3> out_p(9), out_n(9);
+        for (int v = 0; v < 9; ++v)
+            tangents[v] = glm::vec4(glm::normalize(glm::cross(c.normals[v], glm::vec3(0.3f, 1.0f, 0.2f))), 1.0f);
+        st.vertex_count = 9;
+        st.joint_slots = &c.slots[0].x;
+        st.weights = &c.weights[0].x;
+        st.positions = &c.positions[0].x;
+        st.normals = &c.normals[0].x;
+        st.tangents = &tangents[0].x;
+        st.out_positions = &out_p[0].x;
+        st.out_normals = &out_n[0].x;
+        st.out_tangents = &out_t[0].x;
+        ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}, st}.run()));
+        // The cofactor scales with scale^2, its squared length with scale^4: 1e-40 and 1e40
+        // at the ends, outside floats' normal range. The tangents' squared lengths (scale^2)
+        // stay inside it.
+        const float n2 = std::pow(scale, 4.0f);
+        const bool unit_n = n2 > 1e-30f && n2 < 1e30f;
+        std::vector<glm::vec3> ref_p, ref_n;
+        reference_linear_skinning(c, ref_p, ref_n);
+        for (int v = 0; v < 9; ++v) {
+            SCOPED_TRACE(v);
+            const glm::vec3 t(out_t[v]);
+            if (unit_n) {
+                expect_near(out_n[v], ref_n[v], 2e-5f);
+                EXPECT_NEAR(glm::length(out_n[v]), 1.0f, 1e-6f);
+            } else {
+                EXPECT_EQ(out_n[v], glm::vec3(0.0f));
+            }
+            EXPECT_NEAR(glm::length(t), 1.0f, 1e-6f);
+            for (int i = 0; i < 3; ++i) {
+                EXPECT_TRUE(std::isfinite(out_n[v][i]));
+                EXPECT_TRUE(std::isfinite(t[i]));
+            }
+        }
+    }
+    force_isa(Isa::automatic);
+}
+
+// Where the palette lies in memory changes nothing: the job copies an unaligned palette of up
+// to 128 slots to aligned memory when there are enough vertices (4 a slot) to pay for it, and
+// reads any other in place. Palettes at 0, 4, 16 and 48 bytes past a 64-byte boundary, of 12
+// and of 200 slots (the last slot used), 1, 47 and 2000 vertices: the same bits every time.
+TEST(Skinning, ThePalettesAddressDoesNotChangeTheResult) {
+    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (std::size_t slots : {std::size_t(12), std::size_t(200)})
+    for (int n : {1, 47, 2000}) {
+        force_isa(isa);
+        SCOPED_TRACE(testing::Message() << slots << " slots, n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        SkinningCase c = random_skinning_case(n, unsigned(n));
+        for (std::size_t i = c.palette.size(); i < slots; ++i) c.palette.push_back(c.palette[i % 12]);
+        // Slot 999 (out of range) is clamped to the last; make the last a palette of its own.
+        c.palette.back() = glm::translate(glm::mat4(1.0f), {0.5f, -2.0f, 1.0f}) * glm::scale(glm::mat4(1.0f), {1.5f, 0.5f, 1.0f});
+        for (int v = 0; v < n; v += 3) c.slots[v].y = std::uint16_t(slots - 1);
+        std::vector<glm::vec3> first_p, first_n;
+        for (std::size_t offset : {0, 4, 16, 48}) {
+            SCOPED_TRACE(offset);
+            std::vector<unsigned char> storage(slots * sizeof(glm::mat4) + 128);
+            unsigned char* base = storage.data() + (64 - reinterpret_cast<std::uintptr_t>(storage.data()) % 64) % 64;
+            glm::mat4* at = new (base + offset) glm::mat4[slots];  // glm::mat4 needs 4-byte alignment only
+            std::copy(c.palette.begin(), c.palette.end(), at);
+            std::vector<glm::vec3> out_p(n), out_n(n);
+            ASSERT_TRUE((SkinningJob{SkinningMethod::linear, std::span<const glm::mat4>(at, slots), {}, c.slots,
+                                     c.weights, c.positions, c.normals, out_p, out_n}.run()));
+            if (offset == 0) {
+                first_p = out_p;
+                first_n = out_n;
+                std::vector<glm::vec3> ref_p, ref_n;
+                reference_linear_skinning(c, ref_p, ref_n);
+                for (int v = 0; v < n; ++v) {
+                    expect_near(out_p[v], ref_p[v], 1e-5f * (1.0f + glm::length(ref_p[v])));
+                    expect_near(out_n[v], ref_n[v], 2e-5f);
+                }
+                continue;
+            }
+            for (int v = 0; v < n; ++v) {
+                EXPECT_EQ(out_p[v], first_p[v]) << v;
+                EXPECT_EQ(out_n[v], first_n[v]) << v;
+            }
+        }
+    }
+    force_isa(Isa::automatic);
 }
 
 // The strided layout: an interleaved vertex (position, normal, tangent with handedness, a
