@@ -137,11 +137,19 @@ SINEW_INLINE f8 high_lanes(const f8& a, const f8& b) { return __builtin_shufflev
 #endif
 
 // a * b + c, a * b - c and c - a * b: one fused instruction each in the AVX2 + FMA functions
-// (GCC contracts them there), two on the baseline.
+// (GCC contracts them there), two on the baseline. Contraction fuses a product into the sum
+// it feeds; where both terms of a sum are products it may fuse either, and not the same one in
+// every instantiation, so that paths meant to agree to the bit would not. So no sum here has
+// two bare products: prod(a, b) is a * b, and in the AVX2 functions a * b + 0, one fused
+// instruction that is not itself a product.
 template <class V>
 SINEW_INLINE V madd(const V& a, const V& b, const V& c) {
     return a * b + c;
 }
+SINEW_INLINE f4 prod(const f4& a, const f4& b) { return a * b; }
+#if SINEW_HAVE_AVX2
+SINEW_INLINE f8 prod(const f8& a, const f8& b) { return a * b + f8{}; }
+#endif
 template <class V>
 SINEW_INLINE V msub(const V& a, const V& b, const V& c) {
     return a * b - c;
@@ -227,24 +235,154 @@ SINEW_INLINE void store_xyz(float* p, const f8& x, const f8& y, const f8& z) {
 }
 #endif
 
-SINEW_INLINE void loadv(const float* p, f4& v) { v = load4(p); }
-SINEW_INLINE void storev(float* p, const f4& v) { std::memcpy(p, &v, sizeof v); }
-#if SINEW_HAVE_AVX2
-SINEW_INLINE void loadv(const float* p, f8& v) { v = load8(p); }
-SINEW_INLINE void storev(float* p, const f8& v) { std::memcpy(p, &v, sizeof v); }
-#endif
-
-// One block's vertex data, packed: 3 floats a position, normal and tangent, the tangents'
-// handedness apart (1 float a vertex). Normals and tangents are null when not skinned.
-struct BlockIo {
+// One block's vertex data, packed: 3 floats a position and a normal, read and written in place
+// with vector loads and stores. Normals are null when not skinned (no tangents: those take the
+// strided path).
+struct PackedIo {
     const float* pos;
     const float* nrm;
-    const float* tan;
-    const float* tan_w;
     float* out_p;
     float* out_n;
-    float* out_t;
-    float* out_tw;
+
+    template <class V>
+    SINEW_INLINE void load_positions(V& x, V& y, V& z) const {
+        load_xyz(pos, x, y, z);
+    }
+    template <class V>
+    SINEW_INLINE void load_normals(V& x, V& y, V& z) const {
+        load_xyz(nrm, x, y, z);
+    }
+    template <class V>
+    SINEW_INLINE void store_positions(const V& x, const V& y, const V& z) const {
+        store_xyz(out_p, x, y, z);
+    }
+    template <class V>
+    SINEW_INLINE void store_normals(const V& x, const V& y, const V& z) const {
+        store_xyz(out_n, x, y, z);
+    }
+};
+
+// The four rows of the 4x4 transpose of (a, b, c, d), in each 128-bit lane: shufps alone.
+SINEW_INLINE void transpose4(f4& a, f4& b, f4& c, f4& d) {
+    const f4 ab10 = shufps<1, 0, 1, 0>(a, b), cd10 = shufps<1, 0, 1, 0>(c, d);
+    const f4 ab32 = shufps<3, 2, 3, 2>(a, b), cd32 = shufps<3, 2, 3, 2>(c, d);
+    a = shufps<1, 3, 1, 3>(ab10, cd10);
+    b = shufps<0, 2, 0, 2>(ab10, cd10);
+    c = shufps<1, 3, 1, 3>(ab32, cd32);
+    d = shufps<0, 2, 0, 2>(ab32, cd32);
+}
+// 3 floats at p as (x, y, z, 0), and back: an 8-byte and a 4-byte access each, inside the 12
+// bytes (the caller's streams may hold anything after them).
+SINEW_INLINE f4 load3(const unsigned char* p) {
+#if defined(__SSE2__)
+    return f4(_mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))),
+                            _mm_load_ss(reinterpret_cast<const float*>(p + 8))));
+#else
+    f4 v{};
+    std::memcpy(&v, p, 3 * sizeof(float));
+    return v;
+#endif
+}
+SINEW_INLINE void store3(unsigned char* p, const f4& v) {
+#if defined(__SSE2__)
+    _mm_storel_pi(reinterpret_cast<__m64*>(p), v);
+    _mm_store_ss(reinterpret_cast<float*>(p + 8), _mm_movehl_ps(v, v));
+#else
+    std::memcpy(p, &v, 3 * sizeof(float));
+#endif
+}
+SINEW_INLINE f4 group(const f4& v, int) { return v; }
+SINEW_INLINE void ungroup(f4& v, const f4& part, int) { v = part; }
+#if SINEW_HAVE_AVX2
+SINEW_INLINE f4 group(const f8& v, int q) {
+    return q == 0 ? __builtin_shufflevector(v, v, 0, 1, 2, 3) : __builtin_shufflevector(v, v, 4, 5, 6, 7);
+}
+SINEW_INLINE void ungroup(f8& v, const f4& part, int q) {
+    const f8 wide = __builtin_shufflevector(part, part, 0, 1, 2, 3, 0, 1, 2, 3);
+    v = q == 0 ? wide : __builtin_shufflevector(v, wide, 0, 1, 2, 3, 12, 13, 14, 15);
+}
+#endif
+
+// Any layout's vertices v .. v + width - 1, gathered into lanes element by element (the last
+// vertex repeated past the end of the streams) and scattered back (the repeats dropped): no
+// copy through memory, whose narrow stores and wide loads would defeat store forwarding.
+struct StridedIo {
+    const unsigned char *pos, *nrm, *tan;
+    unsigned char *out_p, *out_n, *out_t;
+    std::size_t pos_stride, nrm_stride, tan_stride, out_p_stride, out_n_stride, out_t_stride;
+    std::size_t rest;  // vertices of the block in the streams, 1 .. width
+
+    // Lanes of vertex 4 q .. 4 q + 3, each the element at base + stride * vertex.
+    template <class Load>
+    SINEW_INLINE void gather4(const unsigned char* base, std::size_t stride, int q, f4 (&r)[4], Load load) const {
+#pragma GCC unroll 4
+        for (int k = 0; k < 4; ++k) r[k] = load(base + stride * std::min<std::size_t>(std::size_t(4 * q + k), rest - 1));
+    }
+    template <class V>
+    SINEW_INLINE void gather_xyz(const unsigned char* base, std::size_t stride, V& x, V& y, V& z) const {
+#pragma GCC unroll 2
+        for (int q = 0; q < int(sizeof(V) / sizeof(f4)); ++q) {
+            f4 r[4], gx, gy, gz;
+            gather4(base, stride, q, r, load3);
+            transpose3(r[0], r[1], r[2], r[3], gx, gy, gz);
+            ungroup(x, gx, q);
+            ungroup(y, gy, q);
+            ungroup(z, gz, q);
+        }
+    }
+    template <class V>
+    SINEW_INLINE void scatter_xyz(unsigned char* base, std::size_t stride, const V& x, const V& y, const V& z) const {
+#pragma GCC unroll 2
+        for (int q = 0; q < int(sizeof(V) / sizeof(f4)); ++q) {
+            f4 r[4] = {group(x, q), group(y, q), group(z, q), group(z, q)};
+            transpose4(r[0], r[1], r[2], r[3]);
+#pragma GCC unroll 4
+            for (int k = 0; k < 4; ++k)
+                if (std::size_t(4 * q + k) < rest) store3(base + stride * std::size_t(4 * q + k), r[k]);
+        }
+    }
+
+    template <class V>
+    SINEW_INLINE void load_positions(V& x, V& y, V& z) const {
+        gather_xyz(pos, pos_stride, x, y, z);
+    }
+    template <class V>
+    SINEW_INLINE void load_normals(V& x, V& y, V& z) const {
+        gather_xyz(nrm, nrm_stride, x, y, z);
+    }
+    // Tangents are 4 floats (xyz, handedness): whole 16-byte loads and stores.
+    template <class V>
+    SINEW_INLINE void load_tangents(V& x, V& y, V& z, V& w) const {
+#pragma GCC unroll 2
+        for (int q = 0; q < int(sizeof(V) / sizeof(f4)); ++q) {
+            f4 r[4];
+            gather4(tan, tan_stride, q, r, [](const unsigned char* p) { return load4(reinterpret_cast<const float*>(p)); });
+            transpose4(r[0], r[1], r[2], r[3]);
+            ungroup(x, r[0], q);
+            ungroup(y, r[1], q);
+            ungroup(z, r[2], q);
+            ungroup(w, r[3], q);
+        }
+    }
+    template <class V>
+    SINEW_INLINE void store_positions(const V& x, const V& y, const V& z) const {
+        scatter_xyz(out_p, out_p_stride, x, y, z);
+    }
+    template <class V>
+    SINEW_INLINE void store_normals(const V& x, const V& y, const V& z) const {
+        scatter_xyz(out_n, out_n_stride, x, y, z);
+    }
+    template <class V>
+    SINEW_INLINE void store_tangents(const V& x, const V& y, const V& z, const V& w) const {
+#pragma GCC unroll 2
+        for (int q = 0; q < int(sizeof(V) / sizeof(f4)); ++q) {
+            f4 r[4] = {group(x, q), group(y, q), group(z, q), group(w, q)};
+            transpose4(r[0], r[1], r[2], r[3]);
+#pragma GCC unroll 4
+            for (int k = 0; k < 4; ++k)
+                if (std::size_t(4 * q + k) < rest) std::memcpy(out_t + out_t_stride * std::size_t(4 * q + k), &r[k], sizeof(f4));
+        }
+    }
 };
 
 // x * s, where s is 1 / |x| lane by lane, or 0 where |x|^2 = len2 is not a normal float (a
@@ -257,17 +395,14 @@ SINEW_INLINE V unit_scale(const V& len2, Estimate estimate) {
 
 // Position, unit normal and unit tangent from the blended matrices e[row][column], one vertex
 // per lane. estimate(x) is the instruction set's estimate of 1 / sqrt(x).
-template <bool Normals, bool Tangents, class V, class I, class Estimate>
-SINEW_INLINE void transform_block(const V (&e)[3][4], const BlockIo& io, Estimate estimate) {
+template <bool Normals, bool Tangents, class V, class I, class Io, class Estimate>
+SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate estimate) {
     static_assert(Normals || !Tangents);
     V px, py, pz;
-    load_xyz(io.pos, px, py, pz);
+    io.load_positions(px, py, pz);
     V nx, ny, nz, tx, ty, tz, tw;
-    if constexpr (Normals) load_xyz(io.nrm, nx, ny, nz);
-    if constexpr (Tangents) {
-        load_xyz(io.tan, tx, ty, tz);
-        loadv(io.tan_w, tw);
-    }
+    if constexpr (Normals) io.load_normals(nx, ny, nz);
+    if constexpr (Tangents) io.load_tangents(tx, ty, tz, tw);
     const V qx = madd(e[0][0], px, madd(e[0][1], py, madd(e[0][2], pz, e[0][3])));
     const V qy = madd(e[1][0], px, madd(e[1][1], py, madd(e[1][2], pz, e[1][3])));
     const V qz = madd(e[2][0], px, madd(e[2][1], py, madd(e[2][2], pz, e[2][3])));
@@ -279,30 +414,29 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const BlockIo& io, Estimat
         const V &ax = e[0][0], &ay = e[0][1], &az = e[0][2];  // row a
         const V &bx = e[1][0], &by = e[1][1], &bz = e[1][2];  // row b
         const V &cx = e[2][0], &cy = e[2][1], &cz = e[2][2];  // row c
-        const V ux = msub(by, cz, bz * cy), uy = msub(bz, cx, bx * cz), uz = msub(bx, cy, by * cx);  // b x c
-        const V vx = msub(ay, nz, az * ny), vy = msub(az, nx, ax * nz), vz = msub(ax, ny, ay * nx);  // a x n
-        const V rx = madd(nx, ux, madd(ny, uy, nz * uz));
-        const V ry = madd(cx, vx, madd(cy, vy, cz * vz));
+        const V ux = msub(by, cz, prod(bz, cy)), uy = msub(bz, cx, prod(bx, cz)), uz = msub(bx, cy, prod(by, cx));  // b x c
+        const V vx = msub(ay, nz, prod(az, ny)), vy = msub(az, nx, prod(ax, nz)), vz = msub(ax, ny, prod(ay, nx));  // a x n
+        const V rx = madd(nx, ux, madd(ny, uy, prod(nz, uz)));
+        const V ry = madd(cx, vx, madd(cy, vy, prod(cz, vz)));
         const V rz = nmadd(bx, vx, nmadd(by, vy, nmadd(bz, vz, V{})));
-        const V det = madd(ax, ux, madd(ay, uy, az * uz));
-        const V len2 = madd(rx, rx, madd(ry, ry, rz * rz));
+        const V det = madd(ax, ux, madd(ay, uy, prod(az, uz)));
+        const V len2 = madd(rx, rx, madd(ry, ry, prod(rz, rz)));
         // A mirrored blend (det < 0) flips the cofactor's normal: flip it back.
         const I mirrored = I(det < V{}) & (I{} + INT32_MIN);  // the sign bit where det < 0
         const V scale = V(I(unit_scale<V, I>(len2, estimate)) ^ mirrored);
-        store_xyz(io.out_n, rx * scale, ry * scale, rz * scale);
+        io.store_normals(rx * scale, ry * scale, rz * scale);
         if constexpr (Tangents) {
             // Like positions (the blended 3x3), normalised. The skinned frame stays
             // orthogonal (n'.t' = n.t), and a mirror turns cross(n', t') against the skinned
             // bitangent: the handedness flips with det's sign.
-            const V sx = madd(ax, tx, madd(ay, ty, az * tz));
-            const V sy = madd(bx, tx, madd(by, ty, bz * tz));
-            const V sz = madd(cx, tx, madd(cy, ty, cz * tz));
-            const V tscale = unit_scale<V, I>(madd(sx, sx, madd(sy, sy, sz * sz)), estimate);
-            store_xyz(io.out_t, sx * tscale, sy * tscale, sz * tscale);
-            storev(io.out_tw, V(I(tw) ^ mirrored));
+            const V sx = madd(ax, tx, madd(ay, ty, prod(az, tz)));
+            const V sy = madd(bx, tx, madd(by, ty, prod(bz, tz)));
+            const V sz = madd(cx, tx, madd(cy, ty, prod(cz, tz)));
+            const V tscale = unit_scale<V, I>(madd(sx, sx, madd(sy, sy, prod(sz, sz))), estimate);
+            io.store_tangents(sx * tscale, sy * tscale, sz * tscale, V(I(tw) ^ mirrored));
         }
     }
-    store_xyz(io.out_p, qx, qy, qz);
+    io.store_positions(qx, qy, qz);
 }
 
 // Byte offsets min(slot, last) * 64 of a block's width * K slots, two slots a 32-bit lane:
@@ -342,9 +476,9 @@ SINEW_INLINE const T* opaque(const T* p) {
 
 // A block reads all of its input before it writes, so in-place skinning works. K influences
 // a vertex (4 or 8; fewer are padded with zero weights).
-template <int K, bool Normals, bool Tangents>
+template <int K, bool Normals, bool Tangents, class Io>
 SINEW_INLINE void skin_block4(const float* pal, std::uint32_t last, const std::uint16_t* slots, const float* weights,
-                              const BlockIo& io) {
+                              const Io& io) {
     alignas(16) std::uint32_t even_offsets[2 * K], odd_offsets[2 * K];
     matrix_offsets<i4, 4, K>(slots, last, even_offsets, odd_offsets);
     const std::uint32_t *even = opaque(even_offsets), *odd = opaque(odd_offsets);
@@ -390,7 +524,7 @@ SINEW_INLINE SINEW_AVX2 void blend_block8(const float* pal, std::uint32_t last, 
             const int j0 = K * (4 * g + k);
             const float* m0 = matrix(pal, even, odd, j0);
             const f8 w0 = f8(_mm256_set1_ps(weights[j0]));  // a broadcast load, not a shuffle
-            f8 lo = load8(m0) * w0, hi = load8(m0 + 8) * w0;
+            f8 lo = prod(load8(m0), w0), hi = prod(load8(m0 + 8), w0);
 #pragma GCC unroll 8
             for (int i = 1; i < K; ++i) {
                 const float* m = matrix(pal, even, odd, j0 + i);
@@ -416,14 +550,14 @@ SINEW_INLINE SINEW_AVX2 void blend_block8(const float* pal, std::uint32_t last, 
         }
 }
 
-template <bool Normals, bool Tangents>
-SINEW_INLINE SINEW_AVX2 void transform_block8(const f8 (&e)[3][4], const BlockIo& io) {
+template <bool Normals, bool Tangents, class Io>
+SINEW_INLINE SINEW_AVX2 void transform_block8(const f8 (&e)[3][4], const Io& io) {
     transform_block<Normals, Tangents, f8, i8>(e, io, [](const f8& x) SINEW_AVX2 { return f8(_mm256_rsqrt_ps(x)); });
 }
 
-template <int K, bool Normals, bool Tangents>
+template <int K, bool Normals, bool Tangents, class Io>
 SINEW_INLINE SINEW_AVX2 void skin_block8(const float* pal, std::uint32_t last, const std::uint16_t* slots,
-                                         const float* weights, const BlockIo& io) {
+                                         const float* weights, const Io& io) {
     f8 e[3][4];
     blend_block8<K>(pal, last, slots, weights, e);
     transform_block8<Normals, Tangents>(e, io);
@@ -502,87 +636,62 @@ bool packed(const Layout& l, int K) {
            !l.tan;
 }
 
-// The block of `width` vertices from v of a packed layout (packed() true), read and written in
-// place.
+// The block of vertices from v of a packed layout (packed() true), read and written in place.
 template <bool Normals>
-SINEW_INLINE BlockIo packed_io(const Layout& l, std::size_t v) {
-    return {reinterpret_cast<const float*>(l.pos + 12 * v),
-            Normals ? reinterpret_cast<const float*>(l.nrm + 12 * v) : nullptr,
-            nullptr,
-            nullptr,
-            reinterpret_cast<float*>(l.out_p + 12 * v),
-            Normals ? reinterpret_cast<float*>(l.out_n + 12 * v) : nullptr,
-            nullptr,
-            nullptr};
+SINEW_INLINE PackedIo packed_io(const Layout& l, std::size_t v) {
+    return {reinterpret_cast<const float*>(l.pos + 12 * v), Normals ? reinterpret_cast<const float*>(l.nrm + 12 * v) : nullptr,
+            reinterpret_cast<float*>(l.out_p + 12 * v), Normals ? reinterpret_cast<float*>(l.out_n + 12 * v) : nullptr};
 }
 
 // The vertices from v on, `width` at a time through block(slots, weights, io), which skins
 // `width` vertices of K influences: the packed layout's last 1 to width - 1 vertices, and
-// every vertex of other layouts (strides, other influence counts, tangents), gathered a block
-// at a time into packed arrays and scattered back. Short blocks are padded with copies of the
-// last vertex, so that every vertex gets the same arithmetic. (The packed layout's full
-// blocks are the callers' own loop: there the block is inlined, which it cannot be through
-// this function for the AVX2 one.)
+// every vertex of other layouts (strides, other influence counts, tangents), each element
+// gathered into lanes and scattered back (StridedIo); influences already K a vertex and packed
+// are read in place, others copied into packed arrays (padded with weight-0 copies of the
+// first slot). Short blocks repeat their last vertex, so that every vertex gets the same
+// arithmetic. (The packed layout's full blocks are the callers' own loop: there the block is
+// inlined, which it cannot be through this function for the AVX2 one.)
 template <int width, int K, bool Normals, bool Tangents, class Block>
 SINEW_INLINE void skin_gathered(const LinearArgs& args, std::size_t v, Block block) {
     const Layout l = args.l;  // a copy: the output stores could alias `args`, not locals
     const std::size_t k_in = std::size_t(l.influences);
-    // Influences already K a vertex, packed: read in place (the last block excepted).
-    const bool direct_influences = l.influences == K && l.slots_stride == 2 * std::size_t(K) &&
-                                   l.weights_stride == 4 * std::size_t(K);
+    const bool direct = l.influences == K && l.slots_stride == 2 * std::size_t(K) && l.weights_stride == 4 * std::size_t(K);
     std::uint16_t slots[K * width];
-    float weights[K * width], pos[3 * width], nrm[3 * width], tan[3 * width], tan_w[width];
-    float out_p[3 * width], out_n[3 * width], out_t[3 * width], out_tw[width];
-    const BlockIo io{pos, nrm, tan, tan_w, out_p, out_n, out_t, out_tw};
+    float weights[K * width];
     for (; v < l.count; v += width) {
         const std::size_t rest = std::min<std::size_t>(width, l.count - v);
-        const bool direct = direct_influences && rest == std::size_t(width);
-        for (std::size_t k = 0; k < std::size_t(width); ++k) {
-            const std::size_t u = v + std::min(k, rest - 1);
-            if (!direct) {
-                const unsigned char* s = l.slots + l.slots_stride * u;
-                const unsigned char* w = l.weights + l.weights_stride * u;
-                for (std::size_t i = 0; i < k_in; ++i) {  // fixed-size copies: no memcpy calls
-                    std::memcpy(slots + K * k + i, s + 2 * i, sizeof(std::uint16_t));
-                    std::memcpy(weights + K * k + i, w + 4 * i, sizeof(float));
-                }
-                for (std::size_t i = k_in; i < std::size_t(K); ++i) {  // padding: the first slot, weight 0
-                    slots[K * k + i] = slots[K * k];
-                    weights[K * k + i] = 0.0f;
-                }
-            }
-            std::memcpy(pos + 3 * k, l.pos + l.pos_stride * u, 3 * sizeof(float));
-            if (Normals) std::memcpy(nrm + 3 * k, l.nrm + l.nrm_stride * u, 3 * sizeof(float));
-            if (Tangents) {
-                std::memcpy(tan + 3 * k, l.tan + l.tan_stride * u, 3 * sizeof(float));
-                std::memcpy(tan_w + k, l.tan + l.tan_stride * u + 12, sizeof(float));
-            }
-        }
-        if (direct)
+        const StridedIo io{l.pos + l.pos_stride * v,
+                           Normals ? l.nrm + l.nrm_stride * v : nullptr,
+                           Tangents ? l.tan + l.tan_stride * v : nullptr,
+                           l.out_p + l.out_p_stride * v,
+                           Normals ? l.out_n + l.out_n_stride * v : nullptr,
+                           Tangents ? l.out_t + l.out_t_stride * v : nullptr,
+                           l.pos_stride,
+                           l.nrm_stride,
+                           l.tan_stride,
+                           l.out_p_stride,
+                           l.out_n_stride,
+                           l.out_t_stride,
+                           rest};
+        if (direct && rest == std::size_t(width)) {
             block(reinterpret_cast<const std::uint16_t*>(l.slots + 2 * K * v),
                   reinterpret_cast<const float*>(l.weights + 4 * K * v), io);
-        else
-            block(slots, weights, io);
-        if (rest == std::size_t(width)) {
-#pragma GCC unroll 8
-            for (std::size_t k = 0; k < std::size_t(width); ++k) {
-                std::memcpy(l.out_p + l.out_p_stride * (v + k), out_p + 3 * k, 3 * sizeof(float));
-                if (Normals) std::memcpy(l.out_n + l.out_n_stride * (v + k), out_n + 3 * k, 3 * sizeof(float));
-                if (Tangents) {
-                    std::memcpy(l.out_t + l.out_t_stride * (v + k), out_t + 3 * k, 3 * sizeof(float));
-                    std::memcpy(l.out_t + l.out_t_stride * (v + k) + 12, out_tw + k, sizeof(float));
-                }
-            }
             continue;
         }
-        for (std::size_t k = 0; k < rest; ++k) {
-            std::memcpy(l.out_p + l.out_p_stride * (v + k), out_p + 3 * k, 3 * sizeof(float));
-            if (Normals) std::memcpy(l.out_n + l.out_n_stride * (v + k), out_n + 3 * k, 3 * sizeof(float));
-            if (Tangents) {
-                std::memcpy(l.out_t + l.out_t_stride * (v + k), out_t + 3 * k, 3 * sizeof(float));
-                std::memcpy(l.out_t + l.out_t_stride * (v + k) + 12, out_tw + k, sizeof(float));
+        for (std::size_t k = 0; k < std::size_t(width); ++k) {
+            const std::size_t u = v + std::min(k, rest - 1);
+            const unsigned char* s = l.slots + l.slots_stride * u;
+            const unsigned char* w = l.weights + l.weights_stride * u;
+            for (std::size_t i = 0; i < k_in; ++i) {  // fixed-size copies: no memcpy calls
+                std::memcpy(slots + K * k + i, s + 2 * i, sizeof(std::uint16_t));
+                std::memcpy(weights + K * k + i, w + 4 * i, sizeof(float));
+            }
+            for (std::size_t i = k_in; i < std::size_t(K); ++i) {  // padding: the first slot, weight 0
+                slots[K * k + i] = slots[K * k];
+                weights[K * k + i] = 0.0f;
             }
         }
+        block(slots, weights, io);
     }
 }
 
@@ -591,11 +700,12 @@ template <int K, bool Normals, bool Tangents>
 void skin_linear4(const LinearArgs& a) {
     const Layout l = a.l;  // a copy: the output stores could alias `a`, not locals
     std::size_t v = 0;
-    if (packed(l, K))
-        for (; v + 4 <= l.count; v += 4)
-            skin_block4<K, Normals, Tangents>(a.palette, a.last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
-                                              reinterpret_cast<const float*>(l.weights) + K * v, packed_io<Normals>(l, v));
-    skin_gathered<4, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const BlockIo& io) {
+    if constexpr (!Tangents)  // (tangents are never packed)
+        if (packed(l, K))
+            for (; v + 4 <= l.count; v += 4)
+                skin_block4<K, Normals, Tangents>(a.palette, a.last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
+                                                  reinterpret_cast<const float*>(l.weights) + K * v, packed_io<Normals>(l, v));
+    skin_gathered<4, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const StridedIo& io) {
         skin_block4<K, Normals, Tangents>(a.palette, a.last, s, w, io);
     });
 }
@@ -605,7 +715,8 @@ template <int K, bool Normals, bool Tangents>
 SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
     const Layout l = a.l;
     std::size_t v = 0;
-    if (packed(l, K)) {
+    if constexpr (!Tangents)  // (tangents are never packed)
+        if (packed(l, K)) {
         // A run of blocks blended, then transformed: two short dependency chains a block
         // rather than one long one, so that more blocks are in flight.
         constexpr std::size_t run = 8;
@@ -619,7 +730,7 @@ SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
             v += 8 * blocks;
         }
     }
-    skin_gathered<8, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const BlockIo& io) SINEW_AVX2 {
+    skin_gathered<8, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const StridedIo& io) SINEW_AVX2 {
         skin_block8<K, Normals, Tangents>(a.palette, a.last, s, w, io);
     });
 }
