@@ -311,6 +311,11 @@ struct StridedIo {
     unsigned char *out_p, *out_n, *out_t;
     std::size_t pos_stride, nrm_stride, tan_stride, out_p_stride, out_n_stride, out_t_stride;
     std::size_t rest;  // vertices of the block in the streams, 1 .. width
+    unsigned char* spill;  // 16 bytes where the repeated vertices' results go (no branch per store)
+
+    SINEW_INLINE unsigned char* destination(unsigned char* base, std::size_t stride, int k) const {
+        return std::size_t(k) < rest ? base + stride * std::size_t(k) : spill;
+    }
 
     // Lanes of vertex 4 q .. 4 q + 3, each the element at base + stride * vertex.
     template <class Load>
@@ -337,8 +342,7 @@ struct StridedIo {
             f4 r[4] = {group(x, q), group(y, q), group(z, q), group(z, q)};
             transpose4(r[0], r[1], r[2], r[3]);
 #pragma GCC unroll 4
-            for (int k = 0; k < 4; ++k)
-                if (std::size_t(4 * q + k) < rest) store3(base + stride * std::size_t(4 * q + k), r[k]);
+            for (int k = 0; k < 4; ++k) store3(destination(base, stride, 4 * q + k), r[k]);
         }
     }
 
@@ -379,8 +383,7 @@ struct StridedIo {
             f4 r[4] = {group(x, q), group(y, q), group(z, q), group(w, q)};
             transpose4(r[0], r[1], r[2], r[3]);
 #pragma GCC unroll 4
-            for (int k = 0; k < 4; ++k)
-                if (std::size_t(4 * q + k) < rest) std::memcpy(out_t + out_t_stride * std::size_t(4 * q + k), &r[k], sizeof(f4));
+            for (int k = 0; k < 4; ++k) std::memcpy(destination(out_t, out_t_stride, 4 * q + k), &r[k], sizeof(f4));
         }
     }
 };
@@ -658,6 +661,7 @@ SINEW_INLINE void skin_gathered(const LinearArgs& args, std::size_t v, Block blo
     const bool direct = l.influences == K && l.slots_stride == 2 * std::size_t(K) && l.weights_stride == 4 * std::size_t(K);
     std::uint16_t slots[K * width];
     float weights[K * width];
+    alignas(16) unsigned char spill[16];
     for (; v < l.count; v += width) {
         const std::size_t rest = std::min<std::size_t>(width, l.count - v);
         const StridedIo io{l.pos + l.pos_stride * v,
@@ -672,7 +676,8 @@ SINEW_INLINE void skin_gathered(const LinearArgs& args, std::size_t v, Block blo
                            l.out_p_stride,
                            l.out_n_stride,
                            l.out_t_stride,
-                           rest};
+                           rest,
+                           spill};
         if (direct && rest == std::size_t(width)) {
             block(reinterpret_cast<const std::uint16_t*>(l.slots + 2 * K * v),
                   reinterpret_cast<const float*>(l.weights + 4 * K * v), io);
