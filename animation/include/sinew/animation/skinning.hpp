@@ -82,10 +82,12 @@ struct SkinningStreams {
 // real part's length; the scales are blended with the weights; positions scaled then moved,
 // normals through the blended scale's cofactor then the rotation, tangents through the scale
 // and the rotation (handedness flipped where the blended scale mirrors). Normals and tangents
-// come out unit length (0 for a degenerate blend). Slots out of range are clamped to the last
-// entry by run() (validate() reports them). Outputs may be the inputs' memory (in place).
-// Linear runs 4 vertices at a time, 8 where the CPU has AVX2 and FMA (picked at run time; the
-// results agree to float rounding). No allocation, no throw.
+// come out unit length to 1e-6, or 0 for a degenerate blend (linear: one whose squared length
+// is not a normal float, e.g. a joint scaled below about 1e-10). Slots out of range are
+// clamped to the last entry by run() (validate() reports them). Outputs may be the inputs'
+// memory (in place). Linear runs 4 vertices at a time, 8 where the CPU has AVX2 and FMA
+// (picked at run time; the results agree to float rounding); it may copy a palette of up to
+// 128 slots to 8 KiB of stack. No allocation, no throw.
 //
 // Two ways to describe the vertices. The span members are the common layout (4 influences,
 // packed glm arrays, what Model meshes hold); when `streams.positions` is set, the spans other
