@@ -140,13 +140,19 @@ SINEW_INLINE f8 high_lanes(const f8& a, const f8& b) { return __builtin_shufflev
 // (GCC contracts them there), two on the baseline. Contraction fuses a product into the sum
 // it feeds; where both terms of a sum are products it may fuse either, and not the same one in
 // every instantiation, so that paths meant to agree to the bit would not. So no sum here has
-// two bare products: prod(a, b) is a * b, and in the AVX2 functions a * b + 0, one fused
+// two bare products: prod(a, b) is a * b, and where there is FMA a * b + 0, one fused
 // instruction that is not itself a product.
 template <class V>
 SINEW_INLINE V madd(const V& a, const V& b, const V& c) {
     return a * b + c;
 }
-SINEW_INLINE f4 prod(const f4& a, const f4& b) { return a * b; }
+SINEW_INLINE f4 prod(const f4& a, const f4& b) {
+#if defined(__FMA__)  // a build whose baseline has FMA
+    return a * b + f4{};
+#else
+    return a * b;
+#endif
+}
 #if SINEW_HAVE_AVX2
 SINEW_INLINE f8 prod(const f8& a, const f8& b) { return a * b + f8{}; }
 #endif
@@ -491,7 +497,7 @@ SINEW_INLINE void skin_block4(const float* pal, std::uint32_t last, const std::u
         const float* m0 = matrix(pal, even, odd, K * k);
         const f4 w0 = splat(weights[K * k]);
 #pragma GCC unroll 4
-        for (int c = 0; c < 4; ++c) blended[k][c] = load4(m0 + 4 * c) * w0;
+        for (int c = 0; c < 4; ++c) blended[k][c] = prod(load4(m0 + 4 * c), w0);
 #pragma GCC unroll 8
         for (int i = 1; i < K; ++i) {
             const float* m = matrix(pal, even, odd, K * k + i);
