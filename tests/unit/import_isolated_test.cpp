@@ -166,11 +166,13 @@ TEST(ImportIsolated, AnImporterCrashIsOneErrorLine) {
 }
 
 TEST(ImportIsolated, TheTimeLimitStopsTheImporter) {
-    // The largest skinned file of assimp-testmodels takes far more than 20 ms to read.
+    // The largest skinned file of assimp-testmodels takes far more than 1 ms to read (about
+    // 13 ms on a quiet machine of the CI's kind, which read it within the 20 ms this test once
+    // allowed).
     const std::string path = models + "/X/BCN_Epileptic.X";
     import::Isolation quick;
-    quick.seconds = 0.02;
-    EXPECT_EQ(error_of([&] { return import::load_isolated(path, {}, quick); }), "import: " + path + ": the importer ran past 0.02 s");
+    quick.seconds = 0.001;
+    EXPECT_EQ(error_of([&] { return import::load_isolated(path, {}, quick); }), "import: " + path + ": the importer ran past 0.001 s");
 }
 
 TEST(ImportIsolated, TheMemoryLimitStopsTheImporter) {
