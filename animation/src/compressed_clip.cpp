@@ -16,7 +16,8 @@ namespace sinew::animation {
 
 std::size_t CompressedClip::bytes() const {
     return tracks_.size() * sizeof(CompressedTrack) + times_.size() * sizeof(float) + values_.size() * sizeof(float) +
-           packed_.size() + keep_words_.size() * sizeof(std::uint64_t) + keep_ranks_.size() * sizeof(std::uint32_t);
+           packed_.size() + keep_words_.size() * sizeof(std::uint64_t) + keep_ranks_.size() * sizeof(std::uint32_t) +
+           segment_bits_.size() + segment_ranges_.size() + segment_offsets_.size() * sizeof(std::uint32_t);
 }
 
 std::size_t CompressedClip::stored_keys() const {
@@ -25,15 +26,11 @@ std::size_t CompressedClip::stored_keys() const {
         const CompressedTrack& t = tracks_[i];
         if (t.format == CompressedTrack::constant) {
             n += 1;
-        } else if (t.format == CompressedTrack::raw) {
+        } else if (t.format == CompressedTrack::raw || t.format == CompressedTrack::segmented) {
             n += t.frames;
         } else if (t.format == CompressedTrack::quantized) {
-            if (!t.reduced) {
-                n += t.frames;
-                continue;
-            }
             for (std::uint32_t w = 0; w < (t.frames + 63) / 64; ++w)
-                n += std::size_t(__builtin_popcountll(keep_words_[t.keep + w]));
+                n += std::size_t(__builtin_popcountll(keep_words_[t.index + w]));
         }
     }
     return n;
@@ -93,7 +90,6 @@ struct JointInfo {
     float parent_scale = 1;    // the parent's bind-pose model scale (model units per parent unit)
     float radius = 0;          // farthest virtual vertex at or below the joint, in its units
     float max_scale = 1;       // largest |scale| component the clip gives it
-    float budget = 0;          // this joint's share of the error, model units (per channel)
 };
 
 // Model-space displacement bound for a difference between values a and b of a channel.
@@ -114,10 +110,17 @@ struct Encoded {
     CompressedTrack::Format format = CompressedTrack::rest;
     std::uint8_t bits = 0;
     Interpolation interpolation = Interpolation::linear;
-    std::vector<float> values;        // constant: C; quantized: min[3], step[3]; raw: all
-    std::vector<std::uint32_t> q;     // quantized: 3 per stored key
-    std::vector<std::uint8_t> keep;   // reduced: 1 per frame that is stored; empty: all
+    std::vector<float> values;        // constant: C; quantized: min[3], step[3]; segmented: min[3], extent[3]; raw: all
+    std::vector<std::uint32_t> q;     // quantized, segmented: 3 per stored key
+    std::vector<std::uint8_t> keep;   // quantized: 1 per frame that is stored
+    std::vector<std::uint8_t> segment_bits;    // segmented: per segment
+    std::vector<std::uint8_t> segment_ranges;  // segmented: 6 per segment
 };
+
+constexpr std::uint32_t segment_keys = CompressedClip::segment_keys;
+static_assert(segment_keys % 8 == 0, "a full segment is a whole number of bytes at any bit count");
+
+std::size_t segment_count(std::size_t frames) { return std::max<std::size_t>(1, (frames + segment_keys - 1) / segment_keys); }
 
 struct TrackSource {
     int channel = 0;     // 0 T, 1 R, 2 S
@@ -205,20 +208,131 @@ Encoded raw(const TrackSource& src) {
 }
 
 std::size_t encoded_bytes(const Encoded& e) {
-    return e.values.size() * sizeof(float) + (e.q.size() * e.bits + 7) / 8 + (e.keep.size() + 63) / 64 * 12;
+    std::size_t data = (e.q.size() * e.bits + 7) / 8;
+    if (e.format == CompressedTrack::segmented) {
+        data = 0;
+        for (std::size_t s = 0; s < e.segment_bits.size(); ++s)
+            data += (std::min<std::size_t>(segment_keys, e.q.size() / 3 - s * segment_keys) * 3 * (e.segment_bits[s] & detail::bits_mask) + 7) / 8;
+        data += e.segment_bits.size() * 7 + (e.segment_bits.size() + 7) / 8 * 4;
+    }
+    return e.values.size() * sizeof(float) + data + (e.keep.size() + 63) / 64 * 12;
+}
+
+// The rebuilt component of a rotation track's keys k0..k1 (detail::place_rebuilt's code): w
+// unless some key's |w| is under 0.25 (within 29 degrees of a half turn), then the component
+// whose smallest magnitude is largest.
+int rebuilt_code(const TrackSource& src, std::size_t k0, std::size_t k1) {
+    if (src.C != 4) return 0;
+    float smallest[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    for (std::size_t k = k0; k < k1; ++k)
+        for (int c = 0; c < 4; ++c) smallest[c] = std::min(smallest[c], std::abs(src.value(k)[c]));
+    if (smallest[3] >= 0.25f) return 0;
+    const int d = int(std::max_element(smallest, smallest + 4) - smallest);
+    return d == 3 ? 0 : d + 1;
+}
+
+// The three stored components of key k with `code`'s component rebuilt (kept >= 0).
+std::array<float, 3> stored_three(const TrackSource& src, std::size_t k, int code) {
+    const float* v = src.value(k);
+    if (src.C != 4) return {v[0], v[1], v[2]};
+    const int d = detail::rebuilt_component(code);
+    const float sign = v[d] < 0.0f ? -1.0f : 1.0f;
+    std::array<float, 3> out{};
+    for (int c = 0, o = 0; c < 4; ++c)
+        if (c != d) out[std::size_t(o++)] = sign * v[c];
+    return out;
+}
+
+// Every key, in segments: per segment the fewest bits (0..19) whose decoded keys stay within
+// the segment's budget, against the segment's own range (8-bit fractions of the track's).
+// Empty values when a segment needs more than 19 bits.
+Encoded encode_segmented(const TrackSource& src, const JointInfo& j, std::span<const double> budgets) {
+    const std::size_t n = src.frames();
+    const int C = src.C;
+    std::vector<int> codes(segment_count(n));
+    std::vector<std::array<float, 3>> xyz(n);
+    for (std::size_t s = 0; s < codes.size(); ++s) {
+        const std::size_t k0 = s * segment_keys, k1 = std::min<std::size_t>(n, k0 + segment_keys);
+        codes[s] = rebuilt_code(src, k0, k1);
+        for (std::size_t k = k0; k < k1; ++k) xyz[k] = stored_three(src, k, codes[s]);
+    }
+    float lo[3], hi[3];
+    for (int c = 0; c < 3; ++c) {
+        lo[c] = hi[c] = xyz[0][c];
+        for (const auto& p : xyz) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+    }
+    Encoded e;
+    e.format = CompressedTrack::segmented;
+    e.interpolation = src.interpolation;
+    e.values = {lo[0], lo[1], lo[2], hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    const float* extent = &e.values[3];
+    e.q.resize(3 * n);
+    for (std::size_t s = 0; s < segment_count(n); ++s) {
+        const std::size_t k0 = s * segment_keys, k1 = std::min<std::size_t>(n, k0 + segment_keys);
+        // The segment's range in 255ths of the track's, rounded outwards.
+        double ulo[3], uhi[3];
+        for (int c = 0; c < 3; ++c) {
+            ulo[c] = 1.0, uhi[c] = 0.0;
+            for (std::size_t k = k0; k < k1; ++k) {
+                const double u = extent[c] > 0.0f ? (double(xyz[k][c]) - lo[c]) / extent[c] : 0.0;
+                ulo[c] = std::min(ulo[c], u), uhi[c] = std::max(uhi[c], u);
+            }
+        }
+        bool found = false;
+        for (std::uint32_t bits = 0; bits <= 19 && !found; ++bits) {
+            std::uint8_t range[6];
+            for (int c = 0; c < 3; ++c) {
+                if (bits == 0) {  // one value: the middle of the segment's range
+                    range[c] = std::uint8_t(std::clamp(std::lround(127.5 * (ulo[c] + uhi[c])), 0l, 255l));
+                    range[3 + c] = 0;
+                } else {
+                    const long a = std::clamp(long(std::floor(ulo[c] * 255.0)), 0l, 255l);
+                    const long b = std::clamp(long(std::ceil(uhi[c] * 255.0)), a, 255l);
+                    range[c] = std::uint8_t(a), range[3 + c] = std::uint8_t(b - a);
+                }
+            }
+            float base[3], step[3];
+            for (int c = 0; c < 3; ++c) detail::segment_range(lo[c], extent[c], range[c], range[3 + c], bits, base[c], step[c]);
+            const std::uint32_t top = bits ? (1u << bits) - 1u : 0u;
+            bool ok = true;
+            for (std::size_t k = k0; k < k1 && ok; ++k) {
+                float d[4];
+                for (int c = 0; c < 3; ++c) {
+                    const std::uint32_t q = step[c] > 0.0f ? std::uint32_t(std::clamp(std::lround((xyz[k][c] - base[c]) / step[c]), 0l, long(top))) : 0u;
+                    e.q[3 * k + std::size_t(c)] = q;
+                    d[c] = detail::dequantize(base[c], q, step[c]);
+                }
+                if (C == 4) detail::rotation_from_xyz(d), detail::place_rebuilt(d, codes[s]);
+                ok = channel_error(src.channel, j, src.value(k), d) <= budgets[s];
+            }
+            if (!ok) continue;
+            found = true;
+            e.segment_bits.push_back(std::uint8_t(bits | std::uint32_t(codes[s]) << detail::rebuilt_shift));
+            e.segment_ranges.insert(e.segment_ranges.end(), range, range + 6);
+        }
+        if (!found) return {};
+    }
+    return e;
 }
 
 Encoded encode(const TrackSource& src, const JointInfo& j, double budget, bool reduce_keys);
 
-// With key reduction, the track is also encoded without and the smaller kept: on a dense
-// noisy capture, halving the quantization's budget costs more bits than the dropped keys save.
-Encoded encode_smallest(const TrackSource& src, const JointInfo& j, double budget, bool reduce_keys) {
-    Encoded all = encode(src, j, budget, false);
-    if (!reduce_keys || all.format != CompressedTrack::quantized) return all;
+// The smallest encoding within the budgets (one per segment; the whole-track forms take the
+// smallest): constant, segmented, and with key reduction the reduced track (on a dense noisy
+// capture, halving the quantization's budget costs more bits than the dropped keys save).
+Encoded encode_smallest(const TrackSource& src, const JointInfo& j, std::span<const double> budgets, bool reduce_keys) {
+    const double budget = *std::min_element(budgets.begin(), budgets.end());
+    Encoded whole = encode(src, j, budget, false);
+    if (whole.format != CompressedTrack::segmented) return whole;
+    Encoded all = encode_segmented(src, j, budgets);
+    if (all.values.empty()) return raw(src);
+    if (!reduce_keys || src.interpolation != Interpolation::linear || src.frames() <= 2) return all;
     Encoded reduced = encode(src, j, budget, true);
-    return encoded_bytes(reduced) < encoded_bytes(all) ? reduced : all;
+    return reduced.format == CompressedTrack::quantized && encoded_bytes(reduced) < encoded_bytes(all) ? reduced : all;
 }
 
+// Rest, floats, a constant, or (reduce_keys) a reduced track quantized at one range; else an
+// empty segmented track: the caller encodes it.
 Encoded encode(const TrackSource& src, const JointInfo& j, double budget, bool reduce_keys) {
     const std::size_t n = src.frames();
     if (n == 0) return {};
@@ -233,23 +347,17 @@ Encoded encode(const TrackSource& src, const JointInfo& j, double budget, bool r
         e.values.assign(src.value(0), src.value(0) + C);
         return e;
     }
-    std::vector<std::uint32_t> kept;
-    double quantize_budget = budget;
-    if (reduce_keys && src.interpolation == Interpolation::linear && n > 2) {
-        kept = reduce(src, j, 0.5 * budget);
-        std::vector<float> floats;
-        for (std::uint32_t k : kept) floats.insert(floats.end(), src.value(k), src.value(k) + C);
-        quantize_budget = budget - rebuilt_error(src, j, kept, floats);
-    } else {
-        for (std::uint32_t k = 0; k < n; ++k) kept.push_back(k);
+    if (!reduce_keys) {
+        Encoded e;
+        e.format = CompressedTrack::segmented;
+        return e;
     }
-    // The three stored components per kept key: rotations on the w >= 0 hemisphere, x, y, z.
+    const std::vector<std::uint32_t> kept = reduce(src, j, 0.5 * budget);
+    std::vector<float> floats;
+    for (std::uint32_t k : kept) floats.insert(floats.end(), src.value(k), src.value(k) + C);
+    const double quantize_budget = budget - rebuilt_error(src, j, kept, floats);
     std::vector<std::array<float, 3>> xyz(kept.size());
-    for (std::size_t i = 0; i < kept.size(); ++i) {
-        const float* v = src.value(kept[i]);
-        const float sign = C == 4 && v[3] < 0.0f ? -1.0f : 1.0f;
-        for (int c = 0; c < 3; ++c) xyz[i][c] = sign * v[c];
-    }
+    for (std::size_t i = 0; i < kept.size(); ++i) xyz[i] = stored_three(src, kept[i], 0);
     float lo[3], hi[3];
     for (int c = 0; c < 3; ++c) {
         lo[c] = hi[c] = xyz[0][c];
@@ -295,10 +403,8 @@ Encoded encode(const TrackSource& src, const JointInfo& j, double budget, bool r
         }
     }
     if (!found) return raw(src);
-    if (kept.size() < n) {
-        best.keep.assign(n, 0);
-        for (std::uint32_t k : kept) best.keep[k] = 1;
-    }
+    best.keep.assign(n, 0);
+    for (std::uint32_t k : kept) best.keep[k] = 1;
     return best;
 }
 
@@ -328,25 +434,25 @@ std::vector<float> local_distances(const Skeleton& skeleton, float distance) {
 
 }  // namespace
 
-ClipError measure_clip_error(const Clip& source, const CompressedClip& compressed, const Skeleton& skeleton) {
+namespace {
+
+// The error of every joint's vertices at every sample time: visit(time, joint, error).
+template <class Visit>
+void visit_errors(const Clip& source, const CompressedClip& compressed, const Skeleton& skeleton, Visit&& visit) {
     const std::size_t n = skeleton.size();
     if (source.joint_count() != n || compressed.joint_count() != n)
         throw Error("measure_clip_error: clip '" + source.name() + "' has " + std::to_string(source.joint_count()) +
                     " joints, its runtime clip " + std::to_string(compressed.joint_count()) + ", the skeleton " +
                     std::to_string(n));
     const std::vector<float> distance = local_distances(skeleton, compressed.vertex_distance());
-    ClipError result;
-    result.joint_max.assign(n, 0.0f);
     SamplingContext a(source), b(compressed);
     Pose pa(skeleton), pb(skeleton);
     std::vector<glm::mat4> ma(n), mb(n);
-    std::vector<float> per_time;
     for (float t : sample_times(source)) {
         SamplingJob{&source, t, Wrap::clamp, &a, skeleton.rest(), pa.joints}.run();
         SamplingJob{nullptr, t, Wrap::clamp, &b, skeleton.rest(), pb.joints, &compressed}.run();
         LocalToModelJob{&skeleton, pa.joints, ma}.run();
         LocalToModelJob{&skeleton, pb.joints, mb}.run();
-        float worst = 0.0f;
         for (std::size_t j = 0; j < n; ++j) {
             const glm::vec3 dorigin = glm::vec3(ma[j][3]) - glm::vec3(mb[j][3]);
             float e = glm::length(dorigin);
@@ -355,12 +461,24 @@ ClipError measure_clip_error(const Clip& source, const CompressedClip& compresse
                 e = std::max({e, glm::length(dorigin + d), glm::length(dorigin - d)});
             }
             if (!std::isfinite(e)) e = INFINITY;
-            result.joint_max[j] = std::max(result.joint_max[j], e);
-            if (e > result.max) result.max = e, result.worst_time = t, result.worst_joint = std::int32_t(j);
-            worst = std::max(worst, e);
+            visit(t, j, e);
         }
-        per_time.push_back(worst);
     }
+}
+
+}  // namespace
+
+ClipError measure_clip_error(const Clip& source, const CompressedClip& compressed, const Skeleton& skeleton) {
+    ClipError result;
+    result.joint_max.assign(skeleton.size(), 0.0f);
+    std::vector<float> per_time;
+    float last = NAN;
+    visit_errors(source, compressed, skeleton, [&](float t, std::size_t j, float e) {
+        if (!(t == last)) per_time.push_back(0.0f), last = t;
+        result.joint_max[j] = std::max(result.joint_max[j], e);
+        if (e > result.max) result.max = e, result.worst_time = t, result.worst_joint = std::int32_t(j);
+        per_time.back() = std::max(per_time.back(), e);
+    });
     result.samples = per_time.size();
     std::sort(per_time.begin(), per_time.end());
     result.p99 = per_time[std::min(per_time.size() - 1, std::size_t(std::ceil(0.99 * double(per_time.size()))) - 1)];
@@ -380,8 +498,10 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
     clip.name_ = source.name();
     clip.duration_ = source.duration();
     clip.tracks_.resize(tracks.size());
-    // Only the time arrays a stored track reads, each once.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> time_arrays;
+    // Only the time arrays a stored track reads, each once: arrays of equal times are one
+    // (an importer may give each joint its own copy), which also lets the sampler find the
+    // key once for all of them.
+    std::map<std::vector<float>, std::uint32_t> time_arrays;
     std::vector<std::uint64_t> bits;
     std::uint64_t bit_count = 0;
     auto put = [&](std::uint32_t value, int width) {
@@ -400,34 +520,47 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
         t.values = std::uint32_t(clip.values_.size());
         clip.values_.insert(clip.values_.end(), e.values.begin(), e.values.end());
         if (e.format == CompressedTrack::constant) continue;
-        const auto key = std::make_pair(h.first_time, h.key_count);
+        std::vector<float> key(source.times().begin() + h.first_time, source.times().begin() + h.first_time + h.key_count);
         auto it = time_arrays.find(key);
         if (it == time_arrays.end()) {
             it = time_arrays.emplace(key, std::uint32_t(clip.times_.size())).first;
-            clip.times_.insert(clip.times_.end(), source.times().begin() + h.first_time,
-                               source.times().begin() + h.first_time + h.key_count);
+            clip.times_.insert(clip.times_.end(), key.begin(), key.begin() + h.key_count);
         }
         t.first_time = it->second;
         t.frames = h.key_count;
+        if (e.format == CompressedTrack::segmented) {
+            // Byte-aligned; a full segment is a whole number of bytes, so the segments of a
+            // track follow from the first's byte and their bit counts.
+            while (bit_count % 8) put(0, 1);
+            t.data = std::uint32_t(clip.segment_bits_.size());
+            t.index = std::uint32_t(clip.segment_offsets_.size());
+            for (std::size_t s = 0; s < e.segment_bits.size(); ++s) {
+                if (s % 8 == 0) clip.segment_offsets_.push_back(std::uint32_t(bit_count / 8));
+                const std::size_t k0 = s * segment_keys, k1 = std::min<std::size_t>(h.key_count, k0 + segment_keys);
+                for (std::size_t k = 3 * k0; k < 3 * k1; ++k) put(e.q[k], int(e.segment_bits[s] & detail::bits_mask));
+            }
+            clip.segment_bits_.insert(clip.segment_bits_.end(), e.segment_bits.begin(), e.segment_bits.end());
+            clip.segment_ranges_.insert(clip.segment_ranges_.end(), e.segment_ranges.begin(), e.segment_ranges.end());
+            continue;
+        }
         if (e.format != CompressedTrack::quantized) continue;
         t.bits = e.bits;
-        t.bit_offset = std::uint32_t(bit_count);
+        t.data = std::uint32_t(bit_count);
         for (std::uint32_t q : e.q) put(q, e.bits);
-        if (!e.keep.empty()) {
-            t.reduced = true;
-            t.keep = std::uint32_t(clip.keep_words_.size());
-            std::uint32_t count = 0;
-            for (std::size_t w = 0; w < (e.keep.size() + 63) / 64; ++w) {
-                std::uint64_t word = 0;
-                for (std::size_t b = 0; b < 64 && w * 64 + b < e.keep.size(); ++b)
-                    if (e.keep[w * 64 + b]) word |= std::uint64_t(1) << b;
-                clip.keep_words_.push_back(word);
-                clip.keep_ranks_.push_back(count);
-                count += std::uint32_t(__builtin_popcountll(word));
-            }
+        t.index = std::uint32_t(clip.keep_words_.size());
+        std::uint32_t count = 0;
+        for (std::size_t w = 0; w < (e.keep.size() + 63) / 64; ++w) {
+            std::uint64_t word = 0;
+            for (std::size_t b = 0; b < 64 && w * 64 + b < e.keep.size(); ++b)
+                if (e.keep[w * 64 + b]) word |= std::uint64_t(1) << b;
+            clip.keep_words_.push_back(word);
+            clip.keep_ranks_.push_back(count);
+            count += std::uint32_t(__builtin_popcountll(word));
         }
     }
     clip.values_.resize(clip.values_.size() + 4, 0.0f);  // the sampler loads 4 floats at a range's step
+    // and 8 bit counts at a segment's group of 8
+    if (!clip.segment_bits_.empty()) clip.segment_bits_.resize(clip.segment_bits_.size() + 8, 0);
     clip.packed_.resize(bits.size() * 8 + 8, 0);
     for (std::size_t w = 0; w < bits.size(); ++w)
         for (int b = 0; b < 8; ++b) clip.packed_[w * 8 + std::size_t(b)] = std::uint8_t(bits[w] >> (8 * b));
@@ -520,37 +653,52 @@ CompressedClip ClipCompressor::build(const Clip& clip, const Skeleton& skeleton,
             parent.radius = std::max(parent.radius, reach[j] + joints[j].max_scale * joints[j].radius);
             below[std::size_t(p)] = std::min(below[std::size_t(p)], below[j]);
         }
-        // Start with each joint allowed the whole tolerance below it; where the measured error
-        // of a joint's vertices is over its tolerance, halve the budget of the joint and every
-        // joint above it, and encode those again.
-        for (std::size_t j = 0; j < n; ++j) joints[j].budget = below[j];
-        std::vector<bool> dirty(n, true);
+        // Start with each joint's segments allowed the whole tolerance below it; where the
+        // measured error e of a joint's vertices is over its tolerance at a time, scale the
+        // budgets of the segments around that time, in the joint's tracks and those of every
+        // joint above it, by 0.95 tolerance / e (at least halving them), and encode those
+        // tracks again. Scaling by what was measured rather than halving leaves about 2% less
+        // on the CMU captures.
+        std::vector<std::vector<double>> budgets(n * 3);
+        for (std::size_t i = 0; i < budgets.size(); ++i) budgets[i].assign(segment_count(sources[i].frames()), below[i / 3]);
+        std::vector<bool> dirty(n * 3, true);
+        std::vector<std::vector<float>> shrink(n * 3);  // this round's factor per segment budget
+        for (std::size_t i = 0; i < shrink.size(); ++i) shrink[i].assign(budgets[i].size(), 1.0f);
+        constexpr int rounds = 12;
         for (int round = 0;; ++round) {
-            for (std::size_t j = 0; j < n; ++j) {
-                if (!dirty[j]) continue;
-                for (int c = 0; c < 3; ++c) {
-                    const std::size_t i = j * 3 + std::size_t(c);
-                    // The last round stores floats where the error is still over.
-                    encoded[i] = round == 12 ? raw(sources[i]) : encode_smallest(sources[i], joints[j], joints[j].budget, settings.reduce_keys);
-                    if (!sources[i].frames()) encoded[i] = {};
-                }
-                dirty[j] = false;
+            for (std::size_t i = 0; i < n * 3; ++i) {
+                if (!dirty[i]) continue;
+                // The last round stores floats where the error is still over.
+                encoded[i] = !sources[i].frames() ? Encoded{}
+                             : round == rounds    ? raw(sources[i])
+                                                  : encode_smallest(sources[i], joints[i / 3], budgets[i], settings.reduce_keys);
+                dirty[i] = false;
             }
             result = assemble(clip, encoded);
             result.vertex_distance_ = settings.vertex_distance * height;
-            if (round == 12) break;
-            const ClipError error = measure_clip_error(clip, result, skeleton);
+            if (round == rounds) break;
             bool over = false;
-            for (std::size_t j = 0; j < n; ++j) {
-                if (error.joint_max[j] <= joints[j].tolerance) continue;
+            visit_errors(clip, result, skeleton, [&](float t, std::size_t j, float e) {
+                if (e <= joints[j].tolerance) return;
                 over = true;
-                for (std::int32_t a = std::int32_t(j); a >= 0; a = skeleton.parent(std::size_t(a))) {
-                    if (dirty[std::size_t(a)]) continue;
-                    dirty[std::size_t(a)] = true;
-                    joints[std::size_t(a)].budget *= 0.5f;
-                }
-            }
+                const float f = std::max(0.5f, 0.95f * joints[j].tolerance / e);
+                for (std::int32_t a = std::int32_t(j); a >= 0; a = skeleton.parent(std::size_t(a)))
+                    for (std::size_t i = std::size_t(a) * 3; i < std::size_t(a) * 3 + 3; ++i) {
+                        // The segments of the key interval around t.
+                        const std::span<const float> ts = sources[i].times;
+                        const std::size_t k =
+                            ts.size() < 2 ? 0
+                                          : std::min<std::size_t>(ts.size() - 2,
+                                                                  std::size_t(std::max<std::ptrdiff_t>(
+                                                                      0, std::upper_bound(ts.begin(), ts.end(), t) - ts.begin() - 1)));
+                        for (std::size_t seg : {k / segment_keys, std::min(k + 1, ts.size() - 1) / segment_keys})
+                            shrink[i][seg] = std::min(shrink[i][seg], f);
+                    }
+            });
             if (!over) break;
+            for (std::size_t i = 0; i < n * 3; ++i)
+                for (std::size_t s = 0; s < shrink[i].size(); ++s)
+                    if (shrink[i][s] < 1.0f) budgets[i][s] *= shrink[i][s], shrink[i][s] = 1.0f, dirty[i] = true;
         }
     }
     result.height_ = height;

@@ -8,6 +8,22 @@ namespace sinew::animation::detail {
 
 inline float dequantize(float min, std::uint32_t q, float step) { return min + float(q) * step; }
 
+// 1 / (2^bits - 1), 0 for 0 bits.
+inline constexpr float inverse_top[20] = {0.0f,
+                                          1.0f / 1,      1.0f / 3,      1.0f / 7,       1.0f / 15,      1.0f / 31,
+                                          1.0f / 63,     1.0f / 127,    1.0f / 255,     1.0f / 511,     1.0f / 1023,
+                                          1.0f / 2047,   1.0f / 4095,   1.0f / 8191,    1.0f / 16383,   1.0f / 32767,
+                                          1.0f / 65535,  1.0f / 131071, 1.0f / 262143,  1.0f / 524287};
+
+// A segment's component: the track's min and extent, the segment's min and extent (n / 255
+// of the track's), bits -> value = lo + q * step (dequantize). The sampler's lanes do the same
+// operations in the same order.
+inline void segment_range(float min, float extent, std::uint8_t seg_min, std::uint8_t seg_extent, std::uint32_t bits,
+                          float& lo, float& step) {
+    lo = min + extent * (float(seg_min) * (1.0f / 255.0f));
+    step = extent * (float(seg_extent) * (1.0f / 255.0f)) * inverse_top[bits];
+}
+
 // x, y, z of a rotation on the w >= 0 hemisphere -> the unit quaternion, as x, y, z, w in q.
 inline void rotation_from_xyz(float* q) {
     const float n = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
@@ -17,6 +33,21 @@ inline void rotation_from_xyz(float* q) {
     } else {
         q[3] = std::sqrt(1.0f - n);
     }
+}
+
+// A segment of a rotation track rebuilds one component (segment_bits()'s top bits): 0 w,
+// 1 x, 2 y, 3 z; the three stored are the others in x, y, z, w order. The rebuilt one is
+// the segment's largest in magnitude (kept >= 0), so no key of it is near 0, where
+// the square root loses precision (w near a half turn). q holds the stored three then the
+// rebuilt one (rotation_from_xyz); this puts them in x, y, z, w order.
+inline constexpr std::uint32_t bits_mask = 31u;
+inline constexpr int rebuilt_shift = 5;
+inline int rebuilt_component(int code) { return code == 0 ? 3 : code - 1; }
+inline void place_rebuilt(float* q, int code) {
+    const int d = rebuilt_component(code);
+    const float r = q[3];
+    for (int c = 3; c > d; --c) q[c] = q[c - 1];
+    q[d] = r;
 }
 
 }  // namespace sinew::animation::detail

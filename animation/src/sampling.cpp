@@ -332,7 +332,7 @@ SINEW_SIMD_INLINE std::uint64_t read64(const std::uint8_t* p) {
 SINEW_SIMD_INLINE void decode3(const CompressedTrack& track, const float* values, const std::uint8_t* packed,
                                std::uint32_t key, float* out) {
     const std::uint32_t bits = track.bits;
-    const std::uint64_t at = std::uint64_t(track.bit_offset) + std::uint64_t(key) * 3u * bits;
+    const std::uint64_t at = std::uint64_t(track.data) + std::uint64_t(key) * 3u * bits;
     const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
     const std::uint32_t mask = (1u << bits) - 1u;
     const float* range = values + track.values;  // min x, y, z, step x, y, z
@@ -341,19 +341,66 @@ SINEW_SIMD_INLINE void decode3(const CompressedTrack& track, const float* values
     out[2] = detail::dequantize(range[2], std::uint32_t(word >> (2 * bits)) & mask, range[5]);
 }
 
+// Key `key` of a segmented track: its segment's bit count, rebuilt component (rotations),
+// range (3 mins, 3 extents) and first bit in packed(). The segment's byte is its group of 8's
+// offset plus 6 bytes per bit of the segments before it in the group (a sum of up to 7 bit
+// counts, at most 133: one multiply adds the bytes of a 64-bit read).
+struct SegmentKey {
+    std::uint32_t bits;
+    int rebuilt;
+    const std::uint8_t* range;
+    std::uint64_t at;
+};
+
+SINEW_SIMD_INLINE SegmentKey segment_key(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key) {
+    constexpr std::uint32_t keys = CompressedClip::segment_keys, bytes_per_bit = keys * 3 / 8;
+    const std::uint32_t s = key / keys;
+    const std::uint8_t* codes = clip.segment_bits().data() + track.data;
+    const std::uint32_t before = s & 7u;
+    const std::uint64_t group = read64(codes + (s & ~7u)) & (0x0101010101010101ull * detail::bits_mask) &
+                                (before ? ~std::uint64_t(0) >> (64u - 8u * before) : 0u);
+    const std::uint32_t sum = std::uint32_t((group * 0x0101010101010101ull) >> 56);
+    const std::uint64_t byte = std::uint64_t(clip.segment_offsets()[track.index + (s >> 3)]) + sum * bytes_per_bit;
+    const std::uint32_t bits = codes[s] & detail::bits_mask;
+    return {bits, codes[s] >> detail::rebuilt_shift, clip.segment_ranges().data() + 6 * (std::size_t(track.data) + s),
+            byte * 8u + std::uint64_t(key % keys) * 3u * bits};
+}
+
+// The 3 stored components of key `key`; returns the segment's rebuilt component.
+SINEW_SIMD_INLINE int decode_segmented(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key,
+                                       float* out) {
+    const SegmentKey k = segment_key(track, clip, key);
+    const std::uint64_t word = read64(clip.packed().data() + (k.at >> 3)) >> (k.at & 7u);
+    const std::uint32_t mask = (1u << k.bits) - 1u;
+    const float* range = clip.values().data() + track.values;  // min x, y, z, extent x, y, z
+    for (int c = 0; c < 3; ++c) {
+        float lo, step;
+        detail::segment_range(range[c], range[3 + c], k.range[c], k.range[3 + c], k.bits, lo, step);
+        out[c] = detail::dequantize(lo, std::uint32_t(word >> (c * int(k.bits))) & mask, step);
+    }
+    return k.rebuilt;
+}
+
+// A segmented rotation key as x, y, z, w.
+SINEW_SIMD_INLINE void decode_rotation(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key,
+                                       float* out) {
+    const int rebuilt = decode_segmented(track, clip, key, out);
+    detail::rotation_from_xyz(out);
+    if (rebuilt) detail::place_rebuilt(out, rebuilt);
+}
+
 struct StoredPair {
     std::uint32_t a, b;  // stored key indices
     float s;
 };
 
-// The stored keys around a frame interval of the track's time array. Unreduced: the interval
-// itself. Reduced: the last kept key at or before its start and the first kept one after it
-// (frame 0 and the last frame are always kept), by the key mask and its running counts.
+// The stored keys of a key-reduced track around a frame interval of its time array: the last
+// kept key at or before its start and the first kept one after it (frame 0 and the last frame
+// are always kept), by the key mask and its running counts.
 SINEW_SIMD_INLINE StoredPair stored_pair(const CompressedTrack& track, const CompressedClip& clip, const float* ts,
                                          const Key& key, float t) {
-    if (!track.reduced) return {key.k, key.k + 1, key.s};
-    const std::uint64_t* words = clip.keep_words().data() + track.keep;
-    const std::uint32_t* ranks = clip.keep_ranks().data() + track.keep;
+    const std::uint64_t* words = clip.keep_words().data() + track.index;
+    const std::uint32_t* ranks = clip.keep_ranks().data() + track.index;
     const std::uint32_t k = key.k;
     std::uint32_t w = k >> 6;
     std::uint64_t m = words[w] & (~std::uint64_t(0) >> (63u - (k & 63u)));
@@ -413,6 +460,24 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
         s = p.s;
         return;
     }
+    case CompressedTrack::segmented: {
+        auto decode = [&](std::uint32_t k, float* out) {
+            if constexpr (C == 4)
+                decode_rotation(track, clip, k, out);
+            else
+                decode_segmented(track, clip, k, out);
+        };
+        if (track.interpolation == Interpolation::step) {
+            decode(key.s >= 1.0f ? key.k + 1 : key.k, a);
+            for (int c = 0; c < C; ++c) b[c] = a[c];
+            s = 1.0f;
+            return;
+        }
+        decode(key.k, a);
+        decode(key.k + 1, b);
+        s = key.s;
+        return;
+    }
     case CompressedTrack::quantized: {
         const StoredPair p = stored_pair(track, clip, times + track.first_time, key, t);
         const std::uint8_t* packed = clip.packed().data();
@@ -435,28 +500,33 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
     }
 }
 
-// Key `key` of a quantized track as lanes x, y, z (lane 3 is junk): the same arithmetic as
-// decode3, so the same bits. values() is padded so the 4-float loads stay inside.
-SINEW_SIMD_INLINE simd::f4 decode_lanes(const CompressedTrack& track, const float* values, const std::uint8_t* packed,
-                                        std::uint32_t key) {
-    const std::uint32_t bits = track.bits;
-    const std::uint64_t at = std::uint64_t(track.bit_offset) + std::uint64_t(key) * 3u * bits;
-    const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
-    const std::uint32_t mask = (1u << bits) - 1u;
+// Key `key` of a segmented track as lanes x, y, z (lane 3 is junk): the same arithmetic as
+// decode_segmented, so the same bits. values() is padded so the 4-float loads stay inside.
+// `rebuilt` gets the segment's rebuilt component.
+SINEW_SIMD_INLINE simd::f4 decode_lanes(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key,
+                                        int& rebuilt) {
+    const SegmentKey k = segment_key(track, clip, key);
+    rebuilt = k.rebuilt;
+    const std::uint64_t word = read64(clip.packed().data() + (k.at >> 3)) >> (k.at & 7u);
+    const std::uint32_t bits = k.bits, mask = (1u << bits) - 1u;
     const simd::i4 q{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
                      std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
-    const float* range = values + track.values;
-    return simd::load4(range) + __builtin_convertvector(q, simd::f4) * simd::load4(range + 3);
+    const simd::i4 seg_min{k.range[0], k.range[1], k.range[2], 0}, seg_extent{k.range[3], k.range[4], k.range[5], 0};
+    const float* range = clip.values().data() + track.values;
+    const simd::f4 extent = simd::load4(range + 3), k255 = simd::splat(1.0f / 255.0f);
+    const simd::f4 lo = simd::load4(range) + extent * (__builtin_convertvector(seg_min, simd::f4) * k255);
+    const simd::f4 step = extent * (__builtin_convertvector(seg_extent, simd::f4) * k255) * simd::splat(detail::inverse_top[bits]);
+    return lo + __builtin_convertvector(q, simd::f4) * step;
 }
 
-// Whether 4 joints' 12 tracks take the fast path: each quantized (linear, every key kept) on
+// Whether 4 joints' 12 tracks take the fast path: each segmented (linear) on
 // one time array, constant, or at rest. The first timed track, or nullptr when none.
 SINEW_SIMD_INLINE bool fast_group(const CompressedTrack* h, const CompressedTrack*& timed) {
     timed = nullptr;
     for (int i = 0; i < 12; ++i) {
         const CompressedTrack& t = h[i];
         if (t.format == CompressedTrack::rest || t.format == CompressedTrack::constant) continue;
-        if (t.format != CompressedTrack::quantized || t.reduced || t.interpolation != Interpolation::linear) return false;
+        if (t.format != CompressedTrack::segmented || t.interpolation != Interpolation::linear) return false;
         if (!timed)
             timed = &t;
         else if (t.first_time != timed->first_time || t.frames != timed->frames)
@@ -472,17 +542,18 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
     using simd::f4;
     using simd::i4;
     const float* values = clip.values().data();
-    const std::uint8_t* packed = clip.packed().data();
     const f4 s = simd::splat(key.s);
     f4 qa[4], qb[4];
     i4 rebuilt{};
+    int rebuilt_a[4] = {}, rebuilt_b[4] = {}, placed = 0;
     alignas(16) float sr[4];
     for (int i = 0; i < 4; ++i) {
         for (int c = 0; c < 3; c += 2) {
             const CompressedTrack& t = h[3 * i + c];
             float* o = c == 0 ? &out[i].translation.x : &out[i].scale.x;
-            if (t.format == CompressedTrack::quantized) {
-                const f4 a = decode_lanes(t, values, packed, key.k), b = decode_lanes(t, values, packed, key.k + 1);
+            if (t.format == CompressedTrack::segmented) {
+                int unused;
+                const f4 a = decode_lanes(t, clip, key.k, unused), b = decode_lanes(t, clip, key.k + 1, unused);
                 simd::store3(o, a + (b - a) * s);
             } else {
                 std::memcpy(o, t.format == CompressedTrack::constant ? values + t.values : c == 0 ? &rest[i].translation.x : &rest[i].scale.x,
@@ -490,9 +561,10 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
             }
         }
         const CompressedTrack& r = h[3 * i + 1];
-        if (r.format == CompressedTrack::quantized) {
-            qa[i] = decode_lanes(r, values, packed, key.k);
-            qb[i] = decode_lanes(r, values, packed, key.k + 1);
+        if (r.format == CompressedTrack::segmented) {
+            qa[i] = decode_lanes(r, clip, key.k, rebuilt_a[i]);
+            qb[i] = decode_lanes(r, clip, key.k + 1, rebuilt_b[i]);
+            placed |= rebuilt_a[i] | rebuilt_b[i];
             rebuilt[i] = -1;
             sr[i] = key.s;
         } else {
@@ -516,6 +588,21 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
     };
     rebuild(qa);
     rebuild(qb);
+    if (placed) {  // a segment near a half turn rebuilt x, y or z (rare): put them in place
+        auto place = [&](f4 (&q)[4], const int (&codes)[4]) {
+            simd::transpose(q[0], q[1], q[2], q[3]);
+            for (int i = 0; i < 4; ++i) {
+                if (!codes[i]) continue;
+                float v[4];
+                std::memcpy(v, &q[i], sizeof v);
+                detail::place_rebuilt(v, codes[i]);
+                std::memcpy(&q[i], v, sizeof v);
+            }
+            simd::transpose(q[0], q[1], q[2], q[3]);
+        };
+        place(qa, rebuilt_a);
+        place(qb, rebuilt_b);
+    }
     if (slerp4_lanes(qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3], simd::load4(sr), out)) return;
     simd::transpose(qa[0], qa[1], qa[2], qa[3]);
     simd::transpose(qb[0], qb[1], qb[2], qb[3]);

@@ -5,12 +5,15 @@
 // samples either (SamplingJob::compressed).
 //
 // Format (docs/DESIGN.md, "Runtime clips"): per track, either nothing (the rest value), one
-// constant value, floats (lossless, and cubic tracks), or keys quantized against the track's
-// range with 1..19 bits per component, the bit count chosen per track as the fewest that keep
-// the track's share of the error budget. Rotations are put on the w >= 0 hemisphere and
+// constant value, floats (lossless, and cubic tracks), or quantized keys. Quantized tracks
+// are cut into segments of 16 keys of the track's time array: each segment has its own range
+// (min and extent per component, 8 bits each, as fractions of the track's range) and its own
+// bit count, 0..19 per component (0: the segment's min throughout), chosen per segment as the
+// fewest that keep the segment's share of the error budget. A key-reduced track (a subset of
+// its keys kept, marked in a bit per key plus a 32-bit running count per 64 keys) is one range
+// over the whole track at one bit count, 1..19. Rotations are put on the w >= 0 hemisphere and
 // store x, y, z; w = sqrt(1 - x^2 - y^2 - z^2). Key times are the source clip's time arrays,
-// shared as there; with key reduction a track keeps a subset of its array's keys, marked in a
-// bit per key (plus a 32-bit running count per 64 keys, so finding a key is a popcount).
+// shared as there.
 //
 // Error metric: virtual vertices at `vertex_distance` from every joint (along its three axes
 // and their opposites, scaled with the joint as skin would be), in model space, so an error
@@ -55,23 +58,29 @@ struct CompressedTrack {
     enum Format : std::uint8_t {
         rest = 0,       // no keys: the joint's rest value
         constant = 1,   // one value in values()
-        quantized = 2,  // `bits` bits per component in packed(); min and step per component in values()
+        quantized = 2,  // key-reduced: `bits` bits per component of the kept keys in packed(); min and step
+                        // per component in values()
         raw = 3,        // float values in values() (3x per key for cubic, as in Clip)
+        segmented = 4,  // every key, in segments of segment_keys; min and extent per component in values()
     };
     std::uint32_t first_time = 0;  // into times(): the source's time array for this track
     std::uint32_t frames = 0;      // keys of that array
     std::uint32_t values = 0;      // into values()
-    std::uint32_t bit_offset = 0;  // quantized: key 0's first bit in packed()
-    std::uint32_t keep = 0;        // reduced: first word in keep_words() / keep_ranks()
+    std::uint32_t data = 0;        // quantized: key 0's first bit in packed(); segmented: first entry in
+                                   // segment_bits() (x6 in segment_ranges())
+    std::uint32_t index = 0;       // quantized: first word in keep_words() / keep_ranks(); segmented: first
+                                   // entry in segment_offsets()
     Format format = rest;
     std::uint8_t bits = 0;         // quantized: 1..19 per component
     Interpolation interpolation = Interpolation::linear;
-    bool reduced = false;          // only the keys marked in keep_words() are stored
 };
 
 class CompressedClip {
 public:
     CompressedClip() = default;
+
+    // Keys per segment of a segmented track (the last segment may hold fewer).
+    static constexpr std::uint32_t segment_keys = 16;
 
     const std::string& name() const { return name_; }
     float duration() const { return duration_; }
@@ -84,7 +93,8 @@ public:
     float vertex_distance() const { return vertex_distance_; }
     bool lossless() const { return lossless_; }
 
-    // Everything it holds: track headers, times, values, packed keys, key masks.
+    // Everything it holds: track headers, times, values, packed keys, key masks, segment
+    // bit counts, ranges and offsets.
     std::size_t bytes() const;
     // Keys stored (after reduction; a constant track counts one).
     std::size_t stored_keys() const;
@@ -96,6 +106,13 @@ public:
     std::span<const std::uint8_t> packed() const { return packed_; }  // 8 bytes of padding at the end
     std::span<const std::uint64_t> keep_words() const { return keep_words_; }
     std::span<const std::uint32_t> keep_ranks() const { return keep_ranks_; }
+    // Segmented tracks: per segment its bits per component (8 bytes of padding at the end),
+    // its range as 3 mins then 3 extents (each n / 255 of the track's range, n = 0..255), and per
+    // 8 segments the byte in packed() where the first of them starts (a full segment at b
+    // bits is 6 b bytes, so the others follow from the bit counts).
+    std::span<const std::uint8_t> segment_bits() const { return segment_bits_; }
+    std::span<const std::uint8_t> segment_ranges() const { return segment_ranges_; }
+    std::span<const std::uint32_t> segment_offsets() const { return segment_offsets_; }
 
 private:
     friend class ClipCompressor;
@@ -109,6 +126,9 @@ private:
     std::vector<std::uint8_t> packed_;
     std::vector<std::uint64_t> keep_words_;
     std::vector<std::uint32_t> keep_ranks_;
+    std::vector<std::uint8_t> segment_bits_;
+    std::vector<std::uint8_t> segment_ranges_;
+    std::vector<std::uint32_t> segment_offsets_;
 };
 
 // The height the tolerances are fractions of: the largest extent of the joints' bind-pose
@@ -120,7 +140,7 @@ float bind_pose_height(const Skeleton& skeleton);
 // zero, negative or not finite, a joint tolerance names no joint of the skeleton, the clip has
 // a non-finite key, or the clip and skeleton differ in joint count. The result's error
 // (measure_clip_error) is within the tolerance of every joint: the builder measures it and
-// spends more bits (or floats) where it is not.
+// spends more bits (or floats) in the segments where it is not.
 CompressedClip compress_clip(const Clip& clip, const Skeleton& skeleton, const CompressionSettings& settings = {});
 
 struct ClipError {
