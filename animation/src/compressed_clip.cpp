@@ -17,7 +17,7 @@ namespace sinew::animation {
 std::size_t CompressedClip::bytes() const {
     return tracks_.size() * sizeof(CompressedTrack) + times_.size() * sizeof(float) + values_.size() * sizeof(float) +
            packed_.size() + keep_words_.size() * sizeof(std::uint64_t) + keep_ranks_.size() * sizeof(std::uint32_t) +
-           segment_bits_.size() + segment_ranges_.size() + segment_offsets_.size() * sizeof(std::uint32_t);
+           segments_.size() + segment_offsets_.size() * sizeof(std::uint32_t);
 }
 
 std::size_t CompressedClip::stored_keys() const {
@@ -113,8 +113,7 @@ struct Encoded {
     std::vector<float> values;        // constant: C; quantized: min[3], step[3]; segmented: min[3], extent[3]; raw: all
     std::vector<std::uint32_t> q;     // quantized, segmented: 3 per stored key
     std::vector<std::uint8_t> keep;   // quantized: 1 per frame that is stored
-    std::vector<std::uint8_t> segment_bits;    // segmented: per segment
-    std::vector<std::uint8_t> segment_ranges;  // segmented: 6 per segment
+    std::vector<std::uint8_t> segments;  // segmented: 8 per segment (detail::bits_mask's record)
 };
 
 constexpr std::uint32_t segment_keys = CompressedClip::segment_keys;
@@ -211,9 +210,10 @@ std::size_t encoded_bytes(const Encoded& e) {
     std::size_t data = (e.q.size() * e.bits + 7) / 8;
     if (e.format == CompressedTrack::segmented) {
         data = 0;
-        for (std::size_t s = 0; s < e.segment_bits.size(); ++s)
-            data += (std::min<std::size_t>(segment_keys, e.q.size() / 3 - s * segment_keys) * 3 * (e.segment_bits[s] & detail::bits_mask) + 7) / 8;
-        data += e.segment_bits.size() * 7 + (e.segment_bits.size() + 7) / 8 * 4;
+        const std::size_t count = e.segments.size() / 8;
+        for (std::size_t s = 0; s < count; ++s)
+            data += (std::min<std::size_t>(segment_keys, e.q.size() / 3 - s * segment_keys) * 3 * (e.segments[8 * s + 3] & detail::bits_mask) + 7) / 8;
+        data += count * 8 + (count + 7) / 8 * 4;
     }
     return e.values.size() * sizeof(float) + data + (e.keep.size() + 63) / 64 * 12;
 }
@@ -264,8 +264,10 @@ Encoded encode_segmented(const TrackSource& src, const JointInfo& j, std::span<c
     Encoded e;
     e.format = CompressedTrack::segmented;
     e.interpolation = src.interpolation;
-    e.values = {lo[0], lo[1], lo[2], hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
-    const float* extent = &e.values[3];
+    const float extent[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    e.values = {lo[0], lo[1], lo[2], extent[0] / 255.0f, extent[1] / 255.0f, extent[2] / 255.0f};
+    const float* unit = &e.values[3];
+    std::uint32_t prefix = 0;  // bits of the segments before this one in its group of 8
     e.q.resize(3 * n);
     for (std::size_t s = 0; s < segment_count(n); ++s) {
         const std::size_t k0 = s * segment_keys, k1 = std::min<std::size_t>(n, k0 + segment_keys);
@@ -292,7 +294,7 @@ Encoded encode_segmented(const TrackSource& src, const JointInfo& j, std::span<c
                 }
             }
             float base[3], step[3];
-            for (int c = 0; c < 3; ++c) detail::segment_range(lo[c], extent[c], range[c], range[3 + c], bits, base[c], step[c]);
+            for (int c = 0; c < 3; ++c) detail::segment_range(lo[c], unit[c], range[c], range[3 + c], bits, base[c], step[c]);
             const std::uint32_t top = bits ? (1u << bits) - 1u : 0u;
             bool ok = true;
             for (std::size_t k = k0; k < k1 && ok; ++k) {
@@ -307,8 +309,11 @@ Encoded encode_segmented(const TrackSource& src, const JointInfo& j, std::span<c
             }
             if (!ok) continue;
             found = true;
-            e.segment_bits.push_back(std::uint8_t(bits | std::uint32_t(codes[s]) << detail::rebuilt_shift));
-            e.segment_ranges.insert(e.segment_ranges.end(), range, range + 6);
+            if (s % 8 == 0) prefix = 0;
+            const std::uint8_t record[8] = {range[0], range[1], range[2], std::uint8_t(bits | std::uint32_t(codes[s]) << detail::rebuilt_shift),
+                                            range[3], range[4], range[5], std::uint8_t(prefix)};
+            e.segments.insert(e.segments.end(), record, record + 8);
+            prefix += bits;  // at most 7 x 19 before the last of a group
         }
         if (!found) return {};
     }
@@ -532,15 +537,14 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
             // Byte-aligned; a full segment is a whole number of bytes, so the segments of a
             // track follow from the first's byte and their bit counts.
             while (bit_count % 8) put(0, 1);
-            t.data = std::uint32_t(clip.segment_bits_.size());
+            t.data = std::uint32_t(clip.segments_.size() / 8);
             t.index = std::uint32_t(clip.segment_offsets_.size());
-            for (std::size_t s = 0; s < e.segment_bits.size(); ++s) {
+            for (std::size_t s = 0; s < e.segments.size() / 8; ++s) {
                 if (s % 8 == 0) clip.segment_offsets_.push_back(std::uint32_t(bit_count / 8));
                 const std::size_t k0 = s * segment_keys, k1 = std::min<std::size_t>(h.key_count, k0 + segment_keys);
-                for (std::size_t k = 3 * k0; k < 3 * k1; ++k) put(e.q[k], int(e.segment_bits[s] & detail::bits_mask));
+                for (std::size_t k = 3 * k0; k < 3 * k1; ++k) put(e.q[k], int(e.segments[8 * s + 3] & detail::bits_mask));
             }
-            clip.segment_bits_.insert(clip.segment_bits_.end(), e.segment_bits.begin(), e.segment_bits.end());
-            clip.segment_ranges_.insert(clip.segment_ranges_.end(), e.segment_ranges.begin(), e.segment_ranges.end());
+            clip.segments_.insert(clip.segments_.end(), e.segments.begin(), e.segments.end());
             continue;
         }
         if (e.format != CompressedTrack::quantized) continue;
@@ -558,9 +562,7 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
             count += std::uint32_t(__builtin_popcountll(word));
         }
     }
-    clip.values_.resize(clip.values_.size() + 4, 0.0f);  // the sampler loads 4 floats at a range's step
-    // and 8 bit counts at a segment's group of 8
-    if (!clip.segment_bits_.empty()) clip.segment_bits_.resize(clip.segment_bits_.size() + 8, 0);
+    clip.values_.resize(clip.values_.size() + 4, 0.0f);  // the sampler loads 4 floats at a range's step or unit
     clip.packed_.resize(bits.size() * 8 + 8, 0);
     for (std::size_t w = 0; w < bits.size(); ++w)
         for (int b = 0; b < 8; ++b) clip.packed_[w * 8 + std::size_t(b)] = std::uint8_t(bits[w] >> (8 * b));

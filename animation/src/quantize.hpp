@@ -8,20 +8,18 @@ namespace sinew::animation::detail {
 
 inline float dequantize(float min, std::uint32_t q, float step) { return min + float(q) * step; }
 
-// 1 / (2^bits - 1), 0 for 0 bits.
+// A segment's component at `bits` bits: with the track's min and unit (its extent / 255), the
+// segment's min and extent (m, e: 0..255 units) and the key's q (0..2^bits - 1),
+//   value = lo + q * step,  lo = min + unit * m,  step = unit * e / (2^bits - 1)
+// (0 bits: lo). The sampler's lanes compute lo and step in the same order, so the same bits.
 inline constexpr float inverse_top[20] = {0.0f,
                                           1.0f / 1,      1.0f / 3,      1.0f / 7,       1.0f / 15,      1.0f / 31,
                                           1.0f / 63,     1.0f / 127,    1.0f / 255,     1.0f / 511,     1.0f / 1023,
                                           1.0f / 2047,   1.0f / 4095,   1.0f / 8191,    1.0f / 16383,   1.0f / 32767,
                                           1.0f / 65535,  1.0f / 131071, 1.0f / 262143,  1.0f / 524287};
-
-// A segment's component: the track's min and extent, the segment's min and extent (n / 255
-// of the track's), bits -> value = lo + q * step (dequantize). The sampler's lanes do the same
-// operations in the same order.
-inline void segment_range(float min, float extent, std::uint8_t seg_min, std::uint8_t seg_extent, std::uint32_t bits,
-                          float& lo, float& step) {
-    lo = min + extent * (float(seg_min) * (1.0f / 255.0f));
-    step = extent * (float(seg_extent) * (1.0f / 255.0f)) * inverse_top[bits];
+inline void segment_range(float min, float unit, std::uint8_t m, std::uint8_t e, std::uint32_t bits, float& lo, float& step) {
+    lo = min + unit * float(m);
+    step = unit * float(e) * inverse_top[bits];
 }
 
 // x, y, z of a rotation on the w >= 0 hemisphere -> the unit quaternion, as x, y, z, w in q.
@@ -35,11 +33,14 @@ inline void rotation_from_xyz(float* q) {
     }
 }
 
-// A segment of a rotation track rebuilds one component (segment_bits()'s top bits): 0 w,
+// A segment of a rotation track rebuilds one component (its code's top bits): 0 w,
 // 1 x, 2 y, 3 z; the three stored are the others in x, y, z, w order. The rebuilt one is
 // the segment's largest in magnitude (kept >= 0), so no key of it is near 0, where
 // the square root loses precision (w near a half turn). q holds the stored three then the
 // rebuilt one (rotation_from_xyz); this puts them in x, y, z, w order.
+// A segment's record in CompressedClip::segments(): m x, y, z, code, e x, y, z, and where its
+// data starts in its group of 8 segments, in units of a full segment's bytes per bit.
+// code = bits | rebuilt << 5.
 inline constexpr std::uint32_t bits_mask = 31u;
 inline constexpr int rebuilt_shift = 5;
 inline int rebuilt_component(int code) { return code == 0 ? 3 : code - 1; }

@@ -341,29 +341,23 @@ SINEW_SIMD_INLINE void decode3(const CompressedTrack& track, const float* values
     out[2] = detail::dequantize(range[2], std::uint32_t(word >> (2 * bits)) & mask, range[5]);
 }
 
-// Key `key` of a segmented track: its segment's bit count, rebuilt component (rotations),
-// range (3 mins, 3 extents) and first bit in packed(). The segment's byte is its group of 8's
-// offset plus 6 bytes per bit of the segments before it in the group (a sum of up to 7 bit
-// counts, at most 133: one multiply adds the bytes of a 64-bit read).
+// Key `key` of a segmented track: its segment's record (detail::bits_mask), bit count,
+// rebuilt component (rotations) and first bit in packed(): its group of 8's byte plus the
+// bytes of the segments before it in the group.
 struct SegmentKey {
+    const std::uint8_t* record;
     std::uint32_t bits;
     int rebuilt;
-    const std::uint8_t* range;
     std::uint64_t at;
 };
 
 SINEW_SIMD_INLINE SegmentKey segment_key(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key) {
     constexpr std::uint32_t keys = CompressedClip::segment_keys, bytes_per_bit = keys * 3 / 8;
     const std::uint32_t s = key / keys;
-    const std::uint8_t* codes = clip.segment_bits().data() + track.data;
-    const std::uint32_t before = s & 7u;
-    const std::uint64_t group = read64(codes + (s & ~7u)) & (0x0101010101010101ull * detail::bits_mask) &
-                                (before ? ~std::uint64_t(0) >> (64u - 8u * before) : 0u);
-    const std::uint32_t sum = std::uint32_t((group * 0x0101010101010101ull) >> 56);
-    const std::uint64_t byte = std::uint64_t(clip.segment_offsets()[track.index + (s >> 3)]) + sum * bytes_per_bit;
-    const std::uint32_t bits = codes[s] & detail::bits_mask;
-    return {bits, codes[s] >> detail::rebuilt_shift, clip.segment_ranges().data() + 6 * (std::size_t(track.data) + s),
-            byte * 8u + std::uint64_t(key % keys) * 3u * bits};
+    const std::uint8_t* record = clip.segments().data() + 8 * (std::size_t(track.data) + s);
+    const std::uint32_t bits = record[3] & detail::bits_mask;
+    const std::uint64_t byte = std::uint64_t(clip.segment_offsets()[track.index + (s >> 3)]) + record[7] * bytes_per_bit;
+    return {record, bits, record[3] >> detail::rebuilt_shift, byte * 8u + std::uint64_t(key % keys) * 3u * bits};
 }
 
 // The 3 stored components of key `key`; returns the segment's rebuilt component.
@@ -372,10 +366,10 @@ SINEW_SIMD_INLINE int decode_segmented(const CompressedTrack& track, const Compr
     const SegmentKey k = segment_key(track, clip, key);
     const std::uint64_t word = read64(clip.packed().data() + (k.at >> 3)) >> (k.at & 7u);
     const std::uint32_t mask = (1u << k.bits) - 1u;
-    const float* range = clip.values().data() + track.values;  // min x, y, z, extent x, y, z
+    const float* range = clip.values().data() + track.values;  // min x, y, z, unit x, y, z
     for (int c = 0; c < 3; ++c) {
         float lo, step;
-        detail::segment_range(range[c], range[3 + c], k.range[c], k.range[3 + c], k.bits, lo, step);
+        detail::segment_range(range[c], range[3 + c], k.record[c], k.record[4 + c], k.bits, lo, step);
         out[c] = detail::dequantize(lo, std::uint32_t(word >> (c * int(k.bits))) & mask, step);
     }
     return k.rebuilt;
@@ -500,23 +494,56 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
     }
 }
 
-// Key `key` of a segmented track as lanes x, y, z (lane 3 is junk): the same arithmetic as
-// decode_segmented, so the same bits. values() is padded so the 4-float loads stay inside.
-// `rebuilt` gets the segment's rebuilt component.
-SINEW_SIMD_INLINE simd::f4 decode_lanes(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key,
-                                        int& rebuilt) {
+// Keys `key` and key + 1 of a segmented track as lanes x, y, z (lane 3 is junk): the same
+// arithmetic as decode_segmented, so the same bits. The two share their segment but where
+// key + 1 starts the next. values() is padded so the 4-float loads stay inside. `rebuilt`
+// gets the segments' rebuilt components.
+struct SegmentLanes {
+    simd::f4 lo, step;
+    std::uint64_t at;
+    std::uint32_t bits;
+    int rebuilt;
+};
+
+SINEW_SIMD_INLINE SegmentLanes segment_lanes(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key) {
+    typedef std::uint8_t u8x16 __attribute__((vector_size(16)));
+    typedef std::uint16_t u16x8 __attribute__((vector_size(16)));
+    typedef std::uint64_t u64x2 __attribute__((vector_size(16)));
     const SegmentKey k = segment_key(track, clip, key);
-    rebuilt = k.rebuilt;
-    const std::uint64_t word = read64(clip.packed().data() + (k.at >> 3)) >> (k.at & 7u);
-    const std::uint32_t bits = k.bits, mask = (1u << bits) - 1u;
+    // The record's 8 bytes widened to m x, y, z, code and e x, y, z, offset: one 8-byte load
+    // and unpacks (a memcpy into a vector would go through the stack).
+    const u8x16 b = u8x16(u64x2{read64(k.record), 0});
+    const u16x8 w = u16x8(__builtin_shufflevector(b, u8x16{}, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23));
+    const simd::i4 m = simd::i4(__builtin_shufflevector(w, u16x8{}, 0, 8, 1, 9, 2, 10, 3, 11));
+    const simd::i4 e = simd::i4(__builtin_shufflevector(w, u16x8{}, 4, 12, 5, 13, 6, 14, 7, 15));
+    const float* range = clip.values().data() + track.values;
+    const simd::f4 unit = simd::load4(range + 3);
+    return {simd::load4(range) + unit * __builtin_convertvector(m, simd::f4),
+            unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]), k.at, k.bits, k.rebuilt};
+}
+
+SINEW_SIMD_INLINE simd::f4 key_lanes(const SegmentLanes& seg, const std::uint8_t* packed, std::uint64_t at) {
+    const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
+    const std::uint32_t bits = seg.bits, mask = (1u << bits) - 1u;
     const simd::i4 q{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
                      std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
-    const simd::i4 seg_min{k.range[0], k.range[1], k.range[2], 0}, seg_extent{k.range[3], k.range[4], k.range[5], 0};
-    const float* range = clip.values().data() + track.values;
-    const simd::f4 extent = simd::load4(range + 3), k255 = simd::splat(1.0f / 255.0f);
-    const simd::f4 lo = simd::load4(range) + extent * (__builtin_convertvector(seg_min, simd::f4) * k255);
-    const simd::f4 step = extent * (__builtin_convertvector(seg_extent, simd::f4) * k255) * simd::splat(detail::inverse_top[bits]);
-    return lo + __builtin_convertvector(q, simd::f4) * step;
+    return seg.lo + __builtin_convertvector(q, simd::f4) * seg.step;
+}
+
+SINEW_SIMD_INLINE void decode_pair_lanes(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key,
+                                         simd::f4& a, simd::f4& b, int& rebuilt_a, int& rebuilt_b) {
+    const std::uint8_t* packed = clip.packed().data();
+    const SegmentLanes first = segment_lanes(track, clip, key);
+    a = key_lanes(first, packed, first.at);
+    rebuilt_a = first.rebuilt;
+    if ((key + 1) % CompressedClip::segment_keys) {
+        b = key_lanes(first, packed, first.at + 3u * first.bits);
+        rebuilt_b = first.rebuilt;
+        return;
+    }
+    const SegmentLanes next = segment_lanes(track, clip, key + 1);
+    b = key_lanes(next, packed, next.at);
+    rebuilt_b = next.rebuilt;
 }
 
 // Whether 4 joints' 12 tracks take the fast path: each segmented (linear) on
@@ -552,8 +579,9 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
             const CompressedTrack& t = h[3 * i + c];
             float* o = c == 0 ? &out[i].translation.x : &out[i].scale.x;
             if (t.format == CompressedTrack::segmented) {
-                int unused;
-                const f4 a = decode_lanes(t, clip, key.k, unused), b = decode_lanes(t, clip, key.k + 1, unused);
+                f4 a, b;
+                int unused_a, unused_b;
+                decode_pair_lanes(t, clip, key.k, a, b, unused_a, unused_b);
                 simd::store3(o, a + (b - a) * s);
             } else {
                 std::memcpy(o, t.format == CompressedTrack::constant ? values + t.values : c == 0 ? &rest[i].translation.x : &rest[i].scale.x,
@@ -562,8 +590,7 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
         }
         const CompressedTrack& r = h[3 * i + 1];
         if (r.format == CompressedTrack::segmented) {
-            qa[i] = decode_lanes(r, clip, key.k, rebuilt_a[i]);
-            qb[i] = decode_lanes(r, clip, key.k + 1, rebuilt_b[i]);
+            decode_pair_lanes(r, clip, key.k, qa[i], qb[i], rebuilt_a[i], rebuilt_b[i]);
             placed |= rebuilt_a[i] | rebuilt_b[i];
             rebuilt[i] = -1;
             sr[i] = key.s;

@@ -61,13 +61,13 @@ struct CompressedTrack {
         quantized = 2,  // key-reduced: `bits` bits per component of the kept keys in packed(); min and step
                         // per component in values()
         raw = 3,        // float values in values() (3x per key for cubic, as in Clip)
-        segmented = 4,  // every key, in segments of segment_keys; min and extent per component in values()
+        segmented = 4,  // every key, in segments of segment_keys; min and extent / 255 per component in values()
     };
     std::uint32_t first_time = 0;  // into times(): the source's time array for this track
     std::uint32_t frames = 0;      // keys of that array
     std::uint32_t values = 0;      // into values()
-    std::uint32_t data = 0;        // quantized: key 0's first bit in packed(); segmented: first entry in
-                                   // segment_bits() (x6 in segment_ranges())
+    std::uint32_t data = 0;        // quantized: key 0's first bit in packed(); segmented: first segment in
+                                   // segments()
     std::uint32_t index = 0;       // quantized: first word in keep_words() / keep_ranks(); segmented: first
                                    // entry in segment_offsets()
     Format format = rest;
@@ -94,7 +94,7 @@ public:
     bool lossless() const { return lossless_; }
 
     // Everything it holds: track headers, times, values, packed keys, key masks, segment
-    // bit counts, ranges and offsets.
+    // records and offsets.
     std::size_t bytes() const;
     // Keys stored (after reduction; a constant track counts one).
     std::size_t stored_keys() const;
@@ -106,12 +106,12 @@ public:
     std::span<const std::uint8_t> packed() const { return packed_; }  // 8 bytes of padding at the end
     std::span<const std::uint64_t> keep_words() const { return keep_words_; }
     std::span<const std::uint32_t> keep_ranks() const { return keep_ranks_; }
-    // Segmented tracks: per segment its bits per component (8 bytes of padding at the end),
-    // its range as 3 mins then 3 extents (each n / 255 of the track's range, n = 0..255), and per
-    // 8 segments the byte in packed() where the first of them starts (a full segment at b
-    // bits is 6 b bytes, so the others follow from the bit counts).
-    std::span<const std::uint8_t> segment_bits() const { return segment_bits_; }
-    std::span<const std::uint8_t> segment_ranges() const { return segment_ranges_; }
+    // Segmented tracks: per segment 8 bytes, its range (min x, y, z in 255ths of the track's
+    // extent above the track's min), its code (bits per component, 0..19, and in the top bits
+    // which rotation component it rebuilds), its extent x, y, z (255ths), and where its keys
+    // start among its group of 8 segments (the bits of those before it: a full segment is
+    // 6 bytes per bit); and per 8 segments the byte in packed() where the first starts.
+    std::span<const std::uint8_t> segments() const { return segments_; }
     std::span<const std::uint32_t> segment_offsets() const { return segment_offsets_; }
 
 private:
@@ -126,8 +126,7 @@ private:
     std::vector<std::uint8_t> packed_;
     std::vector<std::uint64_t> keep_words_;
     std::vector<std::uint32_t> keep_ranks_;
-    std::vector<std::uint8_t> segment_bits_;
-    std::vector<std::uint8_t> segment_ranges_;
+    std::vector<std::uint8_t> segments_;
     std::vector<std::uint32_t> segment_offsets_;
 };
 
