@@ -197,6 +197,41 @@ TEST(RuntimeClip, AnimatorSamplesRuntimeClips) {
     EXPECT_THROW(Animator(demo, {}, std::span(runtime).first(1)), Error);
 }
 
+TEST(RuntimeClip, HalfTurnStaysQuantized) {
+    // 4 joints (one group of the sampler's lanes) each turning a full turn about y: near the
+    // half turn w is near 0, where rebuilding it from x, y, z loses precision; those segments
+    // rebuild y instead, and the tracks stay quantized within the tolerance.
+    const int n = 4;
+    std::vector<std::string> names;
+    std::vector<std::int32_t> parents;
+    std::vector<Transform> rest;
+    for (int j = 0; j < n; ++j) {
+        names.push_back("j" + std::to_string(j));
+        parents.push_back(j - 1);
+        rest.push_back({{0.0f, j ? 0.5f : 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+    }
+    const Skeleton skeleton(names, parents, rest);
+    Clip clip("turn", 2.0f, std::size_t(n));
+    std::vector<float> times;
+    for (int k = 0; k <= 120; ++k) times.push_back(float(k) / 60.0f);
+    for (int j = 0; j < n; ++j) {
+        std::vector<glm::quat> r;
+        for (float t : times)
+            r.push_back(glm::angleAxis(3.14159265f * (t + 0.3f * float(j)), glm::normalize(glm::vec3(0.1f * float(j), 1.0f, 0.0f))));
+        clip.set_rotation(std::size_t(j), times, r);
+    }
+    const CompressedClip c = compress_clip(clip, skeleton);
+    EXPECT_LE(measure_clip_error(clip, c, skeleton).max, c.tolerance());
+    int rebuilt_other = 0;
+    for (int j = 0; j < n; ++j) {
+        const CompressedTrack& t = c.tracks()[std::size_t(3 * j + 1)];
+        ASSERT_EQ(t.format, CompressedTrack::segmented) << j;
+        for (std::uint32_t s = 0; s < (t.frames + CompressedClip::segment_keys - 1) / CompressedClip::segment_keys; ++s)
+            rebuilt_other += c.segments()[8 * (t.data + s) + 3] >> 5 != 0;
+    }
+    EXPECT_GT(rebuilt_other, 0);
+}
+
 TEST(RuntimeClip, BadInputIsOneError) {
     const Rig rig = make_rig();
     auto message = [&](const CompressionSettings& s) -> std::string {
