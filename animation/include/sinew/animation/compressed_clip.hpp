@@ -5,15 +5,17 @@
 // samples either (SamplingJob::compressed).
 //
 // Format (docs/DESIGN.md, "Runtime clips"): per track, either nothing (the rest value), one
-// constant value, floats (lossless, and cubic tracks), or quantized keys. Quantized tracks
-// are cut into segments of 16 keys of the track's time array: each segment has its own range
-// (min and extent per component, 8 bits each, as fractions of the track's range) and its own
-// bit count, 0..19 per component (0: the segment's min throughout), chosen per segment as the
-// fewest that keep the segment's share of the error budget. A key-reduced track (a subset of
-// its keys kept, marked in a bit per key plus a 32-bit running count per 64 keys) is one range
-// over the whole track at one bit count, 1..19. Rotations are put on the w >= 0 hemisphere and
-// store x, y, z; w = sqrt(1 - x^2 - y^2 - z^2). Key times are the source clip's time arrays,
-// shared as there.
+// constant value, floats (lossless, and cubic tracks), or quantized keys. A segmented track
+// keeps every key, cut into segments of 16 keys of its time array: each segment has its own
+// range (min and extent per component, 8 bits each, in 255ths of the track's extent) and its
+// own bit count, 0..19 per component (0: the segment's min throughout), chosen per segment as
+// the fewest that keep the segment's share of the error budget. A key-reduced track (a subset
+// of its keys kept, marked in a bit per key plus a 32-bit running count per 64 keys) is one
+// range over the whole track at one bit count, 1..19. Rotations store 3 components on the
+// hemisphere where the fourth is >= 0 and rebuild it as sqrt(1 - the others' squares): w,
+// except in a segment near a half turn (w near 0, where that loses precision), which rebuilds
+// the component largest throughout it instead. Key times are the source clip's time arrays, shared as there
+// (equal arrays once).
 //
 // Error metric: virtual vertices at `vertex_distance` from every joint (along its three axes
 // and their opposites, scaled with the joint as skin would be), in model space, so an error
