@@ -17,7 +17,8 @@ namespace sinew::animation {
 std::size_t CompressedClip::bytes() const {
     return tracks_.size() * sizeof(CompressedTrack) + times_.size() * sizeof(float) + values_.size() * sizeof(float) +
            packed_.size() + keep_words_.size() * sizeof(std::uint64_t) + keep_ranks_.size() * sizeof(std::uint32_t) +
-           segments_.size() + segment_offsets_.size() * sizeof(std::uint32_t);
+           segments_.size() + segment_offsets_.size() * sizeof(std::uint32_t) +
+           groups_.size() * sizeof(std::uint32_t);
 }
 
 std::size_t CompressedClip::stored_keys() const {
@@ -563,6 +564,21 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
         }
     }
     clip.values_.resize(clip.values_.size() + 4, 0.0f);  // the sampler loads 4 floats at a range's step or unit
+    // Which groups of 4 joints take the sampler's lanes path, found once here.
+    for (std::size_t g = 0; g + 12 <= clip.tracks_.size(); g += 12) {
+        std::uint32_t timed = std::uint32_t(clip.tracks_.size());
+        for (std::size_t i = g; i < g + 12 && timed != CompressedClip::general_group; ++i) {
+            const CompressedTrack& t = clip.tracks_[i];
+            if (t.format == CompressedTrack::rest || t.format == CompressedTrack::constant) continue;
+            if (t.format != CompressedTrack::segmented || t.interpolation != Interpolation::linear)
+                timed = CompressedClip::general_group;
+            else if (timed == clip.tracks_.size())
+                timed = std::uint32_t(i);
+            else if (t.first_time != clip.tracks_[timed].first_time || t.frames != clip.tracks_[timed].frames)
+                timed = CompressedClip::general_group;
+        }
+        clip.groups_.push_back(timed);
+    }
     clip.packed_.resize(bits.size() * 8 + 8, 0);
     for (std::size_t w = 0; w < bits.size(); ++w)
         for (int b = 0; b < 8; ++b) clip.packed_[w * 8 + std::size_t(b)] = std::uint8_t(bits[w] >> (8 * b));

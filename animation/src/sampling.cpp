@@ -546,22 +546,6 @@ SINEW_SIMD_INLINE void decode_pair_lanes(const CompressedTrack& track, const Com
     rebuilt_b = next.rebuilt;
 }
 
-// Whether 4 joints' 12 tracks take the fast path: each segmented (linear) on
-// one time array, constant, or at rest. The first timed track, or nullptr when none.
-SINEW_SIMD_INLINE bool fast_group(const CompressedTrack* h, const CompressedTrack*& timed) {
-    timed = nullptr;
-    for (int i = 0; i < 12; ++i) {
-        const CompressedTrack& t = h[i];
-        if (t.format == CompressedTrack::rest || t.format == CompressedTrack::constant) continue;
-        if (t.format != CompressedTrack::segmented || t.interpolation != Interpolation::linear) return false;
-        if (!timed)
-            timed = &t;
-        else if (t.first_time != timed->first_time || t.frames != timed->frames)
-            return false;
-    }
-    return true;
-}
-
 // 4 joints on the fast path: one key for all, translations and scales lerped from their
 // decoded lanes, the 4 rotations rebuilt (w from x, y, z) and slerped in lanes.
 SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key,
@@ -663,10 +647,9 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
     };
     for (std::size_t j = 0; j < n; j += 4) {
         const std::size_t lanes = std::min<std::size_t>(4, n - j);
-        const CompressedTrack* timed;
-        if (lanes == 4 && fast_group(tracks + 3 * j, timed)) {
-            std::uint32_t& cursor = cursors[timed ? timed - tracks : 0];
-            const Key key = timed ? key_for(*timed, cursor) : Key{0, 1.0f};
+        const std::uint32_t timed = lanes == 4 ? clip.groups()[j / 4] : CompressedClip::general_group;
+        if (timed != CompressedClip::general_group) {
+            const Key key = timed < clip.track_count() ? key_for(tracks[timed], cursors[timed]) : Key{0, 1.0f};
             sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j);
             continue;
         }

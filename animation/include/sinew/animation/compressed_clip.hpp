@@ -96,7 +96,7 @@ public:
     bool lossless() const { return lossless_; }
 
     // Everything it holds: track headers, times, values, packed keys, key masks, segment
-    // records and offsets.
+    // records and offsets, group entries.
     std::size_t bytes() const;
     // Keys stored (after reduction; a constant track counts one).
     std::size_t stored_keys() const;
@@ -115,6 +115,11 @@ public:
     // 6 bytes per bit); and per 8 segments the byte in packed() where the first starts.
     std::span<const std::uint8_t> segments() const { return segments_; }
     std::span<const std::uint32_t> segment_offsets() const { return segment_offsets_; }
+    // Per 4 joints (the last 1 to 3 have none): general_group, or the sampler's lanes path,
+    // where every track is segmented and linear on one time array, constant, or at rest: the
+    // first timed track, or track_count() when none is.
+    static constexpr std::uint32_t general_group = ~0u;
+    std::span<const std::uint32_t> groups() const { return groups_; }
 
 private:
     friend class ClipCompressor;
@@ -130,6 +135,7 @@ private:
     std::vector<std::uint32_t> keep_ranks_;
     std::vector<std::uint8_t> segments_;
     std::vector<std::uint32_t> segment_offsets_;
+    std::vector<std::uint32_t> groups_;
 };
 
 // The height the tolerances are fractions of: the largest extent of the joints' bind-pose
