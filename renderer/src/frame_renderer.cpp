@@ -137,8 +137,10 @@ void FrameRenderer::configure(const ShadowSettings& next) {
                          (next.pcss_light_size > 0.0f) != (settings_.pcss_light_size > 0.0f);
     if (next.cascades == 0) {
         maps_.reset();
-    } else if (!maps_ || next.cascades != maps_->layers() || next.resolution != maps_->resolution()) {
-        maps_ = std::make_unique<shadows::ShadowMapArray>(next.resolution, next.cascades);
+    } else if (const int bits = shadows::cascade_depth_bits_for(next.pcf_radius, next.pcss_light_size > 0.0f);
+               !maps_ || next.cascades != maps_->layers() || next.resolution != maps_->resolution() ||
+               bits != maps_->depth_bits()) {
+        maps_ = std::make_unique<shadows::ShadowMapArray>(next.resolution, next.cascades, bits);
         // Every caster goes through admit() below, so the layers need clearing only where the
         // last frame drew.
         maps_->set_footprint_clears(true);

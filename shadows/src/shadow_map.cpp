@@ -194,16 +194,24 @@ float depth_units_for(float world, float depth_range, int depth_bits) {
     return world / depth_range * std::ldexp(1.0f, depth_bits);
 }
 
-ShadowMapArray::ShadowMapArray(int resolution, int layers) {
+int cascade_depth_bits_for(int pcf_radius, bool pcss) { return pcss || pcf_radius >= 1 ? 24 : 16; }
+
+ShadowMapArray::ShadowMapArray(int resolution, int layers, int depth_bits) {
     check_resolution(resolution, layers);
+    if (depth_bits != 16 && depth_bits != 24)
+        throw Error("shadows: cascade depth of " + std::to_string(depth_bits) + " bits is not 16 or 24");
     texture_ = engine::make_texture();
     framebuffer_ = engine::make_framebuffer();
     resolution_ = resolution;
     layers_ = layers;
+    depth_bits_ = depth_bits;
     glBindTexture(GL_TEXTURE_2D_ARRAY, texture_.get());
-    static_assert(cascade_depth_bits == 16);
-    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT16, resolution, resolution, layers, 0, GL_DEPTH_COMPONENT,
-                 GL_UNSIGNED_SHORT, nullptr);
+    if (depth_bits == 16)
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT16, resolution, resolution, layers, 0, GL_DEPTH_COMPONENT,
+                     GL_UNSIGNED_SHORT, nullptr);
+    else
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT24, resolution, resolution, layers, 0, GL_DEPTH_COMPONENT,
+                     GL_UNSIGNED_INT, nullptr);
     set_depth_texture_parameters(GL_TEXTURE_2D_ARRAY);
     glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
 
@@ -236,7 +244,7 @@ CascadeLayer ShadowMapArray::begin_cascade(int i, const CascadeSet& set, const D
     if (!footprint_clears_) drawn.assign(1, TexelRect{0, 0, resolution_, resolution_});
     clear_drawn(drawn, resolution_);
     const float range = c.box_max.z - c.box_min.z;
-    prepare_depth_target(resolution_, bias.slope, depth_units_for(bias.constant_texels * c.texel_world_size, range, cascade_depth_bits));
+    prepare_depth_target(resolution_, bias.slope, depth_units_for(bias.constant_texels * c.texel_world_size, range, depth_bits_));
     return CascadeLayer(i, c, resolution_, drawn);
 }
 

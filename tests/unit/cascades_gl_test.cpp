@@ -231,28 +231,71 @@ TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
         settings.resolution = 1024;
         const Aabb scene{{-20, -0.1f, -20}, {20, 0.1f, 20}};
         const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), light, scene);
-        ShadowMapArray maps(settings.resolution, settings.count);
-        auto acne_fraction = [&](const DepthBias& bias) {
-            const raster::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
-            int surface = 0, acne = 0;
+        for (const int bits : {16, 24}) {
+            ShadowMapArray maps(settings.resolution, settings.count, bits);
+            auto acne_fraction = [&](const DepthBias& bias) {
+                const raster::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
+                int surface = 0, acne = 0;
+                for (int y = 0; y < height; ++y)
+                    for (int x = 0; x < width; ++x) {
+                        if (!is_surface(term, x, y)) continue;
+                        ++surface;
+                        if (visibility(term, x, y) < 0.99f) ++acne;
+                    }
+                EXPECT_GT(surface, width * height / 3);
+                return double(acne) / double(std::max(surface, 1));
+            };
+            const double biased = acne_fraction(DepthBias{});
+            const double unbiased = acne_fraction(DepthBias{0.0f, 0.0f, 0.0f});
+            std::printf("%s, %d bits, light (%g, %g, %g): self-shadowed plane pixels %.4f%% with the default bias, "
+                        "%.2f%% without\n",
+                        wide ? "3x3 taps" : "1 tap", bits, double(light.x), double(light.y), double(light.z), 100 * biased,
+                        100 * unbiased);
+            EXPECT_LE(biased, 0.001) << bits << " bits, light (" << light.x << ", " << light.y << ", " << light.z << ")";
+            // The contrast: a slanted light without bias does show acne, so the check can see it.
+            if (light.x != 0.0f) {
+                EXPECT_GT(unbiased, 0.01);
+            }
+        }
+    }
+}
+
+// The constant bias is a world distance (constant_texels of the cascade's texel), whatever the
+// depth format's bits: a light straight down, a caster plane and a receiver plane under it, the
+// bias alone (no slope part, no normal offset). A receiver half the bias below the caster reads
+// lit (the caster's depth moved past it), one three times the bias below reads dark: GL leaves
+// the resolvable difference a polygon-offset unit stands for to the implementation, one or two
+// steps of the format (llvmpipe takes two, so its offset is twice depth_units_for's).
+TEST_P(ShadowGl, TheConstantBiasIsTheSameWorldDistanceAtEitherDepth) {
+    const engine::Camera camera = look({0, 6, 12}, {0, 0, -10}, 60.0f, 0.5f, 40.0f);
+    CascadeSettings settings;
+    settings.count = 1;
+    settings.resolution = 512;
+    const Aabb scene{{-20, -2, -20}, {20, 0.5f, 20}};
+    const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0}, scene);
+    const DepthBias bias{0.0f, 4.0f, 0.0f};
+    const float world = bias.constant_texels * set.cascades[0].texel_world_size;
+    for (const int bits : {16, 24}) {
+        ShadowMapArray maps(settings.resolution, 1, bits);
+        for (const float below : {0.5f * world, 3.0f * world}) {
+            const glm::mat4 receiver = glm::translate(glm::mat4(1), {0.0f, -below, 0.0f});
+            const std::vector<Object> objects = {{&plane_, glm::mat4(1), true, false}, {&plane_, receiver, false, true}};
+            const raster::Image term = render(set, maps, objects, camera, camera.view(), 0, bias);
+            int surface = 0, lit = 0;
             for (int y = 0; y < height; ++y)
                 for (int x = 0; x < width; ++x) {
                     if (!is_surface(term, x, y)) continue;
                     ++surface;
-                    if (visibility(term, x, y) < 0.99f) ++acne;
+                    if (visibility(term, x, y) > 0.99f) ++lit;
                 }
-            EXPECT_GT(surface, width * height / 3);
-            return double(acne) / double(std::max(surface, 1));
-        };
-        const double biased = acne_fraction(DepthBias{});
-        const double unbiased = acne_fraction(DepthBias{0.0f, 0.0f, 0.0f});
-        std::printf("%s, light (%g, %g, %g): self-shadowed plane pixels %.4f%% with the default bias, %.2f%% without\n",
-                    wide ? "3x3 taps" : "1 tap", double(light.x), double(light.y), double(light.z), 100 * biased,
-                    100 * unbiased);
-        EXPECT_LE(biased, 0.001) << "light (" << light.x << ", " << light.y << ", " << light.z << ")";
-        // The contrast: a slanted light without bias does show acne, so the check can see it.
-        if (light.x != 0.0f) {
-            EXPECT_GT(unbiased, 0.01);
+            ASSERT_GT(surface, width * height / 3);
+            const double share = double(lit) / double(surface);
+            if (below < world) {
+                EXPECT_GT(share, 0.999) << bits << " bits: a receiver half the bias (" << world << ") below reads lit";
+            } else {
+                EXPECT_LT(share, 0.001) << bits << " bits: a receiver three times the bias (" << world
+                                        << ") below reads dark";
+            }
         }
     }
 }
@@ -705,6 +748,13 @@ TEST_P(ShadowGl, SkinnedDepthProgramBuildsAndShadowMapsAreMoveOnly) {
     EXPECT_TRUE(single);
     EXPECT_THROW(ShadowMapArray(8, 1), sinew::Error);
     EXPECT_THROW(ShadowMapArray(256, 9), sinew::Error);
+    try {
+        ShadowMapArray(256, 1, 20);
+        ADD_FAILURE() << "20 depth bits should be refused";
+    } catch (const sinew::Error& e) {
+        EXPECT_STREQ(e.what(), "shadows: cascade depth of 20 bits is not 16 or 24");
+    }
+    EXPECT_EQ(ShadowMapArray(256, 1, 24).depth_bits(), 24);
 }
 
 INSTANTIATE_TEST_SUITE_P(Apis, ShadowGl, ::testing::Values(engine::Api::gl33, engine::Api::gles30),

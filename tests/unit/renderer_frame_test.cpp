@@ -11,6 +11,7 @@
 #include <sinew/platform/context.hpp>
 #include <sinew/renderer/frame_renderer.hpp>
 
+#include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
@@ -19,6 +20,7 @@
 #include <limits>
 #include <cstdlib>
 #include <new>
+#include <tuple>
 
 #include "../alloc_counter.hpp"
 
@@ -468,6 +470,37 @@ TEST_P(Renderer, EveryKernelAndCascadeCountRendersItsShadow) {
             << cascades << " cascades, PCF radius " << pcf;
         EXPECT_EQ(world.context->check_errors("cascades " + std::to_string(cascades) + " pcf " + std::to_string(pcf)), 0);
     }
+}
+
+// The cascade array's depth follows the kernel (shadows::cascade_depth_bits_for): 16 bits for the
+// one-tap kernel, 24 for PCF 1 and up and PCSS, reallocated when configure() crosses between them.
+// On desktop GL the texture itself says its depth size (GLES 3.0 cannot ask).
+TEST_P(Renderer, TheCascadeDepthFollowsTheKernel) {
+    World world(GetParam());
+    renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 2, .resolution = 256});
+    const auto texture_bits = [&] {
+        GLint bits = 0;
+        glBindTexture(GL_TEXTURE_2D_ARRAY, r.shadow_maps()->texture());
+        glGetTexLevelParameteriv(GL_TEXTURE_2D_ARRAY, 0, GL_TEXTURE_DEPTH_SIZE, &bits);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+        return int(bits);
+    };
+    const bool can_ask = GetParam() == engine::Api::gl33;
+    for (const auto& [pcf, pcss, bits] : {std::tuple{0, 0.0f, 16}, std::tuple{1, 0.0f, 24}, std::tuple{3, 0.0f, 24},
+                                          std::tuple{0, 0.02f, 24}, std::tuple{0, 0.0f, 16}}) {
+        auto settings = r.shadow_settings();
+        settings.pcf_radius = pcf;
+        settings.pcss_light_size = pcss;
+        r.configure(settings);
+        EXPECT_EQ(r.shadow_maps()->depth_bits(), bits) << "PCF " << pcf << ", PCSS " << pcss;
+        if (can_ask) {
+            EXPECT_EQ(texture_bits(), bits) << "PCF " << pcf << ", PCSS " << pcss;
+        }
+        const raster::Image image = world.draw(r);
+        EXPECT_LT(world.luminance(image, World::box_shadow), world.luminance(image, World::open_ground) - 0.15f)
+            << "PCF " << pcf << ", PCSS " << pcss;
+    }
+    EXPECT_EQ(world.context->check_errors("depth bits"), 0);
 }
 
 // A mesh whose palette does not fit one draw of this context is refused at creation, with one

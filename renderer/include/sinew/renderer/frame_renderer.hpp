@@ -159,8 +159,9 @@ public:
     FrameRenderer(const FrameRenderer&) = delete;
     FrameRenderer& operator=(const FrameRenderer&) = delete;
 
-    // New settings: maps reallocated when the count or resolution changes, lit programs rebuilt
-    // when the count or the PCF radius does. Throws sinew::Error when invalid (nothing changes).
+    // New settings: maps reallocated when the count, the resolution or their depth bits change
+    // (shadows::cascade_depth_bits_for the kernel), lit programs rebuilt when the count or the
+    // kernel does. Throws sinew::Error when invalid (nothing changes).
     void configure(const ShadowSettings& shadows);
     void set_view(const View& view);  // a new cascade tint rebuilds the lit programs
     const ShadowSettings& shadow_settings() const { return settings_; }

@@ -1,13 +1,15 @@
 #pragma once
 // Depth-only shadow maps and the depth pass that fills them.
 //
-// ShadowMapArray: one GL_TEXTURE_2D_ARRAY (DEPTH_COMPONENT16, cascade_depth_bits), a layer per
+// ShadowMapArray: one GL_TEXTURE_2D_ARRAY (DEPTH_COMPONENT16 or DEPTH_COMPONENT24), a layer per
 // cascade, attached with glFramebufferTextureLayer. Cascades are orthographic, so their depth is
 // linear and 16 bits split even the farthest demo cascade's box (~80 m deep) into ~1.2 mm steps,
-// far below the texel-sized bias; half the bytes of DEPTH_COMPONENT24 (stored in 32 bits) to
-// clear, write and read on llvmpipe. ShadowMap: one GL_TEXTURE_2D (DEPTH_COMPONENT24) for a
-// single directional (orthographic) or spot (perspective) light, whose non-linear depth needs
-// the bits. Both have no colour attachment, compare mode
+// far below the texel-sized bias. Which is cheaper depends on the lookup
+// (cascade_depth_bits_for): 16 bits clear and write half the bytes, which wins for the one-tap
+// kernel; 24 bits (stored in 32) are cheaper per tap on llvmpipe, which wins once a pixel reads
+// four taps or more (docs/DESIGN.md has the figures). ShadowMap: one GL_TEXTURE_2D
+// (DEPTH_COMPONENT24) for a single directional (orthographic) or spot (perspective) light,
+// whose non-linear depth needs the bits. Both have no colour attachment, compare mode
 // COMPARE_REF_TO_TEXTURE with LEQUAL and linear filtering (hardware 2x2 PCF), clamp to edge;
 // the sampling shaders treat positions outside the map as lit (GLES 3.0 has no border colour).
 //
@@ -54,8 +56,10 @@ struct DepthBias {
     float normal_offset_texels = 1.5f;
 };
 
-// Bits of the cascade array's depth format, and of the single map's.
-inline constexpr int cascade_depth_bits = 16;
+// Bits of the cascade array's depth format for a lookup kernel: 16 for PCF radius 0 (one
+// hardware tap a pixel), 24 for radius 1 and up or PCSS (four taps a pixel or more).
+int cascade_depth_bits_for(int pcf_radius, bool pcss);
+// Bits of the single map's depth format.
 inline constexpr int single_map_depth_bits = 24;
 
 // Depth units (for glPolygonOffset's units) that make `world` units of depth in a map whose
@@ -115,8 +119,9 @@ private:
 class ShadowMapArray {
 public:
     ShadowMapArray() = default;
-    // Throws sinew::Error when the framebuffer is incomplete or the sizes are out of range.
-    ShadowMapArray(int resolution, int layers);
+    // depth_bits: 16 or 24 (cascade_depth_bits_for). Throws sinew::Error when the framebuffer is
+    // incomplete or a size or the bits are out of range.
+    ShadowMapArray(int resolution, int layers, int depth_bits = 16);
 
     std::uint32_t texture() const { return texture_.get(); }
     std::uint32_t framebuffer() const { return framebuffer_.get(); }
@@ -125,6 +130,7 @@ public:
     std::uint32_t depth_sampler() const;
     int resolution() const { return resolution_; }
     int layers() const { return layers_; }
+    int depth_bits() const { return depth_bits_; }
     explicit operator bool() const { return bool(texture_); }
 
     // draw(CascadeLayer&) once per cascade of the set (at most layers()) whose bit is set in
@@ -162,7 +168,7 @@ private:
     engine::TextureHandle texture_;
     engine::FramebufferHandle framebuffer_;
     mutable engine::GlHandle<delete_sampler> depth_sampler_;
-    int resolution_ = 0, layers_ = 0;
+    int resolution_ = 0, layers_ = 0, depth_bits_ = 16;
     std::array<std::vector<TexelRect>, max_cascades> drawn_;
     bool footprint_clears_ = false;
 };
