@@ -16,7 +16,6 @@
 in vec2 vUV;
 in vec2 vLightmapUV;
 in vec3 vWorldNormal;
-in float vViewDepth;
 
 uniform int uLightmapPass;
 uniform sampler2D uBase;
@@ -35,7 +34,7 @@ vec3 baked_light() {
 #ifdef SINEW_SHADOWS
     float baked = texture(uSunVisibility, vLightmapUV).r;
     float cosine = max(dot(normalize(vWorldNormal), -uSunDirection), 0.0);
-    light = max(light - uSunIrradiance * cosine * baked * (1.0 - shadow_visibility(vViewDepth)), vec3(0.0));
+    light = max(light - uSunIrradiance * cosine * baked * (1.0 - shadow_visibility()), vec3(0.0));
 #endif
     return light;
 }
@@ -53,7 +52,7 @@ void main() {
         fragColor = vec4(texture(uSunVisibility, vLightmapUV).r, float(uGround), 0.0, 1.0);
     } else {
 #ifdef SINEW_SHADOWS
-        fragColor = vec4(shadow_visibility(vViewDepth), float(uGround), 0.0, 1.0);
+        fragColor = vec4(shadow_visibility(), float(uGround), 0.0, 1.0);
 #else
         fragColor = vec4(1.0, float(uGround), 0.0, 1.0);
 #endif

@@ -12,7 +12,6 @@ uniform mat4 uProjection;
 out vec2 vUV;
 out vec2 vLightmapUV;
 out vec3 vWorldNormal;
-out float vViewDepth;
 
 #ifdef SINEW_SHADOWS
 #include "shadow_vertex.glsl"
@@ -23,9 +22,8 @@ void main() {
     vUV = aUV;
     vLightmapUV = aLightmapUV;
     vWorldNormal = aNormal;
-    vViewDepth = -view.z;
 #ifdef SINEW_SHADOWS
-    shadow_vertex(aPosition, aNormal);
+    shadow_vertex(aPosition, aNormal, -view.z);
 #endif
     gl_Position = uProjection * view;
 }

@@ -31,13 +31,12 @@ void main() {
                                0.0, uDiffuse, uSpecular, uShininess);
     vec3 tint = vec3(1.0);
 #ifdef SINEW_SHADOWS
-    float view_depth = -vPosViewSpace.z;
-    direct *= shadow_visibility(view_depth);
+    direct *= shadow_visibility();
 #ifdef SINEW_SHOW_CASCADES
-    tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade_read(view_depth)), 0.55);
+    tint = mix(vec3(1.0), shadow_cascade_color(shadow_cascade_read()), 0.55);
 #endif
 #ifdef SINEW_SHOW_TEXEL_DENSITY
-    int density_cascade = shadow_cascade_read(view_depth);
+    int density_cascade = shadow_cascade_read();
     vec3 density = density_cascade < 0 ? vec3(0.6) : shadow_density_color(shadow_texels_per_pixel(density_cascade));
     tint = mix(vec3(1.0), density, 0.7);
 #endif

@@ -23,7 +23,7 @@ void main() {
     vNormalViewSpace = normalize(vec3(uNormalMat * vec4(aNormal, 0.0)));
     vUV = aUV;
 #ifdef SINEW_SHADOWS
-    shadow_vertex(vec3(uModel * vec4(aPosition, 1.0)), transpose(inverse(mat3(uModel))) * aNormal);
+    shadow_vertex(vec3(uModel * vec4(aPosition, 1.0)), transpose(inverse(mat3(uModel))) * aNormal, -position.z);
 #endif
     gl_Position = uProjection * position;
 }

@@ -1,5 +1,6 @@
 // Cascaded shadow sampling, the fragment half: the vertex stage calls shadow_vertex()
-// (shadow_vertex.glsl), which writes each cascade's texture coordinates, vShadowCoords. The
+// (shadow_vertex.glsl), which writes each cascade's texture coordinates, vShadowCoords, and where
+// the vertex lies in the blend bands and the shadowed range (vShadowBands, vShadowRange). The
 // C++ side (sinew/shadows/shadow_uniforms.hpp, set_shadow_uniforms) sets every uniform of both
 // halves from a CascadeSet and binds the array.
 //
@@ -7,6 +8,7 @@
 //   uShadowDepthRange       view depths the cascades cover: splits[0], splits[count]
 //   uShadowBlendStarts[i]   i >= 1: the view depth where the band into cascade i starts
 //   uShadowBlendWidths[i]     (cascade i covers [splits[i], splits[i+1])), and its width
+//                           (these three read per vertex, by shadow_vertex.glsl)
 //   uShadowTexelSize        1 / resolution (texture space)
 //   uShadowCascadeColors[i] the cascade tints (red, green, blue, yellow, ...)
 //
@@ -20,7 +22,9 @@
 // across the band, by a fixed per-pixel threshold. A mix would pay two lookups wherever both
 // sides of the branch run, which is every pixel on llvmpipe and every mixed warp on a GPU.
 // For the same reason the code avoids data-dependent branches and indexing (a per-pixel index
-// into a uniform array is a gather on llvmpipe), and the count and the PCF kernel are compiled
+// into a uniform array is a gather on llvmpipe), reads the band and range uniforms per vertex
+// rather than per pixel (measured: picking among them per pixel costs more than among
+// varyings), and the count and the PCF kernel are compiled
 // in: SINEW_SHADOW_PCF_RADIUS 0 (the default) is the one hardware 2x2 tap, 1 is a 3x3-texel
 // tent from four of them at half-texel offsets, r >= 2 is (2r+1)^2 of them. A loop over a uniform count costs llvmpipe more than the lookup itself.
 #ifndef SINEW_SHADOW_CASCADES
@@ -31,13 +35,12 @@
 #endif
 
 uniform highp sampler2DArrayShadow uShadowMap;
-uniform vec2 uShadowDepthRange;
-uniform float uShadowBlendStarts[SINEW_SHADOW_CASCADES];
-uniform float uShadowBlendWidths[SINEW_SHADOW_CASCADES];
 uniform float uShadowTexelSize;
 uniform vec3 uShadowCascadeColors[SINEW_SHADOW_CASCADES];
 
 in vec3 vShadowCoords[SINEW_SHADOW_CASCADES];
+in float vShadowBands[SINEW_SHADOW_CASCADES];
+in vec2 vShadowRange;
 
 #ifdef SINEW_SHADOW_PCSS
 // Contact-hardening soft shadows (percentage-closer soft shadows, Fernando 2005) instead of the
@@ -92,13 +95,13 @@ float shadow_pcss(vec3 t, float layer, vec2 k) {
 // the next cascade instead once the band's share passes the pixel's dither threshold. -1
 // outside [splits[0], splits[count]) (read as lit). The loop has a constant count and unrolls;
 // the CPU sets the bands past the last cascade out of reach.
-int shadow_cascade_read(float view_depth) {
+int shadow_cascade_read() {
     // Interleaved gradient noise (Jimenez 2014): a threshold in [0, 1) per pixel, even in 2D.
     float threshold = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
     int cascade = 0;
     for (int i = 1; i < SINEW_SHADOW_CASCADES; ++i)
-        cascade += view_depth >= uShadowBlendStarts[i] + uShadowBlendWidths[i] * threshold ? 1 : 0;
-    bool covered = view_depth >= uShadowDepthRange.x && view_depth < uShadowDepthRange.y;
+        cascade += vShadowBands[i] >= threshold ? 1 : 0;
+    bool covered = vShadowRange.x >= 0.0 && vShadowRange.y > 0.0;
     return covered ? cascade : -1;
 }
 
@@ -128,9 +131,9 @@ vec3 shadow_cascade_color(int cascade) {
     return cascade < 0 ? vec3(1.0) : uShadowCascadeColors[cascade];
 }
 
-// 1 lit, 0 in shadow; view_depth as for shadow_cascade_read.
-float shadow_visibility(float view_depth) {
-    int cascade = shadow_cascade_read(view_depth);
+// 1 lit, 0 in shadow.
+float shadow_visibility() {
+    int cascade = shadow_cascade_read();
     // Picked with constant indices (the loop unrolls), not vShadowCoords[cascade].
     vec3 t = vShadowCoords[0];
     for (int i = 1; i < SINEW_SHADOW_CASCADES; ++i)

@@ -14,7 +14,6 @@ uniform vec3 uShadowLightDirection;
 
 in vec3 vWorldPosition;
 in vec3 vWorldNormal;
-in float vViewDepth;
 
 uniform int uShadowTermMode;
 uniform vec3 uBaseColor;
@@ -28,8 +27,8 @@ void main() {
     vec3 to_light = uShadowSinglePerspective != 0 ? normalize(uShadowSingleLightPosition - vWorldPosition)
                                                   : -uShadowSingleLightDirection;
 #else
-    float visibility = shadow_visibility(vViewDepth);
-    int cascade = shadow_cascade_read(vViewDepth);
+    float visibility = shadow_visibility();
+    int cascade = shadow_cascade_read();
     vec3 to_light = -uShadowLightDirection;
 #endif
     float lambert = max(dot(normalize(vWorldNormal), to_light), 0.0);

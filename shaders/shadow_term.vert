@@ -1,4 +1,5 @@
-// Receivers for the shadow term view and the shadow tests: world position, normal, view depth.
+// Receivers for the shadow term view and the shadow tests: world position and normal, and the
+// cascaded lookup's varyings (shadow_vertex.glsl) for the view the cascades were fitted to.
 #ifdef SINEW_SHADOW_SINGLE
 #include "shadow_single_vertex.glsl"
 #else
@@ -15,7 +16,6 @@ uniform mat4 uCascadeView;
 
 out vec3 vWorldPosition;
 out vec3 vWorldNormal;
-out float vViewDepth;
 
 void main() {
     vec4 world = uModel * vec4(aPosition, 1.0);
@@ -23,9 +23,9 @@ void main() {
     vWorldNormal = mat3(uModel) * aNormal;
 #ifdef SINEW_SHADOW_SINGLE
     shadow_single_vertex(vWorldPosition, vWorldNormal);
-#else
-    shadow_vertex(vWorldPosition, vWorldNormal);
 #endif
-    vViewDepth = -(uCascadeView * world).z;
+#ifndef SINEW_SHADOW_SINGLE
+    shadow_vertex(vWorldPosition, vWorldNormal, -(uCascadeView * world).z);
+#endif
     gl_Position = uProjection * (uView * world);
 }

@@ -35,10 +35,10 @@ void main() {
     // uModel places a character: rotation, translation and uniform scale, so its 3x3 turns
     // normals correctly up to length.
     vec3 world_normal = mat3(uModel) * normal;
-#ifdef SINEW_SHADOWS
-    shadow_vertex(world.xyz, world_normal);
-#endif
     vec4 view = uView * world;
+#ifdef SINEW_SHADOWS
+    shadow_vertex(world.xyz, world_normal, -view.z);
+#endif
     vPosViewSpace = view.xyz;
     vNormalViewSpace = normalize(mat3(uView) * world_normal);
     vUV = aUV;

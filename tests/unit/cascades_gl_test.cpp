@@ -300,6 +300,64 @@ TEST_P(ShadowGl, TheConstantBiasIsTheSameWorldDistanceAtEitherDepth) {
     }
 }
 
+// Each pixel reads the cascade its view depth falls in, and across the blend band at a slice's
+// far end the share of pixels reading the next cascade grows from 0 to 1 (the dither), as the
+// CPU computes both from the set's splits and band.
+TEST_P(ShadowGl, EachPixelReadsItsSliceAndTheBandsDitherAcross) {
+    const engine::Camera camera = look({0, 6, 12}, {0, 0, -10}, 60.0f, 0.5f, 80.0f);
+    CascadeSettings settings;
+    settings.count = 4;
+    settings.resolution = 512;
+    settings.blend_band = 0.2f;
+    const Aabb scene{{-20, -0.1f, -20}, {20, 0.1f, 20}};
+    const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {-0.3f, -1.0f, -0.2f}, scene);
+    ShadowMapArray maps(settings.resolution, settings.count);
+    const raster::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view());
+    const glm::mat4 view = camera.view();
+    constexpr int bins = 4;
+    std::array<std::array<int, bins>, max_cascades> next{}, all{};
+    std::array<std::array<double, bins>, max_cascades> into_sum{};  // the expected share: the mean depth into the band
+    int checked = 0, wrong = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            if (!is_surface(term, x, y)) continue;
+            const float d = -(view * glm::vec4(plane_point(camera, x, y), 1.0f)).z;
+            const int read = int(std::lround(float(term.pixel(x, y)[1]) / 255.0f * 8.0f)) - 1;
+            int slice = -1;
+            for (int i = 0; i < set.count; ++i)
+                if (d >= set.splits[std::size_t(i)] && d < set.splits[std::size_t(i) + 1]) slice = i;
+            // Pixels within a thousandth of a boundary may round either way.
+            bool near_edge = false;
+            for (int i = 0; i <= set.count; ++i) near_edge |= std::abs(d - set.splits[std::size_t(i)]) < 1e-3f * d;
+            if (near_edge) continue;
+            const float far = slice >= 0 ? set.splits[std::size_t(slice) + 1] : 0.0f;
+            const float band = slice >= 0 ? set.blend_band * (far - set.splits[std::size_t(slice)]) : 0.0f;
+            if (slice >= 0 && slice + 1 < set.count && d >= far - band) {
+                const float into = (d - (far - band)) / band;  // 0 .. 1 across the band
+                const int bin = std::min(bins - 1, int(into * bins));
+                ++all[std::size_t(slice)][std::size_t(bin)];
+                into_sum[std::size_t(slice)][std::size_t(bin)] += into;
+                if (read == slice + 1) ++next[std::size_t(slice)][std::size_t(bin)];
+                else if (read != slice) ++wrong;
+            } else {
+                ++checked;
+                if (read != slice) ++wrong;
+            }
+        }
+    EXPECT_GT(checked, width * height / 4);
+    EXPECT_EQ(wrong, 0) << "pixels reading a cascade their view depth does not give";
+    int measured = 0;
+    for (int i = 0; i + 1 < set.count; ++i)
+        for (int b = 0; b < bins; ++b) {
+            if (all[std::size_t(i)][std::size_t(b)] < 200) continue;  // too few pixels to measure a share
+            ++measured;
+            const double n = all[std::size_t(i)][std::size_t(b)];
+            EXPECT_NEAR(next[std::size_t(i)][std::size_t(b)] / n, into_sum[std::size_t(i)][std::size_t(b)] / n, 0.08)
+                << "band into cascade " << i + 1 << ", quarter " << b;
+        }
+    EXPECT_GE(measured, 6) << "quarters of bands with pixels enough to measure";
+}
+
 // No seams at cascade borders: a long slab hovers over the ground under a light from straight
 // above, so its shadow is exactly its footprint; the camera walks forward so every split
 // sweeps across that shadow, and every ground pixel well inside it reads dark, whichever
