@@ -231,30 +231,131 @@ TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
         settings.resolution = 1024;
         const Aabb scene{{-20, -0.1f, -20}, {20, 0.1f, 20}};
         const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), light, scene);
-        ShadowMapArray maps(settings.resolution, settings.count);
-        auto acne_fraction = [&](const DepthBias& bias) {
-            const raster::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
-            int surface = 0, acne = 0;
+        for (const int bits : {16, 24}) {
+            ShadowMapArray maps(settings.resolution, settings.count, bits);
+            auto acne_fraction = [&](const DepthBias& bias) {
+                const raster::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view(), 0, bias);
+                int surface = 0, acne = 0;
+                for (int y = 0; y < height; ++y)
+                    for (int x = 0; x < width; ++x) {
+                        if (!is_surface(term, x, y)) continue;
+                        ++surface;
+                        if (visibility(term, x, y) < 0.99f) ++acne;
+                    }
+                EXPECT_GT(surface, width * height / 3);
+                return double(acne) / double(std::max(surface, 1));
+            };
+            const double biased = acne_fraction(DepthBias{});
+            const double unbiased = acne_fraction(DepthBias{0.0f, 0.0f, 0.0f});
+            std::printf("%s, %d bits, light (%g, %g, %g): self-shadowed plane pixels %.4f%% with the default bias, "
+                        "%.2f%% without\n",
+                        wide ? "3x3 taps" : "1 tap", bits, double(light.x), double(light.y), double(light.z), 100 * biased,
+                        100 * unbiased);
+            EXPECT_LE(biased, 0.001) << bits << " bits, light (" << light.x << ", " << light.y << ", " << light.z << ")";
+            // The contrast: a slanted light without bias does show acne, so the check can see it.
+            if (light.x != 0.0f) {
+                EXPECT_GT(unbiased, 0.01);
+            }
+        }
+    }
+}
+
+// The constant bias is a world distance (constant_texels of the cascade's texel), whatever the
+// depth format's bits: a light straight down, a caster plane and a receiver plane under it, the
+// bias alone (no slope part, no normal offset). A receiver half the bias below the caster reads
+// lit (the caster's depth moved past it), one three times the bias below reads dark: GL leaves
+// the resolvable difference a polygon-offset unit stands for to the implementation, one or two
+// steps of the format (llvmpipe takes two, so its offset is twice depth_units_for's).
+TEST_P(ShadowGl, TheConstantBiasIsTheSameWorldDistanceAtEitherDepth) {
+    const engine::Camera camera = look({0, 6, 12}, {0, 0, -10}, 60.0f, 0.5f, 40.0f);
+    CascadeSettings settings;
+    settings.count = 1;
+    settings.resolution = 512;
+    const Aabb scene{{-20, -2, -20}, {20, 0.5f, 20}};
+    const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0}, scene);
+    const DepthBias bias{0.0f, 4.0f, 0.0f};
+    const float world = bias.constant_texels * set.cascades[0].texel_world_size;
+    for (const int bits : {16, 24}) {
+        ShadowMapArray maps(settings.resolution, 1, bits);
+        for (const float below : {0.5f * world, 3.0f * world}) {
+            const glm::mat4 receiver = glm::translate(glm::mat4(1), {0.0f, -below, 0.0f});
+            const std::vector<Object> objects = {{&plane_, glm::mat4(1), true, false}, {&plane_, receiver, false, true}};
+            const raster::Image term = render(set, maps, objects, camera, camera.view(), 0, bias);
+            int surface = 0, lit = 0;
             for (int y = 0; y < height; ++y)
                 for (int x = 0; x < width; ++x) {
                     if (!is_surface(term, x, y)) continue;
                     ++surface;
-                    if (visibility(term, x, y) < 0.99f) ++acne;
+                    if (visibility(term, x, y) > 0.99f) ++lit;
                 }
-            EXPECT_GT(surface, width * height / 3);
-            return double(acne) / double(std::max(surface, 1));
-        };
-        const double biased = acne_fraction(DepthBias{});
-        const double unbiased = acne_fraction(DepthBias{0.0f, 0.0f, 0.0f});
-        std::printf("%s, light (%g, %g, %g): self-shadowed plane pixels %.4f%% with the default bias, %.2f%% without\n",
-                    wide ? "3x3 taps" : "1 tap", double(light.x), double(light.y), double(light.z), 100 * biased,
-                    100 * unbiased);
-        EXPECT_LE(biased, 0.001) << "light (" << light.x << ", " << light.y << ", " << light.z << ")";
-        // The contrast: a slanted light without bias does show acne, so the check can see it.
-        if (light.x != 0.0f) {
-            EXPECT_GT(unbiased, 0.01);
+            ASSERT_GT(surface, width * height / 3);
+            const double share = double(lit) / double(surface);
+            if (below < world) {
+                EXPECT_GT(share, 0.999) << bits << " bits: a receiver half the bias (" << world << ") below reads lit";
+            } else {
+                EXPECT_LT(share, 0.001) << bits << " bits: a receiver three times the bias (" << world
+                                        << ") below reads dark";
+            }
         }
     }
+}
+
+// Each pixel reads the cascade its view depth falls in, and across the blend band at a slice's
+// far end the share of pixels reading the next cascade grows from 0 to 1 (the dither), as the
+// CPU computes both from the set's splits and band.
+TEST_P(ShadowGl, EachPixelReadsItsSliceAndTheBandsDitherAcross) {
+    const engine::Camera camera = look({0, 6, 12}, {0, 0, -10}, 60.0f, 0.5f, 80.0f);
+    CascadeSettings settings;
+    settings.count = 4;
+    settings.resolution = 512;
+    settings.blend_band = 0.2f;
+    const Aabb scene{{-20, -0.1f, -20}, {20, 0.1f, 20}};
+    const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {-0.3f, -1.0f, -0.2f}, scene);
+    ShadowMapArray maps(settings.resolution, settings.count);
+    const raster::Image term = render(set, maps, {{&plane_, glm::mat4(1)}}, camera, camera.view());
+    const glm::mat4 view = camera.view();
+    constexpr int bins = 4;
+    std::array<std::array<int, bins>, max_cascades> next{}, all{};
+    std::array<std::array<double, bins>, max_cascades> into_sum{};  // the expected share: the mean depth into the band
+    int checked = 0, wrong = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            if (!is_surface(term, x, y)) continue;
+            const float d = -(view * glm::vec4(plane_point(camera, x, y), 1.0f)).z;
+            const int read = int(std::lround(float(term.pixel(x, y)[1]) / 255.0f * 8.0f)) - 1;
+            int slice = -1;
+            for (int i = 0; i < set.count; ++i)
+                if (d >= set.splits[std::size_t(i)] && d < set.splits[std::size_t(i) + 1]) slice = i;
+            // Pixels within a thousandth of a boundary may round either way.
+            bool near_edge = false;
+            for (int i = 0; i <= set.count; ++i) near_edge |= std::abs(d - set.splits[std::size_t(i)]) < 1e-3f * d;
+            if (near_edge) continue;
+            const float far = slice >= 0 ? set.splits[std::size_t(slice) + 1] : 0.0f;
+            const float band = slice >= 0 ? set.blend_band * (far - set.splits[std::size_t(slice)]) : 0.0f;
+            if (slice >= 0 && slice + 1 < set.count && d >= far - band) {
+                const float into = (d - (far - band)) / band;  // 0 .. 1 across the band
+                const int bin = std::min(bins - 1, int(into * bins));
+                ++all[std::size_t(slice)][std::size_t(bin)];
+                into_sum[std::size_t(slice)][std::size_t(bin)] += into;
+                if (read == slice + 1) ++next[std::size_t(slice)][std::size_t(bin)];
+                else if (read != slice) ++wrong;
+            } else {
+                ++checked;
+                if (read != slice) ++wrong;
+            }
+        }
+    EXPECT_GT(checked, width * height / 4);
+    EXPECT_EQ(wrong, 0) << "pixels reading a cascade their view depth does not give";
+    int measured = 0;
+    for (int i = 0; i + 1 < set.count; ++i)
+        for (int b = 0; b < bins; ++b) {
+            if (all[std::size_t(i)][std::size_t(b)] < 200) continue;  // too few pixels to measure a share
+            ++measured;
+            const double n = all[std::size_t(i)][std::size_t(b)];
+            EXPECT_NEAR(next[std::size_t(i)][std::size_t(b)] / n, into_sum[std::size_t(i)][std::size_t(b)] / n, 0.08)
+                << "band into cascade " << i + 1 << ", quarter " << b;
+        }
+    EXPECT_GE(measured, 6) << "quarters of bands with pixels enough to measure";
 }
 
 // No seams at cascade borders: a long slab hovers over the ground under a light from straight
@@ -705,6 +806,13 @@ TEST_P(ShadowGl, SkinnedDepthProgramBuildsAndShadowMapsAreMoveOnly) {
     EXPECT_TRUE(single);
     EXPECT_THROW(ShadowMapArray(8, 1), sinew::Error);
     EXPECT_THROW(ShadowMapArray(256, 9), sinew::Error);
+    try {
+        ShadowMapArray(256, 1, 20);
+        ADD_FAILURE() << "20 depth bits should be refused";
+    } catch (const sinew::Error& e) {
+        EXPECT_STREQ(e.what(), "shadows: cascade depth of 20 bits is not 16 or 24");
+    }
+    EXPECT_EQ(ShadowMapArray(256, 1, 24).depth_bits(), 24);
 }
 
 INSTANTIATE_TEST_SUITE_P(Apis, ShadowGl, ::testing::Values(engine::Api::gl33, engine::Api::gles30),
