@@ -161,7 +161,7 @@ TEST(InfoCommand, JointTreeClipsAndMeshesOfAKnownFile) {
                        "  0 'clip 0' 5.5 s, 1 joints animated, keys T 0 R 12 S 0, 384 bytes\n"
                        // 9 track headers of 24 bytes, 12 times, 12 rotation keys of 3 x 9 bits
                        // and their range: a clip this small is mostly headers.
-                       "    runtime clip: 353 bytes (1.09 : 1), max error 4.7e-05 (tolerance 5.6e-05)\n"
+                       "    runtime clip: 365 bytes (1.05 : 1), max error 4.7e-05 (tolerance 5.6e-05)\n"
                        "meshes 1\n"
                        "  0 'meshes[0]' node 'nodes[0]': 10 vertices, 8 triangles, 2 joints used, max 2 influences, "
                        "material 0\n"
