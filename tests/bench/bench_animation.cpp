@@ -83,7 +83,9 @@ const Setup& setup() {
         rest.push_back({});
         for (int chain = 0; chain < 3; ++chain)
             for (int i = 0; i < 21; ++i) {
-                names.push_back("c" + std::to_string(chain) + "_" + std::to_string(i));
+                char name[16];
+                std::snprintf(name, sizeof name, "c%d_%d", chain, i);  // GCC 12 warns (-Wrestrict) on the string sum
+                names.push_back(name);
                 parents.push_back(i == 0 ? 0 : std::int32_t(names.size() - 2));
                 rest.push_back({{0.0f, 0.1f, 0.0f}, glm::angleAxis(0.3f * float(chain), glm::vec3(0, 1, 0)), glm::vec3(1.0f)});
             }
