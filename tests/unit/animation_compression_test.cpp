@@ -27,18 +27,23 @@ struct Rig {
     Clip clip;
 };
 
-Rig make_rig() {
-    Rig rig;
-    const int n = 12;
+// A chain of n joints j0, j1, ... along +y, `bone` apart.
+Skeleton chain(int n, float bone) {
     std::vector<std::string> names;
     std::vector<std::int32_t> parents;
     std::vector<Transform> rest;
     for (int j = 0; j < n; ++j) {
         names.push_back("j" + std::to_string(j));
         parents.push_back(j - 1);
-        rest.push_back({{0.0f, j ? 0.15f : 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
+        rest.push_back({{0.0f, j ? bone : 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
     }
-    rig.skeleton = Skeleton(names, parents, rest);
+    return Skeleton(names, parents, rest);
+}
+
+Rig make_rig() {
+    Rig rig;
+    const int n = 12;
+    rig.skeleton = chain(n, 0.15f);
     rig.clip = Clip("rig", 2.0f, std::size_t(n));
     std::vector<float> times, own;
     for (int k = 0; k <= 60; ++k) times.push_back(float(k) / 30.0f);
@@ -202,15 +207,7 @@ TEST(RuntimeClip, HalfTurnStaysQuantized) {
     // half turn w is near 0, where rebuilding it from x, y, z loses precision; those segments
     // rebuild y instead, and the tracks stay quantized within the tolerance.
     const int n = 4;
-    std::vector<std::string> names;
-    std::vector<std::int32_t> parents;
-    std::vector<Transform> rest;
-    for (int j = 0; j < n; ++j) {
-        names.push_back("j" + std::to_string(j));
-        parents.push_back(j - 1);
-        rest.push_back({{0.0f, j ? 0.5f : 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), glm::vec3(1.0f)});
-    }
-    const Skeleton skeleton(names, parents, rest);
+    const Skeleton skeleton = chain(n, 0.5f);
     Clip clip("turn", 2.0f, std::size_t(n));
     std::vector<float> times;
     for (int k = 0; k <= 120; ++k) times.push_back(float(k) / 60.0f);
