@@ -80,7 +80,9 @@ void check_pose_command(const std::string& file, int clip, float seconds, const 
                         animation::SkinningMethod method, int influences = 4) {
     const std::string path = models + "/" + file;
     SCOPED_TRACE(path + " " + skinning + " " + std::to_string(influences));
-    const std::string obj_path = out_dir() + "/pose_" + skinning + ".obj";
+    // A path of its own per case: CTest runs the cases of this file in parallel.
+    const std::string obj_path = out_dir() + "/pose_" + std::filesystem::path(file).stem().string() + "_" + skinning +
+                                 "_" + std::to_string(influences) + ".obj";
     std::filesystem::remove(obj_path);
     int status = 0;
     char args[96];
