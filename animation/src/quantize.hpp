@@ -33,17 +33,19 @@ inline void rotation_from_xyz(float* q) {
     }
 }
 
-// A segment of a rotation track rebuilds one component (its code's top bits): 0 w,
-// 1 x, 2 y, 3 z; the three stored are the others in x, y, z, w order. The rebuilt one is
-// the segment's largest in magnitude (kept >= 0), so no key of it is near 0, where
-// the square root loses precision (w near a half turn). q holds the stored three then the
-// rebuilt one (rotation_from_xyz); this puts them in x, y, z, w order.
 // A segment's record in CompressedClip::segments(): m x, y, z, code, e x, y, z, and where its
 // data starts in its group of 8 segments, in units of a full segment's bytes per bit.
 // code = bits | rebuilt << 5.
 inline constexpr std::uint32_t bits_mask = 31u;
 inline constexpr int rebuilt_shift = 5;
-inline int rebuilt_component(int code) { return code == 0 ? 3 : code - 1; }
+
+// A segment of a rotation track rebuilds one component (`rebuilt`, the code's top bits): 0 w,
+// 1 x, 2 y, 3 z; the three stored are the others in x, y, z, w order. The rebuilt one is
+// the segment's largest in magnitude (kept >= 0), so no key of it is near 0, where
+// the square root loses precision (w near a half turn).
+inline int rebuilt_component(int rebuilt) { return rebuilt == 0 ? 3 : rebuilt - 1; }
+// q holds the stored three then the rebuilt one (rotation_from_xyz); this puts them in x, y,
+// z, w order.
 inline void place_rebuilt(float* q, int code) {
     const int d = rebuilt_component(code);
     const float r = q[3];
