@@ -139,6 +139,59 @@ TEST(Bounds, SkinnedBoundsHoldForArbitraryPalettes) {
     EXPECT_TRUE(slot_bounds(mesh).back().empty());
 }
 
+// A mesh with wide influences (8 a vertex, as an import with max_influences 8 keeps them) is
+// skinned on the CPU over all of them: its box must hold them, not only the 4 largest.
+TEST(Bounds, SkinnedBoundsHoldWideInfluences) {
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    SkinnedMesh mesh;
+    const int slot_count = 16, k = 8;
+    mesh.joints.resize(slot_count);
+    mesh.wide_influences = k;
+    for (int v = 0; v < 500; ++v) {
+        mesh.positions.push_back({u(rng), u(rng), u(rng)});
+        // Weights largest first, the smaller four with a fifth of the whole; the first four
+        // slots from the low half, the rest from the high half, so the high slots move only
+        // the vertices through their wide influences.
+        float w[k], total = 0.0f;
+        for (int i = 0; i < k; ++i) total += w[i] = (i < 4 ? 4.0f : 1.0f) * (1.0f + 0.1f * float(k - i));
+        glm::u16vec4 first;
+        glm::vec4 first_w;
+        for (int i = 0; i < k; ++i) {
+            const std::uint16_t slot = std::uint16_t(i < 4 ? rng() % 8 : 8 + rng() % 8);
+            mesh.wide_joint_slots.push_back(slot);
+            mesh.wide_weights.push_back(w[i] / total);
+            if (i < 4) first[i] = slot, first_w[i] = w[i];
+        }
+        mesh.joint_slots.push_back(first);
+        mesh.weights.push_back(first_w / (first_w.x + first_w.y + first_w.z + first_w.w));
+    }
+    const std::vector<Aabb> slots = slot_bounds(mesh);
+    std::vector<glm::mat4> palette(slot_count);
+    std::vector<AffineRows> rows(slot_count);
+    std::vector<glm::vec3> skinned(mesh.positions.size());
+    for (int trial = 0; trial < 50; ++trial) {
+        for (int s = 0; s < slot_count; ++s) {
+            // The high half far away: a vertex a fifth weighted there lands well outside the
+            // low half's boxes.
+            glm::mat4 m = random_affine(rng);
+            if (s >= 8) m[3] += glm::vec4(40.0f, -30.0f, 20.0f, 0.0f);
+            rows[std::size_t(s)] = to_rows(palette[std::size_t(s)] = m);
+        }
+        SkinningJob job;
+        job.palette = palette;
+        job.streams.vertex_count = mesh.positions.size();
+        job.streams.influences = k;
+        job.streams.joint_slots = mesh.wide_joint_slots.data();
+        job.streams.weights = mesh.wide_weights.data();
+        job.streams.positions = &mesh.positions[0].x;
+        job.streams.out_positions = &skinned[0].x;
+        ASSERT_TRUE(job.run());
+        const Aabb box = skinned_bounds(slots, rows);
+        for (const glm::vec3& p : skinned) ASSERT_TRUE(inside(box, p, 1e-4f)) << trial;
+    }
+}
+
 // Dual quaternions: a blended vertex swings out of the linear box (the candy wrapper keeps its
 // radius where linear blend pinches it), so skinned_bounds grows the DQ box. Random rigid motions
 // turning up to 180 degrees apart, two influences a vertex: every DQ-skinned vertex inside,
