@@ -23,8 +23,7 @@ void main() {
     vWorldNormal = mat3(uModel) * aNormal;
 #ifdef SINEW_SHADOW_SINGLE
     shadow_single_vertex(vWorldPosition, vWorldNormal);
-#endif
-#ifndef SINEW_SHADOW_SINGLE
+#else
     shadow_vertex(vWorldPosition, vWorldNormal, -(uCascadeView * world).z);
 #endif
     gl_Position = uProjection * (uView * world);
