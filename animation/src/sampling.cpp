@@ -15,15 +15,21 @@ void SamplingContext::bind(const Clip& clip) {
     clip_ = &clip;
     compressed_ = nullptr;
     cursors_.assign(clip.track_count(), 0u);
+    decoded_.clear();
 }
 
 void SamplingContext::bind(const CompressedClip& clip) {
     clip_ = nullptr;
     compressed_ = &clip;
     cursors_.assign(clip.track_count(), 0u);
+    decoded_.assign(clip.groups().size(), detail::DecodedGroup{});
+    for (detail::DecodedGroup& g : decoded_) g.held = g.segment = ~0u;
 }
 
-void SamplingContext::reset() { std::fill(cursors_.begin(), cursors_.end(), 0u); }
+void SamplingContext::reset() {
+    std::fill(cursors_.begin(), cursors_.end(), 0u);
+    for (detail::DecodedGroup& g : decoded_) g.held = g.segment = ~0u;
+}
 
 float wrap_time(float seconds, float duration, Wrap wrap) {
     if (!(duration > 0.0f) || !std::isfinite(seconds)) return 0.0f;
@@ -494,22 +500,16 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
     }
 }
 
-// Keys `key` and key + 1 of a segmented track as lanes x, y, z (lane 3 is junk): the same
-// arithmetic as decode_segmented, so the same bits. The two share their segment but where
-// key + 1 starts the next. values() is padded so the 4-float loads stay inside. `rebuilt`
-// gets the segments' rebuilt components.
-struct SegmentLanes {
-    simd::f4 lo, step;
-    std::uint64_t at;
-    std::uint32_t bits;
-    int rebuilt;
-};
-
-SINEW_SIMD_INLINE SegmentLanes segment_lanes(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key) {
+// Segment `segment` of a segmented track unpacked for key_lanes: its min and step as lanes
+// x, y, z (lane 3 is junk), its bit count, rebuilt component and first key's bit in packed().
+// The same arithmetic as decode_segmented, so the same bits. values() is padded so the
+// 4-float loads stay inside.
+SINEW_SIMD_INLINE void unpack_segment(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t segment,
+                                      detail::DecodedGroup& g, int lane) {
     typedef std::uint8_t u8x16 __attribute__((vector_size(16)));
     typedef std::uint16_t u16x8 __attribute__((vector_size(16)));
     typedef std::uint64_t u64x2 __attribute__((vector_size(16)));
-    const SegmentKey k = segment_key(track, clip, key);
+    const SegmentKey k = segment_key(track, clip, segment * CompressedClip::segment_keys);
     // The record's 8 bytes widened to m x, y, z, code and e x, y, z, offset: one 8-byte load
     // and unpacks (a memcpy into a vector would go through the stack).
     const u8x16 b = u8x16(u64x2{read64(k.record), 0});
@@ -518,112 +518,140 @@ SINEW_SIMD_INLINE SegmentLanes segment_lanes(const CompressedTrack& track, const
     const simd::i4 e = simd::i4(__builtin_shufflevector(w, u16x8{}, 4, 12, 5, 13, 6, 14, 7, 15));
     const float* range = clip.values().data() + track.values;
     const simd::f4 unit = simd::load4(range + 3);
-    return {simd::load4(range) + unit * __builtin_convertvector(m, simd::f4),
-            unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]), k.at, k.bits, k.rebuilt};
+    simd::store4(g.lanes[lane][0], simd::load4(range) + unit * __builtin_convertvector(m, simd::f4));
+    simd::store4(g.lanes[lane][1], unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]));
+    g.first_bit[lane] = k.at;
+    g.bits[lane] = std::uint8_t(k.bits);
+    g.rebuilt[lane] = std::uint8_t(k.rebuilt);
 }
 
-SINEW_SIMD_INLINE simd::f4 key_lanes(const SegmentLanes& seg, const std::uint8_t* packed, std::uint64_t at) {
+// Key `within` (0..segment_keys - 1) of the segment unpacked in `lane`, as lanes x, y, z.
+SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedGroup& g, int lane, const std::uint8_t* packed,
+                                     std::uint32_t within) {
+    const std::uint32_t bits = g.bits[lane], mask = (1u << bits) - 1u;
+    const std::uint64_t at = g.first_bit[lane] + std::uint64_t(within) * 3u * bits;
     const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
-    const std::uint32_t bits = seg.bits, mask = (1u << bits) - 1u;
     const simd::i4 q{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
                      std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
-    return seg.lo + __builtin_convertvector(q, simd::f4) * seg.step;
+    return simd::load4(g.lanes[lane][0]) + __builtin_convertvector(q, simd::f4) * simd::load4(g.lanes[lane][1]);
 }
 
-SINEW_SIMD_INLINE void decode_pair_lanes(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t key,
-                                         simd::f4& a, simd::f4& b, int& rebuilt_a, int& rebuilt_b) {
-    const std::uint8_t* packed = clip.packed().data();
-    const SegmentLanes first = segment_lanes(track, clip, key);
-    a = key_lanes(first, packed, first.at);
-    rebuilt_a = first.rebuilt;
-    if ((key + 1) % CompressedClip::segment_keys) {
-        b = key_lanes(first, packed, first.at + 3u * first.bits);
-        rebuilt_b = first.rebuilt;
-        return;
-    }
-    const SegmentLanes next = segment_lanes(track, clip, key + 1);
-    b = key_lanes(next, packed, next.at);
-    rebuilt_b = next.rebuilt;
-}
-
-// 4 joints on the fast path: one key for all, translations and scales lerped from their
-// decoded lanes, the 4 rotations rebuilt (w from x, y, z) and slerped in lanes.
-SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key,
-                                    const Transform* rest, Transform* out) {
+// One key of the 4 joints of a lanes group into g.keys[slot]: the 4 translations, the 4
+// rotations in lanes (x, y, z, w of the 4 joints, w rebuilt) and the 4 scales. 4-float loads
+// of the last translation and scale read into what follows, within the struct.
+// Only segmented tracks' lanes are meaningful; the sampler takes the others from the clip's
+// constants or the job's rest every frame. Tracks are numbered 3 x joint + channel.
+SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const CompressedTrack* h, std::uint32_t key,
+                                        detail::DecodedGroup& g, std::uint32_t slot) {
     using simd::f4;
     using simd::i4;
+    const std::uint32_t segment = key / CompressedClip::segment_keys, within = key % CompressedClip::segment_keys;
+    if (segment != g.segment) {
+        for (int track = 0; track < 12; ++track)
+            if (h[track].format == CompressedTrack::segmented) unpack_segment(h[track], clip, segment, g, track);
+        g.segment = segment;
+    }
+    const std::uint8_t* packed = clip.packed().data();
+    float* out = g.keys[slot];
+    f4 q[4];
+    i4 rebuilt{};
+    int placed = 0;
+    for (int i = 0; i < 4; ++i) {
+        if (h[3 * i].format == CompressedTrack::segmented) simd::store3(out + 3 * i, key_lanes(g, 3 * i, packed, within));
+        if (h[3 * i + 2].format == CompressedTrack::segmented)
+            simd::store3(out + 28 + 3 * i, key_lanes(g, 3 * i + 2, packed, within));
+        if (h[3 * i + 1].format == CompressedTrack::segmented) {
+            q[i] = key_lanes(g, 3 * i + 1, packed, within);
+            placed |= g.rebuilt[3 * i + 1];
+            rebuilt[i] = -1;
+        } else {
+            q[i] = f4{0.0f, 0.0f, 0.0f, 1.0f};  // any unit rotation: the lane's output is replaced
+        }
+    }
+    simd::transpose(q[0], q[1], q[2], q[3]);
+    // w = sqrt(1 - x^2 - y^2 - z^2) in the decoded lanes, as detail::rotation_from_xyz.
+    const f4 n = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+    const f4 one = simd::splat(1.0f);
+    const i4 outside = (n >= one) & rebuilt;
+    if (outside[0] | outside[1] | outside[2] | outside[3]) {
+        const f4 inv = one / simd::sqrt4(simd::select(outside, one, n));
+        for (int c = 0; c < 3; ++c) q[c] = simd::select(outside, q[c], q[c] * inv);
+    }
+    q[3] = simd::select(rebuilt, q[3], simd::select(outside, simd::sqrt4(one - n), f4{}));
+    if (placed) {  // a segment near a half turn rebuilt x, y or z (rare): put them in place
+        simd::transpose(q[0], q[1], q[2], q[3]);
+        for (int i = 0; i < 4; ++i) {
+            const int code = h[3 * i + 1].format == CompressedTrack::segmented ? g.rebuilt[3 * i + 1] : 0;
+            if (!code) continue;
+            float v[4];
+            std::memcpy(v, &q[i], sizeof v);
+            detail::place_rebuilt(v, code);
+            std::memcpy(&q[i], v, sizeof v);
+        }
+        simd::transpose(q[0], q[1], q[2], q[3]);
+    }
+    for (int c = 0; c < 4; ++c) simd::store4(out + 12 + 4 * c, q[c]);
+}
+
+// 4 joints on the fast path, one key for all: the two keys around the time come from the
+// context's group `g`, decoding only what the last call did not leave there. Translations and
+// scales lerped from their lanes, the 4 rotations slerped in lanes; tracks that are not
+// segmented copied from the clip's constants or `rest`.
+SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key,
+                                    const Transform* rest, Transform* out, detail::DecodedGroup& g) {
+    using simd::f4;
+    std::uint32_t first;  // the slot holding key.k; the other holds key.k + 1
+    if (g.held != ~0u && g.held >> 1 == key.k) {
+        first = g.held & 1u;
+    } else if (g.held != ~0u && (g.held >> 1) + 1 == key.k) {  // one key on: the old second is the new first
+        first = (g.held & 1u) ^ 1u;
+        decode_group_key(clip, h, key.k + 1, g, first ^ 1u);
+    } else {
+        first = 0;
+        decode_group_key(clip, h, key.k, g, 0);
+        decode_group_key(clip, h, key.k + 1, g, 1);
+    }
+    g.held = 2 * key.k + first;
+    const float* a = g.keys[first];
+    const float* b = g.keys[first ^ 1u];
     const float* values = clip.values().data();
     const f4 s = simd::splat(key.s);
-    f4 qa[4], qb[4];
-    i4 rebuilt{};
-    int rebuilt_a[4] = {}, rebuilt_b[4] = {}, placed = 0;
     alignas(16) float sr[4];
     for (int i = 0; i < 4; ++i) {
-        for (int c = 0; c < 3; c += 2) {
-            const CompressedTrack& t = h[3 * i + c];
-            float* o = c == 0 ? &out[i].translation.x : &out[i].scale.x;
-            if (t.format == CompressedTrack::segmented) {
-                f4 a, b;
-                int unused_a, unused_b;
-                decode_pair_lanes(t, clip, key.k, a, b, unused_a, unused_b);
-                simd::store3(o, a + (b - a) * s);
-            } else {
-                std::memcpy(o, t.format == CompressedTrack::constant ? values + t.values : c == 0 ? &rest[i].translation.x : &rest[i].scale.x,
-                            3 * sizeof(float));
-            }
-        }
-        const CompressedTrack& r = h[3 * i + 1];
-        if (r.format == CompressedTrack::segmented) {
-            decode_pair_lanes(r, clip, key.k, qa[i], qb[i], rebuilt_a[i], rebuilt_b[i]);
-            placed |= rebuilt_a[i] | rebuilt_b[i];
-            rebuilt[i] = -1;
-            sr[i] = key.s;
+        const CompressedTrack &ht = h[3 * i], &hr = h[3 * i + 1], &hs = h[3 * i + 2];
+        if (ht.format == CompressedTrack::segmented) {
+            const f4 ta = simd::load4(a + 3 * i);
+            simd::store3(&out[i].translation.x, ta + (simd::load4(b + 3 * i) - ta) * s);
         } else {
-            qa[i] = qb[i] = simd::load4(r.format == CompressedTrack::constant ? values + r.values : &rest[i].rotation.x);
-            sr[i] = 1.0f;
+            std::memcpy(&out[i].translation.x, ht.format == CompressedTrack::constant ? values + ht.values : &rest[i].translation.x,
+                        3 * sizeof(float));
+        }
+        if (hs.format == CompressedTrack::segmented) {
+            const f4 sa = simd::load4(a + 28 + 3 * i);
+            simd::store3(&out[i].scale.x, sa + (simd::load4(b + 28 + 3 * i) - sa) * s);
+        } else {
+            std::memcpy(&out[i].scale.x, hs.format == CompressedTrack::constant ? values + hs.values : &rest[i].scale.x,
+                        3 * sizeof(float));
+        }
+        sr[i] = hr.format == CompressedTrack::segmented ? key.s : 1.0f;
+    }
+    const float *qa = a + 12, *qb = b + 12;
+    if (!slerp4_lanes(simd::load4(qa), simd::load4(qa + 4), simd::load4(qa + 8), simd::load4(qa + 12), simd::load4(qb),
+                      simd::load4(qb + 4), simd::load4(qb + 8), simd::load4(qb + 12), simd::load4(sr), out)) {
+        for (int i = 0; i < 4; ++i) {
+            const glm::quat ra(qa[12 + i], qa[i], qa[4 + i], qa[8 + i]), rb(qb[12 + i], qb[i], qb[4 + i], qb[8 + i]);
+            out[i].rotation = sr[i] == 1.0f ? rb : slerp_shortest(ra, rb, sr[i]);
         }
     }
-    simd::transpose(qa[0], qa[1], qa[2], qa[3]);
-    simd::transpose(qb[0], qb[1], qb[2], qb[3]);
-    // w = sqrt(1 - x^2 - y^2 - z^2) in the decoded lanes, as detail::rotation_from_xyz.
-    auto rebuild = [&](f4 (&q)[4]) {
-        const f4 n = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-        const f4 one = simd::splat(1.0f);
-        const i4 outside = (n >= one) & rebuilt;
-        if (outside[0] | outside[1] | outside[2] | outside[3]) {
-            const f4 inv = one / simd::sqrt4(simd::select(outside, one, n));
-            for (int c = 0; c < 3; ++c) q[c] = simd::select(outside, q[c], q[c] * inv);
-        }
-        const f4 w = simd::select(outside, simd::sqrt4(one - n), f4{});
-        q[3] = simd::select(rebuilt, q[3], w);
-    };
-    rebuild(qa);
-    rebuild(qb);
-    if (placed) {  // a segment near a half turn rebuilt x, y or z (rare): put them in place
-        auto place = [&](f4 (&q)[4], const int (&codes)[4]) {
-            simd::transpose(q[0], q[1], q[2], q[3]);
-            for (int i = 0; i < 4; ++i) {
-                if (!codes[i]) continue;
-                float v[4];
-                std::memcpy(v, &q[i], sizeof v);
-                detail::place_rebuilt(v, codes[i]);
-                std::memcpy(&q[i], v, sizeof v);
-            }
-            simd::transpose(q[0], q[1], q[2], q[3]);
-        };
-        place(qa, rebuilt_a);
-        place(qb, rebuilt_b);
-    }
-    if (slerp4_lanes(qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3], simd::load4(sr), out)) return;
-    simd::transpose(qa[0], qa[1], qa[2], qa[3]);
-    simd::transpose(qb[0], qb[1], qb[2], qb[3]);
     for (int i = 0; i < 4; ++i) {
-        const glm::quat a(qa[i][3], qa[i][0], qa[i][1], qa[i][2]), b(qb[i][3], qb[i][0], qb[i][1], qb[i][2]);
-        out[i].rotation = sr[i] == 1.0f ? b : slerp_shortest(a, b, sr[i]);
+        const CompressedTrack& hr = h[3 * i + 1];
+        if (hr.format != CompressedTrack::segmented)
+            std::memcpy(&out[i].rotation.x, hr.format == CompressedTrack::constant ? values + hr.values : &rest[i].rotation.x,
+                        4 * sizeof(float));
     }
 }
 
-SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
+SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedGroup* decoded) {
     const CompressedClip& clip = *job.compressed;
     const float t = wrap_time(job.time, clip.duration(), job.wrap);
     const CompressedTrack* tracks = clip.tracks().data();
@@ -650,7 +678,7 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
         const std::uint32_t timed = lanes == 4 ? clip.groups()[j / 4] : CompressedClip::general_group;
         if (timed != CompressedClip::general_group) {
             const Key key = timed < clip.track_count() ? key_for(tracks[timed], cursors[timed]) : Key{0, 1.0f};
-            sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j);
+            sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j, decoded[j / 4]);
             continue;
         }
         alignas(16) glm::quat r[4][2];
@@ -682,7 +710,7 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job) {
 bool SamplingJob::run() const {
     if (!validate()) return false;
     if (compressed)
-        run_compressed(*this);
+        run_compressed(*this, context->decoded_.data());
     else
         run_job(*this);
     return true;

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -170,6 +171,31 @@ TEST(RuntimeClip, CursorPlaysForwardAsAFreshContext) {
         const float t = float(f) / 60.0f;
         SamplingContext fresh(c);
         EXPECT_EQ(largest_difference(sample(nullptr, &c, rig.skeleton, t, playing), sample(nullptr, &c, rig.skeleton, t, fresh)), 0.0f) << t;
+    }
+}
+
+TEST(RuntimeClip, DecodedKeysFollowEveryMoveOfTheTime) {
+    // The context keeps each lanes group's two keys decoded. Whatever the time does (stays,
+    // steps within a key, moves one key on, goes back, jumps, wraps, reset), the pose must be
+    // the one a fresh context gives, to the bit.
+    const Rig rig = make_rig();
+    const CompressedClip c = compress_clip(rig.clip, rig.skeleton);
+    ASSERT_TRUE(std::any_of(c.groups().begin(), c.groups().end(),
+                            [](std::uint32_t g) { return g != CompressedClip::general_group; }));
+    const float key = 1.0f / 30.0f;
+    std::vector<float> times;
+    for (int f = 0; f < 150; ++f) times.push_back(float(f) / 60.0f);  // forward, past the loop
+    for (float t : {0.5f, 0.5f, 0.51f, 0.5f + key, 0.5f + 2 * key, 0.5f + key, 0.49f, 0.2f, 1.9f, 1.99f, 2.01f, 0.0f,
+                    1.0f, 1.0f + key, 1.0f + 3 * key, -0.3f})
+        times.push_back(t);
+    SamplingContext playing(c);
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        if (i == times.size() - 3) playing.reset();
+        SamplingContext fresh(c);
+        EXPECT_EQ(largest_difference(sample(nullptr, &c, rig.skeleton, times[i], playing),
+                                     sample(nullptr, &c, rig.skeleton, times[i], fresh)),
+                  0.0f)
+            << i << " at " << times[i];
     }
 }
 

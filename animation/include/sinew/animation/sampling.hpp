@@ -16,9 +16,27 @@ enum class Wrap : std::uint8_t {
     clamp,  // time is clamped to [0, duration]
 };
 
+namespace detail {
+// Runtime clips, per group of 4 joints on the sampler's lanes path: the two keys held
+// decoded and the segment they come from, unpacked (sampling.cpp fills them).
+struct DecodedGroup {
+    // 2 keys x (4 translations x, y, z, 4 rotations in lanes x, y, z, w, 4 scales x, y, z)
+    alignas(16) float keys[2][40];
+    float lanes[12][2][4];        // per track: its segment's min and step per component
+    std::uint64_t first_bit[12];  // per track: the segment's first key in packed()
+    std::uint8_t bits[12];
+    std::uint8_t rebuilt[12];
+    std::uint32_t held;     // 2 x key + which of keys[] holds it; ~0u: none
+    std::uint32_t segment;  // the segment lanes[] holds; ~0u: none
+};
+}  // namespace detail
+
 // Per-playback state: the key each track was at last time. With it, playing forward costs
-// O(1) per track; a jump backwards or far ahead falls back to a binary search. One context per
-// playing clip per character. Allocates only in bind()/constructor.
+// O(1) per track; a jump backwards or far ahead falls back to a binary search. For a runtime
+// clip it also keeps, per 4 joints sampled together, the two keys around the last time
+// decoded: a frame between the same keys decodes nothing and a step to the next key decodes
+// one key, not two (about 0.8 KiB per 4 joints). One context per playing clip per
+// character. Allocates only in bind()/constructor.
 class SamplingContext {
 public:
     SamplingContext() = default;
@@ -34,9 +52,11 @@ public:
     std::span<std::uint32_t> cursors() { return cursors_; }
 
 private:
+    friend struct SamplingJob;
     const Clip* clip_ = nullptr;
     const CompressedClip* compressed_ = nullptr;
     std::vector<std::uint32_t> cursors_;
+    std::vector<detail::DecodedGroup> decoded_;
 };
 
 // Wraps a time in seconds onto [0, duration] the way SamplingJob does.
