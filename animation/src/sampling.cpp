@@ -500,12 +500,13 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
     }
 }
 
-// Segment `segment` of a segmented track unpacked for key_lanes: its min and step as lanes
-// x, y, z (lane 3 is junk), its bit count, rebuilt component and first key's bit in packed().
+// Segment `segment` of a segmented track unpacked into g's track slot `slot` (3 x joint in the
+// group + channel) for key_lanes: its min and step as lanes x, y, z (lane 3 is junk), its bit
+// count, rebuilt component and first key's bit in packed().
 // The same arithmetic as decode_segmented, so the same bits. values() is padded so the
 // 4-float loads stay inside.
 SINEW_SIMD_INLINE void unpack_segment(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t segment,
-                                      detail::DecodedGroup& g, int lane) {
+                                      detail::DecodedGroup& g, int slot) {
     typedef std::uint8_t u8x16 __attribute__((vector_size(16)));
     typedef std::uint16_t u16x8 __attribute__((vector_size(16)));
     typedef std::uint64_t u64x2 __attribute__((vector_size(16)));
@@ -518,29 +519,29 @@ SINEW_SIMD_INLINE void unpack_segment(const CompressedTrack& track, const Compre
     const simd::i4 e = simd::i4(__builtin_shufflevector(w, u16x8{}, 4, 12, 5, 13, 6, 14, 7, 15));
     const float* range = clip.values().data() + track.values;
     const simd::f4 unit = simd::load4(range + 3);
-    simd::store4(g.lanes[lane][0], simd::load4(range) + unit * __builtin_convertvector(m, simd::f4));
-    simd::store4(g.lanes[lane][1], unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]));
-    g.first_bit[lane] = k.at;
-    g.bits[lane] = std::uint8_t(k.bits);
-    g.rebuilt[lane] = std::uint8_t(k.rebuilt);
+    simd::store4(g.lanes[slot][0], simd::load4(range) + unit * __builtin_convertvector(m, simd::f4));
+    simd::store4(g.lanes[slot][1], unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]));
+    g.first_bit[slot] = k.at;
+    g.bits[slot] = std::uint8_t(k.bits);
+    g.rebuilt[slot] = std::uint8_t(k.rebuilt);
 }
 
-// Key `within` (0..segment_keys - 1) of the segment unpacked in `lane`, as lanes x, y, z.
-SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedGroup& g, int lane, const std::uint8_t* packed,
+// Key `within` (0..segment_keys - 1) of the segment unpacked in track slot `slot`, as lanes x, y, z.
+SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedGroup& g, int slot, const std::uint8_t* packed,
                                      std::uint32_t within) {
-    const std::uint32_t bits = g.bits[lane], mask = (1u << bits) - 1u;
-    const std::uint64_t at = g.first_bit[lane] + std::uint64_t(within) * 3u * bits;
+    const std::uint32_t bits = g.bits[slot], mask = (1u << bits) - 1u;
+    const std::uint64_t at = g.first_bit[slot] + std::uint64_t(within) * 3u * bits;
     const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
     const simd::i4 q{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
                      std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
-    return simd::load4(g.lanes[lane][0]) + __builtin_convertvector(q, simd::f4) * simd::load4(g.lanes[lane][1]);
+    return simd::load4(g.lanes[slot][0]) + __builtin_convertvector(q, simd::f4) * simd::load4(g.lanes[slot][1]);
 }
 
 // One key of the 4 joints of a lanes group into g.keys[slot]: the 4 translations, the 4
 // rotations in lanes (x, y, z, w of the 4 joints, w rebuilt) and the 4 scales. 4-float loads
 // of the last translation and scale read into what follows, within the struct.
 // Only segmented tracks' lanes are meaningful; the sampler takes the others from the clip's
-// constants or the job's rest every frame. Tracks are numbered 3 x joint + channel.
+// constants or the job's rest every frame.
 SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const CompressedTrack* h, std::uint32_t key,
                                         detail::DecodedGroup& g, std::uint32_t slot) {
     using simd::f4;
