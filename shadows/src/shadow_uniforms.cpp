@@ -56,6 +56,9 @@ void ShadowUniforms::apply(const CascadeSet& set, const ShadowMapArray& maps, in
     glUseProgram(program_);
     glActiveTexture(GLenum(GL_TEXTURE0 + texture_unit));
     glBindTexture(GL_TEXTURE_2D_ARRAY, maps.texture());
+    // The array's own compare sampling, whatever sampler object is on the unit (PCSS's depth
+    // sampler, when an earlier apply() took the unit below).
+    glBindSampler(GLuint(texture_unit), 0);
     glActiveTexture(GL_TEXTURE0);
     std::array<glm::vec3, max_cascades> scales{}, offsets{};
     std::array<float, max_cascades> normal_offsets{};
@@ -119,6 +122,7 @@ void SingleShadowUniforms::apply(const LightMatrices& light, const ShadowMap& ma
     glUseProgram(program_);
     glActiveTexture(GLenum(GL_TEXTURE0 + texture_unit));
     glBindTexture(GL_TEXTURE_2D, map.texture());
+    glBindSampler(GLuint(texture_unit), 0);  // the map's own compare sampling, as above
     glActiveTexture(GL_TEXTURE0);
     const glm::mat4 matrix = shadow_texture_matrix(light.view_proj);
     // Directional: a constant offset; spot: texels grow with the distance from the light.

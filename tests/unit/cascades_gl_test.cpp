@@ -221,6 +221,121 @@ TEST_P(ShadowGl, BoxShadowLandsWhereTheLightProjectionSays) {
     save(layers, "box_shadowmaps");
 }
 
+// PCF radius 1 is the 3x3-texel tent: a pixel's visibility is the sum over the nine texels
+// around the one its point lies in of (1 - f, 1, f) x (1 - g, 1, g) / 4 where the texel is lit,
+// f, g the point's place within its texel. Checked against a CPU model of the texels the box
+// covers, under a light straight down (no normal offset) on big texels, so that each texel
+// spans many pixels and every weight shows: the cascades' kernel and the single map's.
+TEST_P(ShadowGl, TheThreeByThreeKernelIsATentOverNineTexels) {
+    const engine::Camera camera = look({0.2f, 5.0f, 2.5f}, {0.2f, 0.0f, 0.0f}, 50.0f, 0.5f, 9.0f);
+    constexpr int resolution = 64;
+    const Aabb scene{{-20, -0.1f, -20}, {20, 1.6f, 20}};
+    const glm::vec3 box_min(-0.63f, 0.8f, -0.91f), box_max(0.77f, 1.5f, 0.42f);
+    const glm::mat4 box = glm::scale(glm::translate(glm::mat4(1), (box_min + box_max) * 0.5f), box_max - box_min);
+    const glm::mat4 view = camera.view();
+
+    // Every pixel of the plane whose point `reads` says is in the map, against the tent.
+    auto check = [&](const raster::Image& term, const glm::mat4& light_view_proj, const std::function<bool(glm::vec3)>& reads,
+                     const char* what) {
+        const glm::mat4 to_world = glm::inverse(light_view_proj);
+        // Texel (i, j) is in the box's shadow when its centre, seen straight down, lies over the
+        // box; within 1 mm of an edge it could round either way.
+        auto covered = [&](int i, int j, bool& unsure) {
+            const glm::vec2 ndc((float(i) + 0.5f) / float(resolution) * 2.0f - 1.0f,
+                                (float(j) + 0.5f) / float(resolution) * 2.0f - 1.0f);
+            const glm::vec4 w = to_world * glm::vec4(ndc, 0.0f, 1.0f);
+            const glm::vec2 p = glm::vec2(w.x, w.z) / w.w;
+            const float inside = std::min({p.x - box_min.x, box_max.x - p.x, p.y - box_min.z, box_max.z - p.y});
+            unsure = unsure || std::abs(inside) < 1e-3f;
+            return inside > 0.0f;
+        };
+        int checked = 0, partial = 0, wrong = 0;
+        float worst = 0.0f;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const glm::vec3 p = plane_point(camera, x, y);
+                if (!reads(p)) continue;
+                const glm::vec4 clip = light_view_proj * glm::vec4(p, 1.0f);
+                const glm::vec2 t = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * float(resolution);
+                const glm::vec2 base = glm::floor(t);
+                const glm::vec2 f = t - base;
+                // Within a thousandth of a texel of a texel border the pixel may land either side.
+                if (std::min({f.x, 1.0f - f.x, f.y, 1.0f - f.y}) < 1e-3f) continue;
+                const int i0 = int(base.x), j0 = int(base.y);
+                if (i0 < 1 || j0 < 1 || i0 + 1 >= resolution || j0 + 1 >= resolution) continue;
+                const std::array<float, 3> wx{1.0f - f.x, 1.0f, f.x}, wy{1.0f - f.y, 1.0f, f.y};
+                float expected = 0.0f;
+                bool unsure = false;
+                for (int dj = 0; dj < 3; ++dj)
+                    for (int di = 0; di < 3; ++di)
+                        if (!covered(i0 + di - 1, j0 + dj - 1, unsure))
+                            expected += wx[std::size_t(di)] * wy[std::size_t(dj)] * 0.25f;
+                if (unsure) continue;
+                ++checked;
+                if (expected > 0.02f && expected < 0.98f) ++partial;
+                const float error = std::abs(visibility(term, x, y) - expected);
+                worst = std::max(worst, error);
+                if (error > 2.5f / 255.0f) ++wrong;
+            }
+        EXPECT_GT(checked, 20000) << what;
+        EXPECT_GT(partial, 1000) << what << ": pixels on the kernel's slope, where the weights show";
+        EXPECT_EQ(wrong, 0) << what << ": pixels off the tent by more than 2.5/255 (worst " << worst * 255.0f << "/255)";
+    };
+
+    CascadeSettings settings;
+    settings.count = 1;
+    settings.resolution = resolution;
+    const CascadeSet set = compute_cascades(settings, cascade_camera(camera, aspect), {0, -1, 0}, scene);
+    ShadowMapArray maps(resolution, settings.count, cascade_depth_bits_for(1, false));
+    // A sampler object without compare left on the map's unit, as PCSS's depth reads leave one
+    // on the unit above its own: apply() must take it off, or every tap reads raw depth.
+    GLuint stale = 0;
+    glGenSamplers(1, &stale);
+    glSamplerParameteri(stale, GL_TEXTURE_COMPARE_MODE, GL_NONE);
+    glSamplerParameteri(stale, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glSamplerParameteri(stale, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindSampler(1, stale);
+    wide_kernel_ = true;
+    const raster::Image term =
+        render(set, maps, {{&plane_, glm::mat4(1)}, {&cube_, box, true, false}}, camera, camera.view());
+    wide_kernel_ = false;
+    GLint bound = -1;
+    glActiveTexture(GL_TEXTURE1);
+    glGetIntegerv(GL_SAMPLER_BINDING, &bound);
+    glActiveTexture(GL_TEXTURE0);
+    EXPECT_EQ(bound, 0) << "the map's unit keeps the array's own compare sampling";
+    glBindSampler(1, 0);
+    glDeleteSamplers(1, &stale);
+    check(term, set.cascades[0].light_view_proj, [&](glm::vec3 p) {
+        const float depth = -(view * glm::vec4(p, 1)).z;
+        return depth > set.splits[0] + 0.01f && depth < set.splits[1] - 0.01f;
+    }, "cascade");
+    save(term, "tent_3x3");
+    const engine::Program single = engine::build_program(
+        library_, GetParam(), {"shadow_term.vert", "shadow_term.frag", std::string(pcf_3x3) + "#define SINEW_SHADOW_SINGLE 1\n"});
+    const ShadowMap map(resolution);
+    const LightMatrices light = directional_light({0, -1, 0}, Aabb{{-4, -0.1f, -4}, {4, 1.6f, 4}}, resolution);
+    map.render(light, DepthBias{}, [&](const LightMatrices& l) {
+        DepthUniforms(depth_.static_mesh).set(l.view_proj, box);
+        cube_.draw();
+    });
+    target_.bind();
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    SingleShadowUniforms(single).apply(light, map, 2);
+    const glm::mat4 projection = camera.projection(aspect), model(1.0f);
+    glUniformMatrix4fv(single.uniform("uView"), 1, GL_FALSE, &view[0][0]);
+    glUniformMatrix4fv(single.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
+    glUniformMatrix4fv(single.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
+    glUniform1i(single.uniform("uShadowTermMode"), 0);
+    plane_.draw();
+    const raster::Image single_term = target_.read();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    check(single_term, light.view_proj, [](glm::vec3 p) { return std::abs(p.x) < 3.9f && std::abs(p.z) < 3.9f; }, "single map");
+    save(single_term, "tent_3x3_single");
+}
+
 TEST_P(ShadowGl, NoAcneOnAPlaneFacingTheLight) {
     const engine::Camera camera = look({0, 6, 12}, {0, 0, -10}, 60.0f, 0.5f, 80.0f);
     for (const bool wide : {false, true})
