@@ -368,7 +368,10 @@ void FrameRenderer::lit_pass(const Frame& frame) {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
-    // Imported meshes are not always closed or consistently wound: draw both sides.
+    // Static meshes the game calls closed cull their back faces, which no camera outside them
+    // sees. Characters draw both sides: a part closed in its bind pose folds at bent joints,
+    // where a back face may be the nearest (culling them changed 112 pixels of huesitos.fbx),
+    // and imported meshes are not always closed or consistently wound.
     glDisable(GL_CULL_FACE);
     const bool wireframe = view_.wireframe && !context_->is_gles();
 
@@ -418,8 +421,10 @@ void FrameRenderer::lit_pass(const Frame& frame) {
         lit.set_phong(m.material.phong, m.material.emissive);
         glUniform1i(lit.use_texture, m.material.texture ? 1 : 0);
         if (m.material.texture) m.material.texture->bind(0);
+        cull_back_faces(m.world, m.closed);
         m.mesh->draw();
     }
+    glDisable(GL_CULL_FACE);
 
     if (view_.skeleton) draw_skeletons(frame, projection * view);
 }

@@ -438,6 +438,38 @@ TEST_P(Renderer, RefusesBadSettingsAndKeepsTheOldOnes) {
     EXPECT_EQ(world.context->check_errors("bad settings"), 0);
 }
 
+TEST_P(Renderer, ClosedStaticMeshesCullTheirBackFacesInTheLitPass) {
+    // Seen from outside, culling the back faces of a closed box changes no pixel; from inside,
+    // where only back faces face the camera, the box is gone and the sky shows. An open box
+    // shows its inside. Without shadows, since closed also culls the depth draws, which may
+    // move a shadow edge's pixel.
+    World world(GetParam());
+    renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 0});
+    const raster::Image closed = world.draw(r);
+    world.meshes[1].closed = false;
+    world.frame.meshes = world.meshes;
+    const raster::Image open = world.draw(r);
+    int differ = 0;
+    for (std::size_t i = 0; i < closed.rgba.size(); ++i) differ += closed.rgba[i] != open.rgba[i];
+    EXPECT_EQ(differ, 0) << "from outside the two draws are the same";
+
+    world.frame.camera.position = {1.4f, 0.5f, -0.5f};  // the box's centre
+    world.frame.camera.target = {1.4f, 0.5f, -3.0f};
+    world.frame.camera.near_plane = 0.05f;
+    const glm::vec4 sky = renderer::View{}.clear_color;
+    auto centre_is_sky = [&](const raster::Image& image) {
+        const auto* p = image.pixel(world.frame.width / 2, world.frame.height / 2);
+        return std::abs(p[0] - sky.r * 255.0f) < 2.0f && std::abs(p[1] - sky.g * 255.0f) < 2.0f &&
+               std::abs(p[2] - sky.b * 255.0f) < 2.0f;
+    };
+    EXPECT_FALSE(centre_is_sky(world.draw(r))) << "an open box shows its inside";
+    world.meshes[1].closed = true;
+    world.frame.meshes = world.meshes;
+    EXPECT_TRUE(centre_is_sky(world.draw(r))) << "a closed box seen from inside culls every face";
+    EXPECT_FALSE(glIsEnabled(GL_CULL_FACE)) << "the lit pass leaves face culling off";
+    EXPECT_EQ(world.context->check_errors("closed meshes"), 0);
+}
+
 TEST_P(Renderer, WithoutShadowsDrawsTheLitFrameAlone) {
     World world(GetParam());
     renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 0});

@@ -3,8 +3,8 @@
 // shadows. The game gives the camera, the light, the shadow settings and this frame's draw list;
 // the renderer culls every caster per cascade, fills the shadow layers (skinned and static
 // casters, back faces culled for closed meshes, only what the last frame drew cleared), then
-// draws the lit pass with the shadow lookups and the optional views (cascade tint, skeleton
-// overlay, the shadow-map layers as an image).
+// draws the lit pass with the shadow lookups (closed static meshes' back faces culled again)
+// and the optional views (cascade tint, skeleton overlay, the shadow-map layers as an image).
 //
 //   renderer::FrameRenderer frame(*context, shaders, {.cascades = 4});
 //   ...every frame, into the bound framebuffer:
@@ -69,8 +69,9 @@ struct StaticMesh {
     animation::Aabb bounds{};
     bool casts = true;
     bool receives = true;
-    // Encloses a volume with counter-clockwise front faces: its depth draws cull back faces
-    // (the nearest surface seen from the light is always a front face), halving the raster work.
+    // Encloses a volume with counter-clockwise front faces: its depth and lit draws cull back
+    // faces (the nearest surface seen from the light or from a camera outside it is always a
+    // front face), halving the raster work. A camera inside it sees through it.
     bool closed = false;
     // False: it casts (when casts) but the lit pass leaves it out, for what the game shades
     // itself after render() (a lightmapped scene, say) with the same cascades.
