@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -113,6 +114,14 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 #else
 #define SINEW_HAVE_AVX2 0
 #endif
+#if SINEW_HAVE_AVX2 && !defined(SINEW_NO_AVX512)
+#define SINEW_HAVE_AVX512 1
+#define SINEW_AVX512 __attribute__((target("arch=x86-64-v4")))
+typedef float f16 __attribute__((vector_size(64)));  // 16 floats (not half floats)
+typedef std::int32_t i16 __attribute__((vector_size(64)));
+#else
+#define SINEW_HAVE_AVX512 0
+#endif
 
 // (a[i], a[j], b[k], b[l]) in each 128-bit lane, what shufps does. The selections used here
 // are chosen so that shufps is the only instruction for them (not (0, 1, 0, 1), which GCC
@@ -135,6 +144,19 @@ SINEW_INLINE f8 join(const f4& lo, const f4& hi) { return __builtin_shufflevecto
 SINEW_INLINE f8 low_lanes(const f8& a, const f8& b) { return __builtin_shufflevector(a, b, 0, 1, 2, 3, 8, 9, 10, 11); }
 SINEW_INLINE f8 high_lanes(const f8& a, const f8& b) { return __builtin_shufflevector(a, b, 4, 5, 6, 7, 12, 13, 14, 15); }
 #endif
+#if SINEW_HAVE_AVX512
+template <int i, int j, int k, int l>
+SINEW_INLINE f16 shufps(const f16& a, const f16& b) {
+    return __builtin_shufflevector(a, b, i, j, 16 + k, 16 + l, 4 + i, 4 + j, 20 + k, 20 + l, 8 + i, 8 + j, 24 + k, 24 + l,
+                                   12 + i, 12 + j, 28 + k, 28 + l);
+}
+SINEW_INLINE f16 load16(const float* p) {
+    f16 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+SINEW_INLINE void store16(float* p, const f16& v) { std::memcpy(p, &v, sizeof v); }
+#endif
 
 // a * b + c, a * b - c and c - a * b: one fused instruction each in the AVX2 + FMA functions
 // (GCC contracts them there), two on the baseline. Contraction fuses a product into the sum
@@ -155,6 +177,9 @@ SINEW_INLINE f4 prod(const f4& a, const f4& b) {
 }
 #if SINEW_HAVE_AVX2
 SINEW_INLINE f8 prod(const f8& a, const f8& b) { return a * b + f8{}; }
+#endif
+#if SINEW_HAVE_AVX512
+SINEW_INLINE f16 prod(const f16& a, const f16& b) { return a * b + f16{}; }
 #endif
 template <class V>
 SINEW_INLINE V msub(const V& a, const V& b, const V& c) {
@@ -240,6 +265,37 @@ SINEW_INLINE void store_xyz(float* p, const f8& x, const f8& y, const f8& z) {
     std::memcpy(p + 20, reinterpret_cast<const float*>(&c) + 4, sizeof(f4));
 }
 #endif
+#if SINEW_HAVE_AVX512
+// 16 vertices, in order, one a lane: 48 packed floats as three 16-float vectors, each lane of
+// x, y and z picked from them by two two-source permutes (vpermt2ps), and back the same way.
+// Element e of vertex v is float 3 v + e: the first permute takes the floats below 32 from
+// the first two vectors, the second the rest from the third.
+template <int e, std::size_t... v>
+SINEW_INLINE f16 packed_element(const f16& a, const f16& b, const f16& c, std::index_sequence<v...>) {
+    const f16 ab = __builtin_shufflevector(a, b, (3 * int(v) + e < 32 ? 3 * int(v) + e : 0)...);
+    return __builtin_shufflevector(ab, c, (3 * int(v) + e < 32 ? int(v) : 3 * int(v) + e - 16)...);
+}
+// Floats 16 o .. 16 o + 15 of the packed 48, float f being element f % 3 of vertex f / 3.
+template <int o, std::size_t... i>
+SINEW_INLINE f16 packed_part(const f16& x, const f16& y, const f16& z, std::index_sequence<i...>) {
+    const f16 xy = __builtin_shufflevector(
+        x, y, ((16 * o + int(i)) % 3 == 0 ? (16 * o + int(i)) / 3 : (16 * o + int(i)) % 3 == 1 ? 16 + (16 * o + int(i)) / 3 : 0)...);
+    return __builtin_shufflevector(xy, z, ((16 * o + int(i)) % 3 == 2 ? 16 + (16 * o + int(i)) / 3 : int(i))...);
+}
+SINEW_INLINE void load_xyz(const float* p, f16& x, f16& y, f16& z) {
+    const f16 a = load16(p), b = load16(p + 16), c = load16(p + 32);
+    constexpr auto lanes = std::make_index_sequence<16>();
+    x = packed_element<0>(a, b, c, lanes);
+    y = packed_element<1>(a, b, c, lanes);
+    z = packed_element<2>(a, b, c, lanes);
+}
+SINEW_INLINE void store_xyz(float* p, const f16& x, const f16& y, const f16& z) {
+    constexpr auto lanes = std::make_index_sequence<16>();
+    store16(p, packed_part<0>(x, y, z, lanes));
+    store16(p + 16, packed_part<1>(x, y, z, lanes));
+    store16(p + 32, packed_part<2>(x, y, z, lanes));
+}
+#endif
 
 // One block's vertex data, packed: 3 floats a position and a normal, read and written in place
 // with vector loads and stores. Normals are null when not skinned (no tangents: those take the
@@ -306,6 +362,27 @@ SINEW_INLINE f4 group(const f8& v, int q) {
 SINEW_INLINE void ungroup(f8& v, const f4& part, int q) {
     const f8 wide = __builtin_shufflevector(part, part, 0, 1, 2, 3, 0, 1, 2, 3);
     v = q == 0 ? wide : __builtin_shufflevector(v, wide, 0, 1, 2, 3, 12, 13, 14, 15);
+}
+#endif
+#if SINEW_HAVE_AVX512
+SINEW_INLINE f4 group(const f16& v, int q) {
+    return q == 0   ? __builtin_shufflevector(v, v, 0, 1, 2, 3)
+           : q == 1 ? __builtin_shufflevector(v, v, 4, 5, 6, 7)
+           : q == 2 ? __builtin_shufflevector(v, v, 8, 9, 10, 11)
+                    : __builtin_shufflevector(v, v, 12, 13, 14, 15);
+}
+// v with lanes 4 q .. 4 q + 3 taken from wide.
+template <int q, std::size_t... i>
+SINEW_INLINE f16 with_group(const f16& v, const f16& wide, std::index_sequence<i...>) {
+    return __builtin_shufflevector(v, wide, (int(i) / 4 == q ? 16 + int(i) : int(i))...);
+}
+SINEW_INLINE void ungroup(f16& v, const f4& part, int q) {
+    constexpr auto lanes = std::make_index_sequence<16>();
+    const f16 wide = __builtin_shufflevector(part, part, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
+    v = q == 0   ? wide
+        : q == 1 ? with_group<1>(v, wide, lanes)
+        : q == 2 ? with_group<2>(v, wide, lanes)
+                 : with_group<3>(v, wide, lanes);
 }
 #endif
 
@@ -394,12 +471,38 @@ struct StridedIo {
     }
 };
 
+// x where len2 is a normal float, else 0; and the sign bit where x < 0. The 16-float versions
+// work with AVX-512's mask registers (GCC splits these vector comparisons of 16 floats into
+// one scalar comparison a lane).
+template <class V>
+SINEW_INLINE V where_normal(const V& len2, const V& x) {
+    using I = decltype(len2 < len2);
+    const I normal = I(len2 >= V{} + FLT_MIN) & I(len2 <= V{} + FLT_MAX);
+    return V(normal & I(x));
+}
+template <class V>
+SINEW_INLINE auto sign_where_negative(const V& x) {
+    using I = decltype(x < x);
+    return I(x < V{}) & (I{} + INT32_MIN);
+}
+#if SINEW_HAVE_AVX512
+// (Not always_inline: the generic callers have no AVX-512 target of their own; GCC inlines
+// these into the AVX-512 functions those callers are inlined into.)
+inline SINEW_AVX512 f16 where_normal(const f16& len2, const f16& x) {
+    const __mmask16 normal = _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(len2, _mm512_set1_ps(FLT_MIN), _CMP_GE_OQ), len2,
+                                                     _mm512_set1_ps(FLT_MAX), _CMP_LE_OQ);
+    return f16(_mm512_maskz_mov_ps(normal, x));
+}
+inline SINEW_AVX512 i16 sign_where_negative(const f16& x) {
+    return i16(_mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_LT_OQ), _mm512_set1_epi32(INT32_MIN)));
+}
+#endif
+
 // x * s, where s is 1 / |x| lane by lane, or 0 where |x|^2 = len2 is not a normal float (a
 // zero or NaN vector, or one too short or too long to normalise in floats).
-template <class V, class I, class Estimate>
+template <class V, class Estimate>
 SINEW_INLINE V unit_scale(const V& len2, Estimate estimate) {
-    const I normal = I(len2 >= V{} + FLT_MIN) & I(len2 <= V{} + FLT_MAX);
-    return V(normal & I(rsqrt(len2, estimate)));
+    return where_normal(len2, rsqrt(len2, estimate));
 }
 
 // Position, unit normal and unit tangent from the blended matrices e[row][column], one vertex
@@ -431,8 +534,8 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate est
         const V det = madd(ax, ux, madd(ay, uy, prod(az, uz)));
         const V len2 = madd(rx, rx, madd(ry, ry, prod(rz, rz)));
         // A mirrored blend (det < 0) flips the cofactor's normal: flip it back.
-        const I mirrored = I(det < V{}) & (I{} + INT32_MIN);  // the sign bit where det < 0
-        const V scale = V(I(unit_scale<V, I>(len2, estimate)) ^ mirrored);
+        const I mirrored = sign_where_negative(det);
+        const V scale = V(I(unit_scale(len2, estimate)) ^ mirrored);
         io.store_normals(rx * scale, ry * scale, rz * scale);
         if constexpr (Tangents) {
             // Like positions (the blended 3x3), normalised. The skinned frame stays
@@ -441,7 +544,7 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate est
             const V sx = madd(ax, tx, madd(ay, ty, prod(az, tz)));
             const V sy = madd(bx, tx, madd(by, ty, prod(bz, tz)));
             const V sz = madd(cx, tx, madd(cy, ty, prod(cz, tz)));
-            const V tscale = unit_scale<V, I>(madd(sx, sx, madd(sy, sy, prod(sz, sz))), estimate);
+            const V tscale = unit_scale(madd(sx, sx, madd(sy, sy, prod(sz, sz))), estimate);
             io.store_tangents(sx * tscale, sy * tscale, sz * tscale, V(I(tw) ^ mirrored));
         }
     }
@@ -570,6 +673,80 @@ SINEW_INLINE SINEW_AVX2 void skin_block8(const float* pal, std::uint32_t last, c
     f8 e[3][4];
     blend_block8<K>(pal, last, slots, weights, e);
     transform_block8<Normals, Tangents>(e, io);
+}
+#endif
+
+#if SINEW_HAVE_AVX512
+// The blended matrices e[row][column] of 16 vertices, one a lane. Each vertex's matrix is
+// blended whole in one 16-float vector (one multiply a slot: the column-pair halves of the
+// 8-vertex block would take two); each group of 4 is transposed within 128-bit lanes
+// (shufps, as the other blocks do), which leaves a row of the 4 vertices' columns c in lane
+// c, and the 4 groups' rows are then transposed lane by lane (two 2x2 steps of 256- and of
+// 128-bit halves).
+// Byte offsets min(slot, last) * 64 of a block's 16 * K slots, in order: 16 at a time widened
+// to 32 bits (one instruction), clamped and shifted.
+template <int K>
+SINEW_INLINE SINEW_AVX512 void matrix_offsets16(const std::uint16_t* slots, std::uint32_t last, std::uint32_t* offsets) {
+    const __m512i limit = _mm512_set1_epi32(int(std::min<std::uint32_t>(last, 0xFFFF)));
+#pragma GCC unroll 8
+    for (int q = 0; q < K; ++q) {
+        const __m512i s = _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(slots + 16 * q)));
+        const __m512i o = _mm512_slli_epi32(_mm512_min_epu32(s, limit), 6);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets + 16 * q), _mm512_castsi512_si256(o));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets + 16 * q + 8), _mm512_extracti64x4_epi64(o, 1));
+    }
+}
+
+template <int K>
+SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32_t* offsets, const float* weights,
+                                             f16 (&e)[3][4]) {
+    const auto matrix = [&](int j) { return reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(pal) + offsets[j]); };
+    f16 t[4][3];  // [group][row]; lane 4 c + k: column c of vertex 4 group + k
+#pragma GCC unroll 4
+    for (int g = 0; g < 4; ++g) {
+        f16 blended[4];
+#pragma GCC unroll 4
+        for (int k = 0; k < 4; ++k) {
+            const int j0 = K * (4 * g + k);
+            f16 m = prod(load16(matrix(j0)), f16(_mm512_set1_ps(weights[j0])));
+#pragma GCC unroll 8
+            for (int i = 1; i < K; ++i) m = madd(load16(matrix(j0 + i)), f16(_mm512_set1_ps(weights[j0 + i])), m);
+            blended[k] = m;
+        }
+        transpose3(blended[0], blended[1], blended[2], blended[3], t[g][0], t[g][1], t[g][2]);
+    }
+#pragma GCC unroll 3
+    for (int row = 0; row < 3; ++row) {
+        const f16 &a = t[0][row], &b = t[1][row], &c = t[2][row], &d = t[3][row];
+        // 256-bit halves: (a0 a1 b0 b1), (a2 a3 b2 b3), and the same of c, d.
+        const f16 ab01 = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        const f16 ab23 = __builtin_shufflevector(a, b, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+        const f16 cd01 = __builtin_shufflevector(c, d, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        const f16 cd23 = __builtin_shufflevector(c, d, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+        // 128-bit lanes: (a0 b0 c0 d0) and so on.
+        e[row][0] = __builtin_shufflevector(ab01, cd01, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+        e[row][1] = __builtin_shufflevector(ab01, cd01, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
+        e[row][2] = __builtin_shufflevector(ab23, cd23, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+        e[row][3] = __builtin_shufflevector(ab23, cd23, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
+    }
+}
+
+template <bool Normals, bool Tangents, class Io>
+SINEW_INLINE SINEW_AVX512 void transform_block16(const f16 (&e)[3][4], const Io& io) {
+    // The masked form of the 14-bit estimate with every lane set: the plain one's header reads
+    // an undefined vector (GCC warns); GCC drops the all-lanes mask.
+    transform_block<Normals, Tangents, f16, i16>(
+        e, io, [](const f16& x) SINEW_AVX512 { return f16(_mm512_mask_rsqrt14_ps(x, __mmask16(0xFFFF), x)); });
+}
+
+template <int K, bool Normals, bool Tangents, class Io>
+SINEW_INLINE SINEW_AVX512 void skin_block16(const float* pal, std::uint32_t last, const std::uint16_t* slots,
+                                          const float* weights, const Io& io) {
+    alignas(64) std::uint32_t offsets[16 * K];
+    matrix_offsets16<K>(slots, last, offsets);
+    f16 e[3][4];
+    blend_block16<K>(pal, opaque(offsets), weights, e);
+    transform_block16<Normals, Tangents>(e, io);
 }
 #endif
 
@@ -747,12 +924,33 @@ SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
 }
 #endif
 
+#if SINEW_HAVE_AVX512
+template <int K, bool Normals, bool Tangents>
+SINEW_AVX512 void skin_linear16(const LinearArgs& a) {
+    const Layout l = a.l;
+    std::size_t v = 0;
+    if constexpr (!Tangents)  // (tangents are never packed)
+        if (packed(l, K))
+            for (; v + 16 <= l.count; v += 16)
+                skin_block16<K, Normals, Tangents>(a.palette, a.last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
+                                                   reinterpret_cast<const float*>(l.weights) + K * v, packed_io<Normals>(l, v));
+    skin_gathered<16, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const StridedIo& io) SINEW_AVX512 {
+        skin_block16<K, Normals, Tangents>(a.palette, a.last, s, w, io);
+    });
+}
+#endif
+
 template <int K, bool Normals, bool Tangents>
 void skin_linear_dispatch(const LinearArgs& a) {
-#if SINEW_HAVE_AVX2
-    if (avx2_fma_active()) return skin_linear8<K, Normals, Tangents>(a);
+    switch (active_isa()) {
+#if SINEW_HAVE_AVX512
+        case Isa::avx512: return skin_linear16<K, Normals, Tangents>(a);
 #endif
-    skin_linear4<K, Normals, Tangents>(a);
+#if SINEW_HAVE_AVX2
+        case Isa::avx2: return skin_linear8<K, Normals, Tangents>(a);
+#endif
+        default: return skin_linear4<K, Normals, Tangents>(a);
+    }
 }
 
 template <int K>

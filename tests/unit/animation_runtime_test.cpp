@@ -447,8 +447,36 @@ TEST(Skinning, DualQuaternionsKeepVolumeWhereLinearCollapses) {
     EXPECT_NEAR(glm::length(dq[0]), 1.0f, 1e-4f);
 }
 
-// The linear job runs in blocks of 4 or 8 vertices (the tail padded); every size, with and
-// without normals, in place or not, must match a vertex-at-a-time reference.
+// The levels the CPU has (baseline, then AVX2 + FMA and AVX-512 where it has them): the
+// skinning tests run each forced, so that every path is covered on a machine that would pick
+// only the best.
+std::vector<Isa> isa_levels() {
+    std::vector<Isa> levels;
+    for (Isa isa : {Isa::baseline, Isa::avx2, Isa::avx512})
+        if (isa_available(isa)) levels.push_back(isa);
+    return levels;
+}
+
+// Forcing caps the level: the best the CPU has at or below the one forced.
+TEST(Isa, ForcingCapsTheLevelAtWhatTheCpuHas) {
+    const Isa best = isa_available(Isa::avx512) ? Isa::avx512 : isa_available(Isa::avx2) ? Isa::avx2 : Isa::baseline;
+    EXPECT_TRUE(isa_available(Isa::baseline));
+    EXPECT_TRUE(!isa_available(Isa::avx512) || isa_available(Isa::avx2));  // each level includes the ones before
+    force_isa(Isa::automatic);
+    EXPECT_EQ(active_isa(), best);
+    force_isa(Isa::avx512);
+    EXPECT_EQ(active_isa(), best);
+    force_isa(Isa::avx2);
+    EXPECT_EQ(active_isa(), isa_available(Isa::avx2) ? Isa::avx2 : Isa::baseline);
+    force_isa(Isa::baseline);
+    EXPECT_EQ(active_isa(), Isa::baseline);
+    EXPECT_EQ(forced_isa(), Isa::baseline);
+    force_isa(Isa::automatic);
+    EXPECT_STREQ(isa_name(Isa::avx512), "avx512");
+}
+
+// The linear job runs in blocks of 4, 8 or 16 vertices (the tail padded); every size, with
+// and without normals, in place or not, must match a vertex-at-a-time reference.
 struct SkinningCase {
     std::vector<glm::mat4> palette;
     std::vector<glm::u16vec4> slots;
@@ -504,14 +532,13 @@ void reference_linear_skinning(const SkinningCase& c, std::vector<glm::vec3>& p,
     }
 }
 
-// Both instruction sets on every machine: the baseline (SSE2) path forced, then the automatic
-// choice (AVX2 + FMA where the CPU has them, else the baseline again).
+// Every level the CPU has, each forced (isa_levels()).
 TEST(Skinning, BlockedLinearMatchesTheReferenceAtEverySize) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (Isa isa : isa_levels())
     for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 31, 333}) {
         force_isa(isa);
-        ASSERT_EQ(avx2_fma_active(), isa == Isa::automatic && avx2_fma_available());
-        SCOPED_TRACE(testing::Message() << "n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        ASSERT_EQ(active_isa(), isa);
+        SCOPED_TRACE(testing::Message() << "n=" << n << " " << isa_name(isa));
         const SkinningCase c = random_skinning_case(n, unsigned(100 + n));
         std::vector<glm::vec3> ref_p, ref_n;
         reference_linear_skinning(c, ref_p, ref_n);
@@ -557,22 +584,23 @@ TEST(Skinning, LinearEdgeCases) {
 
 // Normals and tangents are normalised with a reciprocal square root estimate and a Newton
 // step, which holds for squared lengths in the normal float range; outside it (a joint scaled
-// to almost nothing, or to 1e10) they come out zero, never NaN or infinite. Both instruction
-// sets, 9 vertices (a full block and a padded one on either).
+// to almost nothing, or to 1e10) they come out zero, never NaN or infinite. Every level,
+// 17 vertices (a full block and a padded one on each).
 TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    constexpr int n = 17;
+    for (Isa isa : isa_levels())
     for (float scale : {1e-10f, 1e-6f, 1e-3f, 1.0f, 1e3f, 1e6f, 1e10f}) {
         force_isa(isa);
-        SCOPED_TRACE(testing::Message() << "scale " << scale << (isa == Isa::baseline ? " baseline" : " automatic"));
-        const SkinningCase c = random_skinning_case(9, 21);
+        SCOPED_TRACE(testing::Message() << "scale " << scale << " " << isa_name(isa));
+        const SkinningCase c = random_skinning_case(n, 21);
         std::vector<glm::mat4> palette = c.palette;
         for (glm::mat4& m : palette) m = glm::scale(glm::mat4(1.0f), glm::vec3(scale)) * m;
         SkinningStreams st;
-        std::vector<glm::vec4> tangents(9), out_t(9);
-        std::vector<glm::vec3> out_p(9), out_n(9);
-        for (int v = 0; v < 9; ++v)
+        std::vector<glm::vec4> tangents(n), out_t(n);
+        std::vector<glm::vec3> out_p(n), out_n(n);
+        for (int v = 0; v < n; ++v)
             tangents[v] = glm::vec4(glm::normalize(glm::cross(c.normals[v], glm::vec3(0.3f, 1.0f, 0.2f))), 1.0f);
-        st.vertex_count = 9;
+        st.vertex_count = n;
         st.joint_slots = &c.slots[0].x;
         st.weights = &c.weights[0].x;
         st.positions = &c.positions[0].x;
@@ -589,7 +617,7 @@ TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
         const bool unit_n = n2 > 1e-30f && n2 < 1e30f;
         std::vector<glm::vec3> ref_p, ref_n;
         reference_linear_skinning(c, ref_p, ref_n);
-        for (int v = 0; v < 9; ++v) {
+        for (int v = 0; v < n; ++v) {
             SCOPED_TRACE(v);
             const glm::vec3 t(out_t[v]);
             if (unit_n) {
@@ -613,11 +641,11 @@ TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
 // reads any other in place. Palettes at 0, 4, 16 and 48 bytes past a 64-byte boundary, of 12
 // and of 200 slots (the last slot used), 1, 47 and 2000 vertices: the same bits every time.
 TEST(Skinning, ThePalettesAddressDoesNotChangeTheResult) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (Isa isa : isa_levels())
     for (std::size_t slots : {std::size_t(12), std::size_t(200)})
     for (int n : {1, 47, 2000}) {
         force_isa(isa);
-        SCOPED_TRACE(testing::Message() << slots << " slots, n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        SCOPED_TRACE(testing::Message() << slots << " slots, n=" << n << " " << isa_name(isa));
         SkinningCase c = random_skinning_case(n, unsigned(n));
         for (std::size_t i = c.palette.size(); i < slots; ++i) c.palette.push_back(c.palette[i % 12]);
         // Slot 999 (out of range) is clamped to the last; make the last a palette of its own.
@@ -655,7 +683,7 @@ TEST(Skinning, ThePalettesAddressDoesNotChangeTheResult) {
 
 // The strided layout: an interleaved vertex (position, normal, tangent with handedness, a
 // colour the job must not touch) and an interleaved influence record of 8 slots and weights,
-// of which the first `influences` are used. Any count 1..8, both instruction sets, against
+// of which the first `influences` are used. Any count 1..8, every level, against
 // a vertex-at-a-time reference.
 struct Vertex {
     glm::vec3 position, normal;
@@ -696,11 +724,11 @@ SkinningStreams streams_of(int k, std::vector<Vertex>& in, const std::vector<Inf
 }
 
 TEST(Skinning, StreamsOfOneToEightInfluencesMatchTheReference) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (Isa isa : isa_levels())
     for (int k = 1; k <= 8; ++k)
     for (int n : {1, 7, 9, 37}) {
         force_isa(isa);
-        SCOPED_TRACE(testing::Message() << "k=" << k << " n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        SCOPED_TRACE(testing::Message() << "k=" << k << " n=" << n << " " << isa_name(isa));
         const SkinningCase c = random_skinning_case(8, 7);  // its palette: plain 0..7, mirrored 8..11
         std::mt19937 rng(unsigned(1000 * k + n));
         std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
