@@ -365,24 +365,19 @@ SINEW_INLINE void ungroup(f8& v, const f4& part, int q) {
 }
 #endif
 #if SINEW_HAVE_AVX512
-SINEW_INLINE f4 group(const f16& v, int q) {
-    return q == 0   ? __builtin_shufflevector(v, v, 0, 1, 2, 3)
-           : q == 1 ? __builtin_shufflevector(v, v, 4, 5, 6, 7)
-           : q == 2 ? __builtin_shufflevector(v, v, 8, 9, 10, 11)
-                    : __builtin_shufflevector(v, v, 12, 13, 14, 15);
+// vextractf32x4 and vinsertf32x4 (GCC lowers the same selections written as shuffles to a
+// store and a reload); not always_inline, like where_normal below.
+inline SINEW_AVX512 f4 group(const f16& v, int q) {
+    return q == 0   ? f4(_mm512_castps512_ps128(v))
+           : q == 1 ? f4(_mm512_extractf32x4_ps(v, 1))
+           : q == 2 ? f4(_mm512_extractf32x4_ps(v, 2))
+                    : f4(_mm512_extractf32x4_ps(v, 3));
 }
-// v with lanes 4 q .. 4 q + 3 taken from wide.
-template <int q, std::size_t... i>
-SINEW_INLINE f16 with_group(const f16& v, const f16& wide, std::index_sequence<i...>) {
-    return __builtin_shufflevector(v, wide, (int(i) / 4 == q ? 16 + int(i) : int(i))...);
-}
-SINEW_INLINE void ungroup(f16& v, const f4& part, int q) {
-    constexpr auto lanes = std::make_index_sequence<16>();
-    const f16 wide = __builtin_shufflevector(part, part, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
-    v = q == 0   ? wide
-        : q == 1 ? with_group<1>(v, wide, lanes)
-        : q == 2 ? with_group<2>(v, wide, lanes)
-                 : with_group<3>(v, wide, lanes);
+inline SINEW_AVX512 void ungroup(f16& v, const f4& part, int q) {
+    v = q == 0   ? f16(_mm512_castps128_ps512(part))
+        : q == 1 ? f16(_mm512_insertf32x4(v, part, 1))
+        : q == 2 ? f16(_mm512_insertf32x4(v, part, 2))
+                 : f16(_mm512_insertf32x4(v, part, 3));
 }
 #endif
 
@@ -742,9 +737,9 @@ SINEW_INLINE SINEW_AVX512 void transform_block16(const f16 (&e)[3][4], const Io&
 template <int K, bool Normals, bool Tangents, class Io>
 SINEW_INLINE SINEW_AVX512 void skin_block16(const float* pal, std::uint32_t last, const std::uint16_t* slots,
                                           const float* weights, const Io& io) {
+    f16 e[3][4];
     alignas(64) std::uint32_t offsets[16 * K];
     matrix_offsets16<K>(slots, last, offsets);
-    f16 e[3][4];
     blend_block16<K>(pal, opaque(offsets), weights, e);
     transform_block16<Normals, Tangents>(e, io);
 }
