@@ -11,7 +11,13 @@
 #include <utility>
 
 #if defined(__x86_64__) || defined(__i386__)
+// GCC 12's AVX-512 headers start some intrinsics from an undefined vector (x = x) and then
+// warn, after inlining, at those lines: silenced for the headers' lines alone.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 #endif
 
 namespace sinew::animation {
@@ -87,14 +93,15 @@ DualQuat dual_quat_from_rows(const AffineRows& r) {
 
 namespace {
 
-// ---- linear blend, a block of 4 or 8 vertices at a time ----
+// ---- linear blend, a block of 4, 8 or 16 vertices at a time ----
 //
-// Each vertex blends its palette matrices column by column (two 8-float halves, c0|c1 and
-// c2|c3, with AVX2; four 4-float columns on the baseline); the blended matrices of a block are
-// then transposed so that the position, the cofactor and the normalisation run one vertex per
-// lane: no horizontal sums, no divide, one reciprocal square root estimate and a Newton step
-// a block. 4 vertices a block with the build's baseline (SSE2 on x86-64), 8 with AVX2 + FMA
-// where the CPU has them, chosen at run time, so one binary serves both. The block is bound by
+// Each vertex blends its palette matrices column by column (the whole matrix in one 16-float
+// vector with AVX-512, two 8-float halves, c0|c1 and c2|c3, with AVX2; four 4-float columns
+// on the baseline); the blended matrices of a block are then transposed so that the position,
+// the cofactor and the normalisation run one vertex per lane: no horizontal sums, no divide,
+// one reciprocal square root estimate and a Newton step a block. 4 vertices a block with the
+// build's baseline (SSE2 on x86-64), 8 with AVX2 + FMA, 16 with AVX-512, chosen at run time
+// (active_isa()), so one binary serves all three. The block is bound by
 // shuffles and multiplies rather than by memory, so every in-lane shuffle is a shufps: on
 // current Intel cores it issues on two ports where unpcklps, movlhps and vpermilps issue on
 // one (docs/DESIGN.md has the measurements).
@@ -728,10 +735,7 @@ SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32
 
 template <bool Normals, bool Tangents, class Io>
 SINEW_INLINE SINEW_AVX512 void transform_block16(const f16 (&e)[3][4], const Io& io) {
-    // The masked form of the 14-bit estimate with every lane set: the plain one's header reads
-    // an undefined vector (GCC warns); GCC drops the all-lanes mask.
-    transform_block<Normals, Tangents, f16, i16>(
-        e, io, [](const f16& x) SINEW_AVX512 { return f16(_mm512_mask_rsqrt14_ps(x, __mmask16(0xFFFF), x)); });
+    transform_block<Normals, Tangents, f16, i16>(e, io, [](const f16& x) SINEW_AVX512 { return f16(_mm512_rsqrt14_ps(x)); });
 }
 
 template <int K, bool Normals, bool Tangents, class Io>

@@ -85,8 +85,9 @@ struct SkinningStreams {
 // come out unit length to 1e-6, or 0 for a degenerate blend (linear: one whose squared length
 // is not a normal float, e.g. a joint scaled below about 1e-10). Slots out of range are
 // clamped to the last entry by run() (validate() reports them). Outputs may be the inputs'
-// memory (in place). Linear runs 4 vertices at a time, 8 where the CPU has AVX2 and FMA
-// (picked at run time; the results agree to float rounding); it may copy a palette of up to
+// memory (in place). Linear runs 4 vertices at a time, 8 where the CPU has AVX2 and FMA, 16
+// where it has AVX-512 (picked at run time, see isa.hpp; the results agree to float
+// rounding, and to the bit between layouts at one level); it may copy a palette of up to
 // 128 slots to 8 KiB of stack. No allocation, no throw.
 //
 // Two ways to describe the vertices. The span members are the common layout (4 influences,
