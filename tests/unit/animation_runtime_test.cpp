@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -610,17 +611,23 @@ TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
         st.out_normals = &out_n[0].x;
         st.out_tangents = &out_t[0].x;
         ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}, st}.run()));
-        // The cofactor scales with scale^2, its squared length with scale^4: 1e-40 and 1e40
-        // at the ends, outside floats' normal range. The tangents' squared lengths (scale^2)
-        // stay inside it.
-        const float n2 = std::pow(scale, 4.0f);
-        const bool unit_n = n2 > 1e-30f && n2 < 1e30f;
+        // The cofactor scales with scale^2, its squared length with scale^4: about 1e-40 and
+        // 1e40 at the ends, outside floats' normal range, but how far outside depends on the
+        // vertex's blend; so each vertex's squared length is worked out (in double) and one
+        // within a factor 2 of either end of the range may come out either way. The tangents'
+        // squared lengths (scale^2) stay inside it.
         std::vector<glm::vec3> ref_p, ref_n;
         reference_linear_skinning(c, ref_p, ref_n);
         for (int v = 0; v < n; ++v) {
             SCOPED_TRACE(v);
+            glm::dmat3 a(0.0);
+            for (int i = 0; i < 4; ++i) a += glm::dmat3(glm::mat3(palette[std::min<std::size_t>(c.slots[v][i], 11)])) * double(c.weights[v][i]);
+            const glm::dvec3 r = glm::dmat3(glm::cross(a[1], a[2]), glm::cross(a[2], a[0]), glm::cross(a[0], a[1])) * glm::dvec3(c.normals[v]);
+            const double len2 = glm::dot(r, r);
+            const bool unit_n = len2 >= 2.0 * FLT_MIN && len2 <= 0.5 * FLT_MAX;
+            const bool zero_n = len2 < 0.5 * FLT_MIN || len2 > 2.0 * FLT_MAX;
             const glm::vec3 t(out_t[v]);
-            if (unit_n) {
+            if (unit_n || (!zero_n && out_n[v] != glm::vec3(0.0f))) {
                 expect_near(out_n[v], ref_n[v], 2e-5f);
                 EXPECT_NEAR(glm::length(out_n[v]), 1.0f, 1e-6f);
             } else {
