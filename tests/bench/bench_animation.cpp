@@ -13,6 +13,7 @@
 #include <sinew/animation/clip.hpp>
 #include <sinew/animation/compressed_clip.hpp>
 #include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/isa.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/sampling.hpp>
@@ -681,6 +682,15 @@ BENCHMARK(BM_Sinew_SampleHierarchyPalette_Runtime)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Sinew_Stage_Sample_Runtime)->Arg(1)->Arg(1000);
 BENCHMARK(BM_Baseline_Skinning);
 BENCHMARK(BM_Sinew_Skinning);
+// The same job capped at AVX2 + FMA (force_isa), so that one run shows what the widest level
+// gains over the one below it.
+void BM_Sinew_Skinning_AtAvx2(benchmark::State& state) {
+    if (!isa_available(Isa::avx2)) return state.SkipWithError("no AVX2 + FMA here");
+    force_isa(Isa::avx2);
+    BM_Sinew_Skinning(state);
+    force_isa(Isa::automatic);
+}
+BENCHMARK(BM_Sinew_Skinning_AtAvx2);
 
 // Keeps the console output and remembers each run's CPU time (the median when aggregates are
 // reported), so the ratios can be printed from the same run. CPU time, not wall time, so a
@@ -921,6 +931,7 @@ int main(int argc, char** argv) {
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     setup();
     if (!check_agreement() || !check_runtime_clips()) return 1;
+    std::printf("linear skinning runs at %s (active_isa())\n", isa_name(active_isa()));
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     std::printf("\nspeedup over the tutorial way (baseline time / sinew time):\n");
@@ -941,6 +952,7 @@ int main(int argc, char** argv) {
                         std::string("BM_Sinew_Stage_") + stage + "/" + n,
                         (std::string("  stage ") + stage + ", " + n + (n[1] ? " characters" : " character")).c_str());
     print_ratio(reporter, "BM_Baseline_Skinning", "BM_Sinew_Skinning", "skinning 10,000 vertices");
+    print_ratio(reporter, "BM_Baseline_Skinning", "BM_Sinew_Skinning_AtAvx2", "  skinning, capped at avx2");
     for (const char* variant : {"_PositionsOnly", "_Interleaved", "_Tangents", "8_PositionsOnly", "8", "8_Tangents"})
         print_ratio(reporter, std::string("BM_Baseline_Skinning") + variant, std::string("BM_Sinew_Skinning") + variant,
                     (std::string("  skinning") + variant).c_str());
