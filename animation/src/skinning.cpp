@@ -473,6 +473,63 @@ struct StridedIo {
     }
 };
 
+#if SINEW_HAVE_AVX512
+// A 16-vertex block of any layout, an element a lane by AVX-512 gathers and scatters (4 bytes
+// each, never past the element), where StridedIo's 128-bit rows would have to be moved into
+// 512-bit lanes one at a time: the lanes of a 16-float vector, 32-bit byte offsets k * stride
+// (the caller checks that 15 strides fit), the last vertex repeated past the end of the
+// streams and the repeats not stored. Not always_inline, like where_normal below.
+struct GatherIo16 {
+    const StridedIo& io;
+    __m512i lanes;      // min(k, rest - 1)
+    __mmask16 stored;   // k < rest
+
+    explicit SINEW_AVX512 GatherIo16(const StridedIo& strided)
+        : io(strided),
+          lanes(_mm512_min_epu32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                                 _mm512_set1_epi32(int(strided.rest - 1)))),
+          stored(__mmask16((1u << strided.rest) - 1)) {}
+
+    SINEW_AVX512 __m512i offsets(std::size_t stride) const { return _mm512_mullo_epi32(lanes, _mm512_set1_epi32(int(stride))); }
+    SINEW_AVX512 void gather(const unsigned char* base, std::size_t stride, f16* out, int n) const {
+        const __m512i o = offsets(stride);
+        for (int e = 0; e < n; ++e) out[e] = f16(_mm512_i32gather_ps(o, base + 4 * e, 1));
+    }
+    SINEW_AVX512 void scatter(unsigned char* base, std::size_t stride, const f16* in, int n) const {
+        const __m512i o = offsets(stride);
+        for (int e = 0; e < n; ++e) _mm512_mask_i32scatter_ps(base + 4 * e, stored, o, in[e], 1);
+    }
+
+    inline SINEW_AVX512 void load_positions(f16& x, f16& y, f16& z) const {
+        f16 r[3];
+        gather(io.pos, io.pos_stride, r, 3);
+        x = r[0], y = r[1], z = r[2];
+    }
+    inline SINEW_AVX512 void load_normals(f16& x, f16& y, f16& z) const {
+        f16 r[3];
+        gather(io.nrm, io.nrm_stride, r, 3);
+        x = r[0], y = r[1], z = r[2];
+    }
+    inline SINEW_AVX512 void load_tangents(f16& x, f16& y, f16& z, f16& w) const {
+        f16 r[4];
+        gather(io.tan, io.tan_stride, r, 4);
+        x = r[0], y = r[1], z = r[2], w = r[3];
+    }
+    inline SINEW_AVX512 void store_positions(const f16& x, const f16& y, const f16& z) const {
+        const f16 r[3] = {x, y, z};
+        scatter(io.out_p, io.out_p_stride, r, 3);
+    }
+    inline SINEW_AVX512 void store_normals(const f16& x, const f16& y, const f16& z) const {
+        const f16 r[3] = {x, y, z};
+        scatter(io.out_n, io.out_n_stride, r, 3);
+    }
+    inline SINEW_AVX512 void store_tangents(const f16& x, const f16& y, const f16& z, const f16& w) const {
+        const f16 r[4] = {x, y, z, w};
+        scatter(io.out_t, io.out_t_stride, r, 4);
+    }
+};
+#endif
+
 // x where len2 is a normal float, else 0; and the sign bit where x < 0. The 16-float versions
 // work with AVX-512's mask registers (GCC splits these vector comparisons of 16 floats into
 // one scalar comparison a lane).
@@ -933,8 +990,15 @@ SINEW_AVX512 void skin_linear16(const LinearArgs& a) {
             for (; v + 16 <= l.count; v += 16)
                 skin_block16<K, Normals, Tangents>(a.palette, a.last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
                                                    reinterpret_cast<const float*>(l.weights) + K * v, packed_io<Normals>(l, v));
+    // Gathers and scatters where 15 strides fit their 32-bit offsets.
+    constexpr std::size_t widest = std::size_t(INT32_MAX) / 16;
+    const bool gathers = l.pos_stride <= widest && l.out_p_stride <= widest && (!Normals || (l.nrm_stride <= widest && l.out_n_stride <= widest)) &&
+                         (!Tangents || (l.tan_stride <= widest && l.out_t_stride <= widest));
     skin_gathered<16, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const StridedIo& io) SINEW_AVX512 {
-        skin_block16<K, Normals, Tangents>(a.palette, a.last, s, w, io);
+        if (gathers)
+            skin_block16<K, Normals, Tangents>(a.palette, a.last, s, w, GatherIo16(io));
+        else
+            skin_block16<K, Normals, Tangents>(a.palette, a.last, s, w, io);
     });
 }
 #endif
