@@ -12,17 +12,25 @@
 #include <sinew/animation/skinning.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <random>
 #include <string>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 using namespace sinew::animation;
 
@@ -914,6 +922,74 @@ TEST(Skinning, AMirrorFlipsTheTangentHandedness) {
     expect_near(glm::vec3(out[0].tangent), {0, 1, 0});
     EXPECT_EQ(out[0].tangent.w, 1.0f);
 }
+
+#if defined(__linux__)
+// `bytes` that end where an inaccessible page starts: a read or write past them faults.
+class GuardedBytes {
+public:
+    explicit GuardedBytes(std::size_t bytes) : bytes_(bytes) {
+        const std::size_t page = std::size_t(sysconf(_SC_PAGESIZE));
+        mapped_ = (bytes + page - 1) / page * page + page;
+        base_ = static_cast<unsigned char*>(mmap(nullptr, mapped_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+        if (base_ == MAP_FAILED) throw std::runtime_error("mmap failed");
+        mprotect(base_ + mapped_ - page, page, PROT_NONE);
+    }
+    ~GuardedBytes() { munmap(base_, mapped_); }
+    GuardedBytes(const GuardedBytes&) = delete;
+    GuardedBytes& operator=(const GuardedBytes&) = delete;
+    template <class T>
+    T* end_aligned() const {  // bytes_ of T that end at the guard page
+        return reinterpret_cast<T*>(base_ + mapped_ - std::size_t(sysconf(_SC_PAGESIZE)) - bytes_);
+    }
+
+private:
+    std::size_t bytes_, mapped_;
+    unsigned char* base_;
+};
+
+// No path reads or writes past the last vertex's elements (a block's tail repeats the last
+// vertex): every stream, inputs and outputs, ends at an inaccessible page, packed and strided
+// (tangents), 1 to 8 influences, every level and every tail length of the widest block.
+TEST(Skinning, NoPathTouchesMemoryPastTheStreams) {
+    const SkinningCase c = random_skinning_case(40, 5);
+    for (Isa isa : isa_levels())
+    for (int k : {1, 4, 5, 8})
+    for (bool tangents : {false, true})
+    for (int n : {1, 2, 3, 5, 7, 9, 15, 16, 17, 23, 31, 33, 40}) {
+        force_isa(isa);
+        SCOPED_TRACE(testing::Message() << isa_name(isa) << " k=" << k << (tangents ? " tangents" : "") << " n=" << n);
+        const std::size_t vn = std::size_t(n), kn = std::size_t(k) * vn;
+        GuardedBytes slots(2 * kn), weights(4 * kn), pos(12 * vn), nrm(12 * vn), tan(16 * vn), out_p(12 * vn),
+            out_n(12 * vn), out_t(16 * vn);
+        SkinningStreams st;
+        st.vertex_count = vn;
+        st.influences = k;
+        st.joint_slots = slots.end_aligned<std::uint16_t>();
+        st.weights = weights.end_aligned<float>();
+        st.positions = pos.end_aligned<float>();
+        st.normals = nrm.end_aligned<float>();
+        st.out_positions = out_p.end_aligned<float>();
+        st.out_normals = out_n.end_aligned<float>();
+        if (tangents) {
+            st.tangents = tan.end_aligned<float>();
+            st.out_tangents = out_t.end_aligned<float>();
+        }
+        for (int v = 0; v < n; ++v) {
+            for (int i = 0; i < k; ++i) {
+                slots.end_aligned<std::uint16_t>()[k * v + i] = c.slots[v][i % 4];
+                weights.end_aligned<float>()[k * v + i] = c.weights[v][i % 4] * 4.0f / float(k < 4 ? 4 : 8);
+            }
+            std::memcpy(pos.end_aligned<float>() + 3 * v, &c.positions[v], 12);
+            std::memcpy(nrm.end_aligned<float>() + 3 * v, &c.normals[v], 12);
+            const glm::vec4 t(glm::normalize(glm::cross(c.normals[v], glm::vec3(0.3f, 1.0f, 0.2f))), 1.0f);
+            std::memcpy(tan.end_aligned<float>() + 4 * v, &t, 16);
+        }
+        ASSERT_TRUE((SkinningJob{SkinningMethod::linear, c.palette, {}, {}, {}, {}, {}, {}, {}, st}.run()));
+        for (int v = 0; v < n; ++v) EXPECT_NEAR(glm::length(glm::make_vec3(out_n.end_aligned<float>() + 3 * v)), 1.0f, 1e-5f) << v;
+    }
+    force_isa(Isa::automatic);
+}
+#endif
 
 TEST(Skinning, BadStreamsAreOneClearError) {
     std::vector<glm::mat4> palette{glm::mat4(1.0f)};
