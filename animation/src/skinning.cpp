@@ -530,9 +530,10 @@ struct GatherIo16 {
 };
 #endif
 
-// x where len2 is a normal float, else 0; and the sign bit where x < 0. The 16-float versions
-// work with AVX-512's mask registers (GCC splits these vector comparisons of 16 floats into
-// one scalar comparison a lane).
+// x where len2 is a normal float, else 0; and x with its sign flipped where d < 0. The
+// 16-float versions work with AVX-512's mask registers (GCC splits these vector comparisons
+// of 16 floats into one scalar comparison a lane); for len2 >= 0 or NaN, "not normal" is one
+// classification (zero, denormal, infinite or NaN).
 template <class V>
 SINEW_INLINE V where_normal(const V& len2, const V& x) {
     using I = decltype(len2 < len2);
@@ -540,20 +541,18 @@ SINEW_INLINE V where_normal(const V& len2, const V& x) {
     return V(normal & I(x));
 }
 template <class V>
-SINEW_INLINE auto sign_where_negative(const V& x) {
-    using I = decltype(x < x);
-    return I(x < V{}) & (I{} + INT32_MIN);
+SINEW_INLINE V flip_where_negative(const V& d, const V& x) {
+    using I = decltype(d < d);
+    return V(I(x) ^ (I(d < V{}) & (I{} + INT32_MIN)));
 }
 #if SINEW_HAVE_AVX512
 // (Not always_inline: the generic callers have no AVX-512 target of their own; GCC inlines
 // these into the AVX-512 functions those callers are inlined into.)
 inline SINEW_AVX512 f16 where_normal(const f16& len2, const f16& x) {
-    const __mmask16 normal = _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(len2, _mm512_set1_ps(FLT_MIN), _CMP_GE_OQ), len2,
-                                                     _mm512_set1_ps(FLT_MAX), _CMP_LE_OQ);
-    return f16(_mm512_maskz_mov_ps(normal, x));
+    return f16(_mm512_maskz_mov_ps(__mmask16(~_mm512_fpclass_ps_mask(len2, 0xBF)), x));
 }
-inline SINEW_AVX512 i16 sign_where_negative(const f16& x) {
-    return i16(_mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_LT_OQ), _mm512_set1_epi32(INT32_MIN)));
+inline SINEW_AVX512 f16 flip_where_negative(const f16& d, const f16& x) {
+    return f16(_mm512_mask_xor_ps(x, _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_LT_OQ), x, _mm512_set1_ps(-0.0f)));
 }
 #endif
 
@@ -593,8 +592,7 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate est
         const V det = madd(ax, ux, madd(ay, uy, prod(az, uz)));
         const V len2 = madd(rx, rx, madd(ry, ry, prod(rz, rz)));
         // A mirrored blend (det < 0) flips the cofactor's normal: flip it back.
-        const I mirrored = sign_where_negative(det);
-        const V scale = V(I(unit_scale(len2, estimate)) ^ mirrored);
+        const V scale = flip_where_negative(det, unit_scale(len2, estimate));
         io.store_normals(rx * scale, ry * scale, rz * scale);
         if constexpr (Tangents) {
             // Like positions (the blended 3x3), normalised. The skinned frame stays
@@ -604,7 +602,7 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate est
             const V sy = madd(bx, tx, madd(by, ty, prod(bz, tz)));
             const V sz = madd(cx, tx, madd(cy, ty, prod(cz, tz)));
             const V tscale = unit_scale(madd(sx, sx, madd(sy, sy, prod(sz, sz))), estimate);
-            io.store_tangents(sx * tscale, sy * tscale, sz * tscale, V(I(tw) ^ mirrored));
+            io.store_tangents(sx * tscale, sy * tscale, sz * tscale, flip_where_negative(det, tw));
         }
     }
     io.store_positions(qx, qy, qz);
@@ -984,11 +982,13 @@ SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
 template <int K, bool Normals, bool Tangents>
 SINEW_AVX512 void skin_linear16(const LinearArgs& a) {
     const Layout l = a.l;
+    const float* pal = a.palette;  // (locals: the output stores could alias `a`)
+    const std::uint32_t last = a.last;
     std::size_t v = 0;
     if constexpr (!Tangents)  // (tangents are never packed)
         if (packed(l, K))
             for (; v + 16 <= l.count; v += 16)
-                skin_block16<K, Normals, Tangents>(a.palette, a.last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
+                skin_block16<K, Normals, Tangents>(pal, last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
                                                    reinterpret_cast<const float*>(l.weights) + K * v, packed_io<Normals>(l, v));
     // Gathers and scatters where 15 strides fit their 32-bit offsets.
     constexpr std::size_t widest = std::size_t(INT32_MAX) / 16;
@@ -996,9 +996,9 @@ SINEW_AVX512 void skin_linear16(const LinearArgs& a) {
                          (!Tangents || (l.tan_stride <= widest && l.out_t_stride <= widest));
     skin_gathered<16, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const StridedIo& io) SINEW_AVX512 {
         if (gathers)
-            skin_block16<K, Normals, Tangents>(a.palette, a.last, s, w, GatherIo16(io));
+            skin_block16<K, Normals, Tangents>(pal, last, s, w, GatherIo16(io));
         else
-            skin_block16<K, Normals, Tangents>(a.palette, a.last, s, w, io);
+            skin_block16<K, Normals, Tangents>(pal, last, s, w, io);
     });
 }
 #endif
