@@ -125,7 +125,6 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 #define SINEW_HAVE_AVX512 1
 #define SINEW_AVX512 __attribute__((target("arch=x86-64-v4")))
 typedef float f16 __attribute__((vector_size(64)));  // 16 floats (not half floats)
-typedef std::int32_t i16 __attribute__((vector_size(64)));
 #else
 #define SINEW_HAVE_AVX512 0
 #endif
@@ -565,7 +564,7 @@ SINEW_INLINE V unit_scale(const V& len2, Estimate estimate) {
 
 // Position, unit normal and unit tangent from the blended matrices e[row][column], one vertex
 // per lane. estimate(x) is the instruction set's estimate of 1 / sqrt(x).
-template <bool Normals, bool Tangents, class V, class I, class Io, class Estimate>
+template <bool Normals, bool Tangents, class V, class Io, class Estimate>
 SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate estimate) {
     static_assert(Normals || !Tangents);
     V px, py, pz;
@@ -670,7 +669,7 @@ SINEW_INLINE void skin_block4(const float* pal, std::uint32_t last, const std::u
 #pragma GCC unroll 4
     for (int c = 0; c < 4; ++c)
         transpose3(blended[0][c], blended[1][c], blended[2][c], blended[3][c], e[0][c], e[1][c], e[2][c]);
-    transform_block<Normals, Tangents, f4, i4>(e, io, rsqrt_estimate4);
+    transform_block<Normals, Tangents, f4>(e, io, rsqrt_estimate4);
 }
 
 #if SINEW_HAVE_AVX2
@@ -721,7 +720,7 @@ SINEW_INLINE SINEW_AVX2 void blend_block8(const float* pal, std::uint32_t last, 
 
 template <bool Normals, bool Tangents, class Io>
 SINEW_INLINE SINEW_AVX2 void transform_block8(const f8 (&e)[3][4], const Io& io) {
-    transform_block<Normals, Tangents, f8, i8>(e, io, [](const f8& x) SINEW_AVX2 { return f8(_mm256_rsqrt_ps(x)); });
+    transform_block<Normals, Tangents, f8>(e, io, [](const f8& x) SINEW_AVX2 { return f8(_mm256_rsqrt_ps(x)); });
 }
 
 template <int K, bool Normals, bool Tangents, class Io>
@@ -734,14 +733,9 @@ SINEW_INLINE SINEW_AVX2 void skin_block8(const float* pal, std::uint32_t last, c
 #endif
 
 #if SINEW_HAVE_AVX512
-// The blended matrices e[row][column] of 16 vertices, one a lane. Each vertex's matrix is
-// blended whole in one 16-float vector (one multiply a slot: the column-pair halves of the
-// 8-vertex block would take two); each group of 4 is transposed within 128-bit lanes
-// (shufps, as the other blocks do), which leaves a row of the 4 vertices' columns c in lane
-// c, and the 4 groups' rows are then transposed lane by lane (two 2x2 steps of 256- and of
-// 128-bit halves).
 // Byte offsets min(slot, last) * 64 of a block's 16 * K slots, in order: 16 at a time widened
-// to 32 bits (one instruction), clamped and shifted.
+// to 32 bits (one instruction), clamped and shifted, and stored 32 bytes at a time (stored 64
+// bytes at a time and read back 4 at a time, the block measured 15% slower: store forwarding).
 template <int K>
 SINEW_INLINE SINEW_AVX512 void matrix_offsets16(const std::uint16_t* slots, std::uint32_t last, std::uint32_t* offsets) {
     const __m512i limit = _mm512_set1_epi32(int(std::min<std::uint32_t>(last, 0xFFFF)));
@@ -754,6 +748,12 @@ SINEW_INLINE SINEW_AVX512 void matrix_offsets16(const std::uint16_t* slots, std:
     }
 }
 
+// The blended matrices e[row][column] of 16 vertices, one a lane. Each vertex's matrix is
+// blended whole in one 16-float vector (one multiply a slot: the column-pair halves of the
+// 8-vertex block would take two); each group of 4 is transposed within 128-bit lanes
+// (shufps, as the other blocks do), which leaves a row of the 4 vertices' columns c in lane
+// c, and the 4 groups' rows are then transposed lane by lane (two 2x2 steps of 256- and of
+// 128-bit halves).
 template <int K>
 SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32_t* offsets, const float* weights,
                                              f16 (&e)[3][4]) {
@@ -790,7 +790,7 @@ SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32
 
 template <bool Normals, bool Tangents, class Io>
 SINEW_INLINE SINEW_AVX512 void transform_block16(const f16 (&e)[3][4], const Io& io) {
-    transform_block<Normals, Tangents, f16, i16>(e, io, [](const f16& x) SINEW_AVX512 { return f16(_mm512_rsqrt14_ps(x)); });
+    transform_block<Normals, Tangents, f16>(e, io, [](const f16& x) SINEW_AVX512 { return f16(_mm512_rsqrt14_ps(x)); });
 }
 
 template <int K, bool Normals, bool Tangents, class Io>
