@@ -13,11 +13,15 @@
 #if defined(__x86_64__) || defined(__i386__)
 // GCC 12's AVX-512 headers start some intrinsics from an undefined vector (x = x) and then
 // warn, after inlining, at those lines: silenced for the headers' lines alone.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #endif
 
 namespace sinew::animation {
