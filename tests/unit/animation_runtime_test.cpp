@@ -19,11 +19,11 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
-#include <stdexcept>
 #include <cstring>
 #include <limits>
 #include <new>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
