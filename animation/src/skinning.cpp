@@ -8,9 +8,20 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #if defined(__x86_64__) || defined(__i386__)
+// GCC 12's AVX-512 headers start some intrinsics from an undefined vector (x = x) and then
+// warn, after inlining, at those lines: silenced for the headers' lines alone.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #endif
 
 namespace sinew::animation {
@@ -86,14 +97,15 @@ DualQuat dual_quat_from_rows(const AffineRows& r) {
 
 namespace {
 
-// ---- linear blend, a block of 4 or 8 vertices at a time ----
+// ---- linear blend, a block of 4, 8 or 16 vertices at a time ----
 //
-// Each vertex blends its palette matrices column by column (two 8-float halves, c0|c1 and
-// c2|c3, with AVX2; four 4-float columns on the baseline); the blended matrices of a block are
-// then transposed so that the position, the cofactor and the normalisation run one vertex per
-// lane: no horizontal sums, no divide, one reciprocal square root estimate and a Newton step
-// a block. 4 vertices a block with the build's baseline (SSE2 on x86-64), 8 with AVX2 + FMA
-// where the CPU has them, chosen at run time, so one binary serves both. The block is bound by
+// Each vertex blends its palette matrices column by column (the whole matrix in one 16-float
+// vector with AVX-512, two 8-float halves, c0|c1 and c2|c3, with AVX2; four 4-float columns
+// on the baseline); the blended matrices of a block are then transposed so that the position,
+// the cofactor and the normalisation run one vertex per lane: no horizontal sums, no divide,
+// one reciprocal square root estimate and a Newton step a block. 4 vertices a block with the
+// build's baseline (SSE2 on x86-64), 8 with AVX2 + FMA, 16 with AVX-512, chosen at run time
+// (active_isa()), so one binary serves all three. The block is bound by
 // shuffles and multiplies rather than by memory, so every in-lane shuffle is a shufps: on
 // current Intel cores it issues on two ports where unpcklps, movlhps and vpermilps issue on
 // one (docs/DESIGN.md has the measurements).
@@ -112,6 +124,13 @@ typedef std::int32_t i8 __attribute__((vector_size(32)));
 #pragma GCC diagnostic ignored "-Wpsabi"
 #else
 #define SINEW_HAVE_AVX2 0
+#endif
+#if SINEW_HAVE_AVX2 && !defined(SINEW_NO_AVX512)
+#define SINEW_HAVE_AVX512 1
+#define SINEW_AVX512 __attribute__((target("arch=x86-64-v4")))
+typedef float f16 __attribute__((vector_size(64)));  // 16 floats (not half floats)
+#else
+#define SINEW_HAVE_AVX512 0
 #endif
 
 // (a[i], a[j], b[k], b[l]) in each 128-bit lane, what shufps does. The selections used here
@@ -135,6 +154,19 @@ SINEW_INLINE f8 join(const f4& lo, const f4& hi) { return __builtin_shufflevecto
 SINEW_INLINE f8 low_lanes(const f8& a, const f8& b) { return __builtin_shufflevector(a, b, 0, 1, 2, 3, 8, 9, 10, 11); }
 SINEW_INLINE f8 high_lanes(const f8& a, const f8& b) { return __builtin_shufflevector(a, b, 4, 5, 6, 7, 12, 13, 14, 15); }
 #endif
+#if SINEW_HAVE_AVX512
+template <int i, int j, int k, int l>
+SINEW_INLINE f16 shufps(const f16& a, const f16& b) {
+    return __builtin_shufflevector(a, b, i, j, 16 + k, 16 + l, 4 + i, 4 + j, 20 + k, 20 + l, 8 + i, 8 + j, 24 + k, 24 + l,
+                                   12 + i, 12 + j, 28 + k, 28 + l);
+}
+SINEW_INLINE f16 load16(const float* p) {
+    f16 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+SINEW_INLINE void store16(float* p, const f16& v) { std::memcpy(p, &v, sizeof v); }
+#endif
 
 // a * b + c, a * b - c and c - a * b: one fused instruction each in the AVX2 + FMA functions
 // (GCC contracts them there), two on the baseline. Contraction fuses a product into the sum
@@ -155,6 +187,9 @@ SINEW_INLINE f4 prod(const f4& a, const f4& b) {
 }
 #if SINEW_HAVE_AVX2
 SINEW_INLINE f8 prod(const f8& a, const f8& b) { return a * b + f8{}; }
+#endif
+#if SINEW_HAVE_AVX512
+SINEW_INLINE f16 prod(const f16& a, const f16& b) { return a * b + f16{}; }
 #endif
 template <class V>
 SINEW_INLINE V msub(const V& a, const V& b, const V& c) {
@@ -240,6 +275,37 @@ SINEW_INLINE void store_xyz(float* p, const f8& x, const f8& y, const f8& z) {
     std::memcpy(p + 20, reinterpret_cast<const float*>(&c) + 4, sizeof(f4));
 }
 #endif
+#if SINEW_HAVE_AVX512
+// 16 vertices, in order, one a lane: 48 packed floats as three 16-float vectors, each lane of
+// x, y and z picked from them by two two-source permutes (vpermt2ps), and back the same way.
+// Element e of vertex v is float 3 v + e: the first permute takes the floats below 32 from
+// the first two vectors, the second the rest from the third.
+template <int e, std::size_t... v>
+SINEW_INLINE f16 packed_element(const f16& a, const f16& b, const f16& c, std::index_sequence<v...>) {
+    const f16 ab = __builtin_shufflevector(a, b, (3 * int(v) + e < 32 ? 3 * int(v) + e : 0)...);
+    return __builtin_shufflevector(ab, c, (3 * int(v) + e < 32 ? int(v) : 3 * int(v) + e - 16)...);
+}
+// Floats 16 o .. 16 o + 15 of the packed 48, float f being element f % 3 of vertex f / 3.
+template <int o, std::size_t... i>
+SINEW_INLINE f16 packed_part(const f16& x, const f16& y, const f16& z, std::index_sequence<i...>) {
+    const f16 xy = __builtin_shufflevector(
+        x, y, ((16 * o + int(i)) % 3 == 0 ? (16 * o + int(i)) / 3 : (16 * o + int(i)) % 3 == 1 ? 16 + (16 * o + int(i)) / 3 : 0)...);
+    return __builtin_shufflevector(xy, z, ((16 * o + int(i)) % 3 == 2 ? 16 + (16 * o + int(i)) / 3 : int(i))...);
+}
+SINEW_INLINE void load_xyz(const float* p, f16& x, f16& y, f16& z) {
+    const f16 a = load16(p), b = load16(p + 16), c = load16(p + 32);
+    constexpr auto lanes = std::make_index_sequence<16>();
+    x = packed_element<0>(a, b, c, lanes);
+    y = packed_element<1>(a, b, c, lanes);
+    z = packed_element<2>(a, b, c, lanes);
+}
+SINEW_INLINE void store_xyz(float* p, const f16& x, const f16& y, const f16& z) {
+    constexpr auto lanes = std::make_index_sequence<16>();
+    store16(p, packed_part<0>(x, y, z, lanes));
+    store16(p + 16, packed_part<1>(x, y, z, lanes));
+    store16(p + 32, packed_part<2>(x, y, z, lanes));
+}
+#endif
 
 // One block's vertex data, packed: 3 floats a position and a normal, read and written in place
 // with vector loads and stores. Normals are null when not skinned (no tangents: those take the
@@ -306,6 +372,22 @@ SINEW_INLINE f4 group(const f8& v, int q) {
 SINEW_INLINE void ungroup(f8& v, const f4& part, int q) {
     const f8 wide = __builtin_shufflevector(part, part, 0, 1, 2, 3, 0, 1, 2, 3);
     v = q == 0 ? wide : __builtin_shufflevector(v, wide, 0, 1, 2, 3, 12, 13, 14, 15);
+}
+#endif
+#if SINEW_HAVE_AVX512
+// vextractf32x4 and vinsertf32x4 (GCC lowers the same selections written as shuffles to a
+// store and a reload); not always_inline, like where_normal below.
+inline SINEW_AVX512 f4 group(const f16& v, int q) {
+    return q == 0   ? f4(_mm512_castps512_ps128(v))
+           : q == 1 ? f4(_mm512_extractf32x4_ps(v, 1))
+           : q == 2 ? f4(_mm512_extractf32x4_ps(v, 2))
+                    : f4(_mm512_extractf32x4_ps(v, 3));
+}
+inline SINEW_AVX512 void ungroup(f16& v, const f4& part, int q) {
+    v = q == 0   ? f16(_mm512_castps128_ps512(part))
+        : q == 1 ? f16(_mm512_insertf32x4(v, part, 1))
+        : q == 2 ? f16(_mm512_insertf32x4(v, part, 2))
+                 : f16(_mm512_insertf32x4(v, part, 3));
 }
 #endif
 
@@ -394,17 +476,99 @@ struct StridedIo {
     }
 };
 
+#if SINEW_HAVE_AVX512
+// A 16-vertex block of any layout, an element a lane by AVX-512 gathers and scatters (4 bytes
+// each, never past the element), where StridedIo's 128-bit rows would have to be moved into
+// 512-bit lanes one at a time: the lanes of a 16-float vector, 32-bit byte offsets k * stride
+// (the caller checks that 15 strides fit), the last vertex repeated past the end of the
+// streams and the repeats not stored. Not always_inline, like where_normal below.
+struct GatherIo16 {
+    const StridedIo& io;
+    __m512i lanes;      // min(k, rest - 1)
+    __mmask16 stored;   // k < rest
+
+    explicit SINEW_AVX512 GatherIo16(const StridedIo& strided)
+        : io(strided),
+          lanes(_mm512_min_epu32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                                 _mm512_set1_epi32(int(strided.rest - 1)))),
+          stored(__mmask16((1u << strided.rest) - 1)) {}
+
+    SINEW_AVX512 __m512i offsets(std::size_t stride) const { return _mm512_mullo_epi32(lanes, _mm512_set1_epi32(int(stride))); }
+    SINEW_AVX512 void gather(const unsigned char* base, std::size_t stride, f16* out, int n) const {
+        const __m512i o = offsets(stride);
+        for (int e = 0; e < n; ++e) out[e] = f16(_mm512_i32gather_ps(o, base + 4 * e, 1));
+    }
+    SINEW_AVX512 void scatter(unsigned char* base, std::size_t stride, const f16* in, int n) const {
+        const __m512i o = offsets(stride);
+        for (int e = 0; e < n; ++e) _mm512_mask_i32scatter_ps(base + 4 * e, stored, o, in[e], 1);
+    }
+
+    inline SINEW_AVX512 void load_positions(f16& x, f16& y, f16& z) const {
+        f16 r[3];
+        gather(io.pos, io.pos_stride, r, 3);
+        x = r[0], y = r[1], z = r[2];
+    }
+    inline SINEW_AVX512 void load_normals(f16& x, f16& y, f16& z) const {
+        f16 r[3];
+        gather(io.nrm, io.nrm_stride, r, 3);
+        x = r[0], y = r[1], z = r[2];
+    }
+    inline SINEW_AVX512 void load_tangents(f16& x, f16& y, f16& z, f16& w) const {
+        f16 r[4];
+        gather(io.tan, io.tan_stride, r, 4);
+        x = r[0], y = r[1], z = r[2], w = r[3];
+    }
+    inline SINEW_AVX512 void store_positions(const f16& x, const f16& y, const f16& z) const {
+        const f16 r[3] = {x, y, z};
+        scatter(io.out_p, io.out_p_stride, r, 3);
+    }
+    inline SINEW_AVX512 void store_normals(const f16& x, const f16& y, const f16& z) const {
+        const f16 r[3] = {x, y, z};
+        scatter(io.out_n, io.out_n_stride, r, 3);
+    }
+    inline SINEW_AVX512 void store_tangents(const f16& x, const f16& y, const f16& z, const f16& w) const {
+        const f16 r[4] = {x, y, z, w};
+        scatter(io.out_t, io.out_t_stride, r, 4);
+    }
+};
+#endif
+
+// x where len2 is a normal float, else 0; and x with its sign flipped where d < 0. The
+// 16-float versions work with AVX-512's mask registers (GCC splits these vector comparisons
+// of 16 floats into one scalar comparison a lane); for len2 >= 0 or NaN, "not normal" is one
+// classification (zero, denormal, infinite or NaN).
+template <class V>
+SINEW_INLINE V where_normal(const V& len2, const V& x) {
+    using I = decltype(len2 < len2);
+    const I normal = I(len2 >= V{} + FLT_MIN) & I(len2 <= V{} + FLT_MAX);
+    return V(normal & I(x));
+}
+template <class V>
+SINEW_INLINE V flip_where_negative(const V& d, const V& x) {
+    using I = decltype(d < d);
+    return V(I(x) ^ (I(d < V{}) & (I{} + INT32_MIN)));
+}
+#if SINEW_HAVE_AVX512
+// (Not always_inline: the generic callers have no AVX-512 target of their own; GCC inlines
+// these into the AVX-512 functions those callers are inlined into.)
+inline SINEW_AVX512 f16 where_normal(const f16& len2, const f16& x) {
+    return f16(_mm512_maskz_mov_ps(__mmask16(~_mm512_fpclass_ps_mask(len2, 0xBF)), x));
+}
+inline SINEW_AVX512 f16 flip_where_negative(const f16& d, const f16& x) {
+    return f16(_mm512_mask_xor_ps(x, _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_LT_OQ), x, _mm512_set1_ps(-0.0f)));
+}
+#endif
+
 // x * s, where s is 1 / |x| lane by lane, or 0 where |x|^2 = len2 is not a normal float (a
 // zero or NaN vector, or one too short or too long to normalise in floats).
-template <class V, class I, class Estimate>
+template <class V, class Estimate>
 SINEW_INLINE V unit_scale(const V& len2, Estimate estimate) {
-    const I normal = I(len2 >= V{} + FLT_MIN) & I(len2 <= V{} + FLT_MAX);
-    return V(normal & I(rsqrt(len2, estimate)));
+    return where_normal(len2, rsqrt(len2, estimate));
 }
 
 // Position, unit normal and unit tangent from the blended matrices e[row][column], one vertex
 // per lane. estimate(x) is the instruction set's estimate of 1 / sqrt(x).
-template <bool Normals, bool Tangents, class V, class I, class Io, class Estimate>
+template <bool Normals, bool Tangents, class V, class Io, class Estimate>
 SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate estimate) {
     static_assert(Normals || !Tangents);
     V px, py, pz;
@@ -431,8 +595,7 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate est
         const V det = madd(ax, ux, madd(ay, uy, prod(az, uz)));
         const V len2 = madd(rx, rx, madd(ry, ry, prod(rz, rz)));
         // A mirrored blend (det < 0) flips the cofactor's normal: flip it back.
-        const I mirrored = I(det < V{}) & (I{} + INT32_MIN);  // the sign bit where det < 0
-        const V scale = V(I(unit_scale<V, I>(len2, estimate)) ^ mirrored);
+        const V scale = flip_where_negative(det, unit_scale(len2, estimate));
         io.store_normals(rx * scale, ry * scale, rz * scale);
         if constexpr (Tangents) {
             // Like positions (the blended 3x3), normalised. The skinned frame stays
@@ -441,8 +604,8 @@ SINEW_INLINE void transform_block(const V (&e)[3][4], const Io& io, Estimate est
             const V sx = madd(ax, tx, madd(ay, ty, prod(az, tz)));
             const V sy = madd(bx, tx, madd(by, ty, prod(bz, tz)));
             const V sz = madd(cx, tx, madd(cy, ty, prod(cz, tz)));
-            const V tscale = unit_scale<V, I>(madd(sx, sx, madd(sy, sy, prod(sz, sz))), estimate);
-            io.store_tangents(sx * tscale, sy * tscale, sz * tscale, V(I(tw) ^ mirrored));
+            const V tscale = unit_scale(madd(sx, sx, madd(sy, sy, prod(sz, sz))), estimate);
+            io.store_tangents(sx * tscale, sy * tscale, sz * tscale, flip_where_negative(det, tw));
         }
     }
     io.store_positions(qx, qy, qz);
@@ -510,7 +673,7 @@ SINEW_INLINE void skin_block4(const float* pal, std::uint32_t last, const std::u
 #pragma GCC unroll 4
     for (int c = 0; c < 4; ++c)
         transpose3(blended[0][c], blended[1][c], blended[2][c], blended[3][c], e[0][c], e[1][c], e[2][c]);
-    transform_block<Normals, Tangents, f4, i4>(e, io, rsqrt_estimate4);
+    transform_block<Normals, Tangents, f4>(e, io, rsqrt_estimate4);
 }
 
 #if SINEW_HAVE_AVX2
@@ -561,7 +724,7 @@ SINEW_INLINE SINEW_AVX2 void blend_block8(const float* pal, std::uint32_t last, 
 
 template <bool Normals, bool Tangents, class Io>
 SINEW_INLINE SINEW_AVX2 void transform_block8(const f8 (&e)[3][4], const Io& io) {
-    transform_block<Normals, Tangents, f8, i8>(e, io, [](const f8& x) SINEW_AVX2 { return f8(_mm256_rsqrt_ps(x)); });
+    transform_block<Normals, Tangents, f8>(e, io, [](const f8& x) SINEW_AVX2 { return f8(_mm256_rsqrt_ps(x)); });
 }
 
 template <int K, bool Normals, bool Tangents, class Io>
@@ -570,6 +733,78 @@ SINEW_INLINE SINEW_AVX2 void skin_block8(const float* pal, std::uint32_t last, c
     f8 e[3][4];
     blend_block8<K>(pal, last, slots, weights, e);
     transform_block8<Normals, Tangents>(e, io);
+}
+#endif
+
+#if SINEW_HAVE_AVX512
+// Byte offsets min(slot, last) * 64 of a block's 16 * K slots, in order: 16 at a time widened
+// to 32 bits (one instruction), clamped and shifted, and stored 32 bytes at a time (stored 64
+// bytes at a time and read back 4 at a time, the block measured 15% slower: store forwarding).
+template <int K>
+SINEW_INLINE SINEW_AVX512 void matrix_offsets16(const std::uint16_t* slots, std::uint32_t last, std::uint32_t* offsets) {
+    const __m512i limit = _mm512_set1_epi32(int(std::min<std::uint32_t>(last, 0xFFFF)));
+#pragma GCC unroll 8
+    for (int q = 0; q < K; ++q) {
+        const __m512i s = _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(slots + 16 * q)));
+        const __m512i o = _mm512_slli_epi32(_mm512_min_epu32(s, limit), 6);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets + 16 * q), _mm512_castsi512_si256(o));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets + 16 * q + 8), _mm512_extracti64x4_epi64(o, 1));
+    }
+}
+
+// The blended matrices e[row][column] of 16 vertices, one a lane. Each vertex's matrix is
+// blended whole in one 16-float vector (one multiply a slot: the column-pair halves of the
+// 8-vertex block would take two); each group of 4 is transposed within 128-bit lanes
+// (shufps, as the other blocks do), which leaves a row of the 4 vertices' columns c in lane
+// c, and the 4 groups' rows are then transposed lane by lane (two 2x2 steps of 256- and of
+// 128-bit halves).
+template <int K>
+SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32_t* offsets, const float* weights,
+                                             f16 (&e)[3][4]) {
+    const auto matrix = [&](int j) { return reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(pal) + offsets[j]); };
+    f16 t[4][3];  // [group][row]; lane 4 c + k: column c of vertex 4 group + k
+#pragma GCC unroll 4
+    for (int g = 0; g < 4; ++g) {
+        f16 blended[4];
+#pragma GCC unroll 4
+        for (int k = 0; k < 4; ++k) {
+            const int j0 = K * (4 * g + k);
+            f16 m = prod(load16(matrix(j0)), f16(_mm512_set1_ps(weights[j0])));
+#pragma GCC unroll 8
+            for (int i = 1; i < K; ++i) m = madd(load16(matrix(j0 + i)), f16(_mm512_set1_ps(weights[j0 + i])), m);
+            blended[k] = m;
+        }
+        transpose3(blended[0], blended[1], blended[2], blended[3], t[g][0], t[g][1], t[g][2]);
+    }
+#pragma GCC unroll 3
+    for (int row = 0; row < 3; ++row) {
+        const f16 &a = t[0][row], &b = t[1][row], &c = t[2][row], &d = t[3][row];
+        // 256-bit halves: (a0 a1 b0 b1), (a2 a3 b2 b3), and the same of c, d.
+        const f16 ab01 = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        const f16 ab23 = __builtin_shufflevector(a, b, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+        const f16 cd01 = __builtin_shufflevector(c, d, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        const f16 cd23 = __builtin_shufflevector(c, d, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+        // 128-bit lanes: (a0 b0 c0 d0) and so on.
+        e[row][0] = __builtin_shufflevector(ab01, cd01, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+        e[row][1] = __builtin_shufflevector(ab01, cd01, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
+        e[row][2] = __builtin_shufflevector(ab23, cd23, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+        e[row][3] = __builtin_shufflevector(ab23, cd23, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
+    }
+}
+
+template <bool Normals, bool Tangents, class Io>
+SINEW_INLINE SINEW_AVX512 void transform_block16(const f16 (&e)[3][4], const Io& io) {
+    transform_block<Normals, Tangents, f16>(e, io, [](const f16& x) SINEW_AVX512 { return f16(_mm512_rsqrt14_ps(x)); });
+}
+
+template <int K, bool Normals, bool Tangents, class Io>
+SINEW_INLINE SINEW_AVX512 void skin_block16(const float* pal, std::uint32_t last, const std::uint16_t* slots,
+                                          const float* weights, const Io& io) {
+    f16 e[3][4];
+    alignas(64) std::uint32_t offsets[16 * K];
+    matrix_offsets16<K>(slots, last, offsets);
+    blend_block16<K>(pal, opaque(offsets), weights, e);
+    transform_block16<Normals, Tangents>(e, io);
 }
 #endif
 
@@ -747,12 +982,42 @@ SINEW_AVX2 void skin_linear8(const LinearArgs& a) {
 }
 #endif
 
+#if SINEW_HAVE_AVX512
+template <int K, bool Normals, bool Tangents>
+SINEW_AVX512 void skin_linear16(const LinearArgs& a) {
+    const Layout l = a.l;
+    const float* pal = a.palette;  // (locals: the output stores could alias `a`)
+    const std::uint32_t last = a.last;
+    std::size_t v = 0;
+    if constexpr (!Tangents)  // (tangents are never packed)
+        if (packed(l, K))
+            for (; v + 16 <= l.count; v += 16)
+                skin_block16<K, Normals, Tangents>(pal, last, reinterpret_cast<const std::uint16_t*>(l.slots) + K * v,
+                                                   reinterpret_cast<const float*>(l.weights) + K * v, packed_io<Normals>(l, v));
+    // Gathers and scatters where 15 strides fit their 32-bit offsets.
+    constexpr std::size_t widest = std::size_t(INT32_MAX) / 16;
+    const bool gathers = l.pos_stride <= widest && l.out_p_stride <= widest && (!Normals || (l.nrm_stride <= widest && l.out_n_stride <= widest)) &&
+                         (!Tangents || (l.tan_stride <= widest && l.out_t_stride <= widest));
+    skin_gathered<16, K, Normals, Tangents>(a, v, [&](const std::uint16_t* s, const float* w, const StridedIo& io) SINEW_AVX512 {
+        if (gathers)
+            skin_block16<K, Normals, Tangents>(pal, last, s, w, GatherIo16(io));
+        else
+            skin_block16<K, Normals, Tangents>(pal, last, s, w, io);
+    });
+}
+#endif
+
 template <int K, bool Normals, bool Tangents>
 void skin_linear_dispatch(const LinearArgs& a) {
-#if SINEW_HAVE_AVX2
-    if (avx2_fma_active()) return skin_linear8<K, Normals, Tangents>(a);
+    switch (active_isa()) {
+#if SINEW_HAVE_AVX512
+        case Isa::avx512: return skin_linear16<K, Normals, Tangents>(a);
 #endif
-    skin_linear4<K, Normals, Tangents>(a);
+#if SINEW_HAVE_AVX2
+        case Isa::avx2: return skin_linear8<K, Normals, Tangents>(a);
+#endif
+        default: return skin_linear4<K, Normals, Tangents>(a);
+    }
 }
 
 template <int K>

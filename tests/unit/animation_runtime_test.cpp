@@ -12,16 +12,25 @@
 #include <sinew/animation/skinning.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 using namespace sinew::animation;
 
@@ -447,8 +456,36 @@ TEST(Skinning, DualQuaternionsKeepVolumeWhereLinearCollapses) {
     EXPECT_NEAR(glm::length(dq[0]), 1.0f, 1e-4f);
 }
 
-// The linear job runs in blocks of 4 or 8 vertices (the tail padded); every size, with and
-// without normals, in place or not, must match a vertex-at-a-time reference.
+// The levels the CPU has (baseline, then AVX2 + FMA and AVX-512 where it has them): the
+// skinning tests run each forced, so that every path is covered on a machine that would pick
+// only the best.
+std::vector<Isa> isa_levels() {
+    std::vector<Isa> levels;
+    for (Isa isa : {Isa::baseline, Isa::avx2, Isa::avx512})
+        if (isa_available(isa)) levels.push_back(isa);
+    return levels;
+}
+
+// Forcing caps the level: the best the CPU has at or below the one forced.
+TEST(Isa, ForcingCapsTheLevelAtWhatTheCpuHas) {
+    const Isa best = isa_available(Isa::avx512) ? Isa::avx512 : isa_available(Isa::avx2) ? Isa::avx2 : Isa::baseline;
+    EXPECT_TRUE(isa_available(Isa::baseline));
+    EXPECT_TRUE(!isa_available(Isa::avx512) || isa_available(Isa::avx2));  // each level includes the ones before
+    force_isa(Isa::automatic);
+    EXPECT_EQ(active_isa(), best);
+    force_isa(Isa::avx512);
+    EXPECT_EQ(active_isa(), best);
+    force_isa(Isa::avx2);
+    EXPECT_EQ(active_isa(), isa_available(Isa::avx2) ? Isa::avx2 : Isa::baseline);
+    force_isa(Isa::baseline);
+    EXPECT_EQ(active_isa(), Isa::baseline);
+    EXPECT_EQ(forced_isa(), Isa::baseline);
+    force_isa(Isa::automatic);
+    EXPECT_STREQ(isa_name(Isa::avx512), "avx512");
+}
+
+// The linear job runs in blocks of 4, 8 or 16 vertices (the tail padded); every size, with
+// and without normals, in place or not, must match a vertex-at-a-time reference.
 struct SkinningCase {
     std::vector<glm::mat4> palette;
     std::vector<glm::u16vec4> slots;
@@ -504,14 +541,13 @@ void reference_linear_skinning(const SkinningCase& c, std::vector<glm::vec3>& p,
     }
 }
 
-// Both instruction sets on every machine: the baseline (SSE2) path forced, then the automatic
-// choice (AVX2 + FMA where the CPU has them, else the baseline again).
+// Every level the CPU has, each forced (isa_levels()).
 TEST(Skinning, BlockedLinearMatchesTheReferenceAtEverySize) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (Isa isa : isa_levels())
     for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 31, 333}) {
         force_isa(isa);
-        ASSERT_EQ(avx2_fma_active(), isa == Isa::automatic && avx2_fma_available());
-        SCOPED_TRACE(testing::Message() << "n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        ASSERT_EQ(active_isa(), isa);
+        SCOPED_TRACE(testing::Message() << "n=" << n << " " << isa_name(isa));
         const SkinningCase c = random_skinning_case(n, unsigned(100 + n));
         std::vector<glm::vec3> ref_p, ref_n;
         reference_linear_skinning(c, ref_p, ref_n);
@@ -557,22 +593,23 @@ TEST(Skinning, LinearEdgeCases) {
 
 // Normals and tangents are normalised with a reciprocal square root estimate and a Newton
 // step, which holds for squared lengths in the normal float range; outside it (a joint scaled
-// to almost nothing, or to 1e10) they come out zero, never NaN or infinite. Both instruction
-// sets, 9 vertices (a full block and a padded one on either).
+// to almost nothing, or to 1e10) they come out zero, never NaN or infinite. Every level,
+// 17 vertices (a full block and a padded one on each).
 TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    constexpr int n = 17;
+    for (Isa isa : isa_levels())
     for (float scale : {1e-10f, 1e-6f, 1e-3f, 1.0f, 1e3f, 1e6f, 1e10f}) {
         force_isa(isa);
-        SCOPED_TRACE(testing::Message() << "scale " << scale << (isa == Isa::baseline ? " baseline" : " automatic"));
-        const SkinningCase c = random_skinning_case(9, 21);
+        SCOPED_TRACE(testing::Message() << "scale " << scale << " " << isa_name(isa));
+        const SkinningCase c = random_skinning_case(n, 21);
         std::vector<glm::mat4> palette = c.palette;
         for (glm::mat4& m : palette) m = glm::scale(glm::mat4(1.0f), glm::vec3(scale)) * m;
         SkinningStreams st;
-        std::vector<glm::vec4> tangents(9), out_t(9);
-        std::vector<glm::vec3> out_p(9), out_n(9);
-        for (int v = 0; v < 9; ++v)
+        std::vector<glm::vec4> tangents(n), out_t(n);
+        std::vector<glm::vec3> out_p(n), out_n(n);
+        for (int v = 0; v < n; ++v)
             tangents[v] = glm::vec4(glm::normalize(glm::cross(c.normals[v], glm::vec3(0.3f, 1.0f, 0.2f))), 1.0f);
-        st.vertex_count = 9;
+        st.vertex_count = n;
         st.joint_slots = &c.slots[0].x;
         st.weights = &c.weights[0].x;
         st.positions = &c.positions[0].x;
@@ -582,17 +619,23 @@ TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
         st.out_normals = &out_n[0].x;
         st.out_tangents = &out_t[0].x;
         ASSERT_TRUE((SkinningJob{SkinningMethod::linear, palette, {}, {}, {}, {}, {}, {}, {}, st}.run()));
-        // The cofactor scales with scale^2, its squared length with scale^4: 1e-40 and 1e40
-        // at the ends, outside floats' normal range. The tangents' squared lengths (scale^2)
-        // stay inside it.
-        const float n2 = std::pow(scale, 4.0f);
-        const bool unit_n = n2 > 1e-30f && n2 < 1e30f;
+        // The cofactor scales with scale^2, its squared length with scale^4: about 1e-40 and
+        // 1e40 at the ends, outside floats' normal range, but how far outside depends on the
+        // vertex's blend; so each vertex's squared length is worked out (in double) and one
+        // within a factor 2 of either end of the range may come out either way. The tangents'
+        // squared lengths (scale^2) stay inside it.
         std::vector<glm::vec3> ref_p, ref_n;
         reference_linear_skinning(c, ref_p, ref_n);
-        for (int v = 0; v < 9; ++v) {
+        for (int v = 0; v < n; ++v) {
             SCOPED_TRACE(v);
+            glm::dmat3 a(0.0);
+            for (int i = 0; i < 4; ++i) a += glm::dmat3(glm::mat3(palette[std::min<std::size_t>(c.slots[v][i], 11)])) * double(c.weights[v][i]);
+            const glm::dvec3 r = glm::dmat3(glm::cross(a[1], a[2]), glm::cross(a[2], a[0]), glm::cross(a[0], a[1])) * glm::dvec3(c.normals[v]);
+            const double len2 = glm::dot(r, r);
+            const bool unit_n = len2 >= 2.0 * FLT_MIN && len2 <= 0.5 * FLT_MAX;
+            const bool zero_n = len2 < 0.5 * FLT_MIN || len2 > 2.0 * FLT_MAX;
             const glm::vec3 t(out_t[v]);
-            if (unit_n) {
+            if (unit_n || (!zero_n && out_n[v] != glm::vec3(0.0f))) {
                 expect_near(out_n[v], ref_n[v], 2e-5f);
                 EXPECT_NEAR(glm::length(out_n[v]), 1.0f, 1e-6f);
             } else {
@@ -613,11 +656,11 @@ TEST(Skinning, NormalsOfTinyAndHugeBlendsAreUnitOrZero) {
 // reads any other in place. Palettes at 0, 4, 16 and 48 bytes past a 64-byte boundary, of 12
 // and of 200 slots (the last slot used), 1, 47 and 2000 vertices: the same bits every time.
 TEST(Skinning, ThePalettesAddressDoesNotChangeTheResult) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (Isa isa : isa_levels())
     for (std::size_t slots : {std::size_t(12), std::size_t(200)})
     for (int n : {1, 47, 2000}) {
         force_isa(isa);
-        SCOPED_TRACE(testing::Message() << slots << " slots, n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        SCOPED_TRACE(testing::Message() << slots << " slots, n=" << n << " " << isa_name(isa));
         SkinningCase c = random_skinning_case(n, unsigned(n));
         for (std::size_t i = c.palette.size(); i < slots; ++i) c.palette.push_back(c.palette[i % 12]);
         // Slot 999 (out of range) is clamped to the last; make the last a palette of its own.
@@ -655,7 +698,7 @@ TEST(Skinning, ThePalettesAddressDoesNotChangeTheResult) {
 
 // The strided layout: an interleaved vertex (position, normal, tangent with handedness, a
 // colour the job must not touch) and an interleaved influence record of 8 slots and weights,
-// of which the first `influences` are used. Any count 1..8, both instruction sets, against
+// of which the first `influences` are used. Any count 1..8, every level, against
 // a vertex-at-a-time reference.
 struct Vertex {
     glm::vec3 position, normal;
@@ -696,11 +739,11 @@ SkinningStreams streams_of(int k, std::vector<Vertex>& in, const std::vector<Inf
 }
 
 TEST(Skinning, StreamsOfOneToEightInfluencesMatchTheReference) {
-    for (Isa isa : {Isa::baseline, Isa::automatic})
+    for (Isa isa : isa_levels())
     for (int k = 1; k <= 8; ++k)
     for (int n : {1, 7, 9, 37}) {
         force_isa(isa);
-        SCOPED_TRACE(testing::Message() << "k=" << k << " n=" << n << (isa == Isa::baseline ? " baseline" : " automatic"));
+        SCOPED_TRACE(testing::Message() << "k=" << k << " n=" << n << " " << isa_name(isa));
         const SkinningCase c = random_skinning_case(8, 7);  // its palette: plain 0..7, mirrored 8..11
         std::mt19937 rng(unsigned(1000 * k + n));
         std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
@@ -879,6 +922,74 @@ TEST(Skinning, AMirrorFlipsTheTangentHandedness) {
     expect_near(glm::vec3(out[0].tangent), {0, 1, 0});
     EXPECT_EQ(out[0].tangent.w, 1.0f);
 }
+
+#if defined(__linux__)
+// `bytes` that end where an inaccessible page starts: a read or write past them faults.
+class GuardedBytes {
+public:
+    explicit GuardedBytes(std::size_t bytes) : bytes_(bytes) {
+        const std::size_t page = std::size_t(sysconf(_SC_PAGESIZE));
+        mapped_ = (bytes + page - 1) / page * page + page;
+        base_ = static_cast<unsigned char*>(mmap(nullptr, mapped_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+        if (base_ == MAP_FAILED) throw std::runtime_error("mmap failed");
+        mprotect(base_ + mapped_ - page, page, PROT_NONE);
+    }
+    ~GuardedBytes() { munmap(base_, mapped_); }
+    GuardedBytes(const GuardedBytes&) = delete;
+    GuardedBytes& operator=(const GuardedBytes&) = delete;
+    template <class T>
+    T* end_aligned() const {  // bytes_ of T that end at the guard page
+        return reinterpret_cast<T*>(base_ + mapped_ - std::size_t(sysconf(_SC_PAGESIZE)) - bytes_);
+    }
+
+private:
+    std::size_t bytes_, mapped_;
+    unsigned char* base_;
+};
+
+// No path reads or writes past the last vertex's elements (a block's tail repeats the last
+// vertex): every stream, inputs and outputs, ends at an inaccessible page, packed and strided
+// (tangents), 1 to 8 influences, every level and every tail length of the widest block.
+TEST(Skinning, NoPathTouchesMemoryPastTheStreams) {
+    const SkinningCase c = random_skinning_case(40, 5);
+    for (Isa isa : isa_levels())
+    for (int k : {1, 4, 5, 8})
+    for (bool tangents : {false, true})
+    for (int n : {1, 2, 3, 5, 7, 9, 15, 16, 17, 23, 31, 33, 40}) {
+        force_isa(isa);
+        SCOPED_TRACE(testing::Message() << isa_name(isa) << " k=" << k << (tangents ? " tangents" : "") << " n=" << n);
+        const std::size_t vn = std::size_t(n), kn = std::size_t(k) * vn;
+        GuardedBytes slots(2 * kn), weights(4 * kn), pos(12 * vn), nrm(12 * vn), tan(16 * vn), out_p(12 * vn),
+            out_n(12 * vn), out_t(16 * vn);
+        SkinningStreams st;
+        st.vertex_count = vn;
+        st.influences = k;
+        st.joint_slots = slots.end_aligned<std::uint16_t>();
+        st.weights = weights.end_aligned<float>();
+        st.positions = pos.end_aligned<float>();
+        st.normals = nrm.end_aligned<float>();
+        st.out_positions = out_p.end_aligned<float>();
+        st.out_normals = out_n.end_aligned<float>();
+        if (tangents) {
+            st.tangents = tan.end_aligned<float>();
+            st.out_tangents = out_t.end_aligned<float>();
+        }
+        for (int v = 0; v < n; ++v) {
+            for (int i = 0; i < k; ++i) {
+                slots.end_aligned<std::uint16_t>()[k * v + i] = c.slots[v][i % 4];
+                weights.end_aligned<float>()[k * v + i] = c.weights[v][i % 4] * 4.0f / float(k < 4 ? 4 : 8);
+            }
+            std::memcpy(pos.end_aligned<float>() + 3 * v, &c.positions[v], 12);
+            std::memcpy(nrm.end_aligned<float>() + 3 * v, &c.normals[v], 12);
+            const glm::vec4 t(glm::normalize(glm::cross(c.normals[v], glm::vec3(0.3f, 1.0f, 0.2f))), 1.0f);
+            std::memcpy(tan.end_aligned<float>() + 4 * v, &t, 16);
+        }
+        ASSERT_TRUE((SkinningJob{SkinningMethod::linear, c.palette, {}, {}, {}, {}, {}, {}, {}, st}.run()));
+        for (int v = 0; v < n; ++v) EXPECT_NEAR(glm::length(glm::make_vec3(out_n.end_aligned<float>() + 3 * v)), 1.0f, 1e-5f) << v;
+    }
+    force_isa(Isa::automatic);
+}
+#endif
 
 TEST(Skinning, BadStreamsAreOneClearError) {
     std::vector<glm::mat4> palette{glm::mat4(1.0f)};
