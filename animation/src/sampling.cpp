@@ -15,20 +15,23 @@ void SamplingContext::bind(const Clip& clip) {
     clip_ = &clip;
     compressed_ = nullptr;
     cursors_.assign(clip.track_count(), 0u);
-    decoded_.clear();
+    keys_.clear();
+    segments_.clear();
 }
 
 void SamplingContext::bind(const CompressedClip& clip) {
     clip_ = nullptr;
     compressed_ = &clip;
     cursors_.assign(clip.track_count(), 0u);
-    decoded_.assign(clip.groups().size(), detail::DecodedGroup{});
-    for (detail::DecodedGroup& g : decoded_) g.held = g.segment = ~0u;
+    keys_.assign(clip.groups().size(), detail::DecodedKeys{});
+    segments_.assign(clip.groups().size(), detail::DecodedSegment{});
+    reset();
 }
 
 void SamplingContext::reset() {
     std::fill(cursors_.begin(), cursors_.end(), 0u);
-    for (detail::DecodedGroup& g : decoded_) g.held = g.segment = ~0u;
+    for (detail::DecodedKeys& k : keys_) k.held = ~0u;
+    for (detail::DecodedSegment& g : segments_) g.segment = ~0u;
 }
 
 float wrap_time(float seconds, float duration, Wrap wrap) {
@@ -506,7 +509,7 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
 // The same arithmetic as decode_segmented, so the same bits. values() is padded so the
 // 4-float loads stay inside.
 SINEW_SIMD_INLINE void unpack_segment(const CompressedTrack& track, const CompressedClip& clip, std::uint32_t segment,
-                                      detail::DecodedGroup& g, int slot) {
+                                      detail::DecodedSegment& g, int slot) {
     typedef std::uint8_t u8x16 __attribute__((vector_size(16)));
     typedef std::uint16_t u16x8 __attribute__((vector_size(16)));
     typedef std::uint64_t u64x2 __attribute__((vector_size(16)));
@@ -527,7 +530,7 @@ SINEW_SIMD_INLINE void unpack_segment(const CompressedTrack& track, const Compre
 }
 
 // Key `within` (0..segment_keys - 1) of the segment unpacked in track slot `slot`, as lanes x, y, z.
-SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedGroup& g, int slot, const std::uint8_t* packed,
+SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedSegment& g, int slot, const std::uint8_t* packed,
                                      std::uint32_t within) {
     const std::uint32_t bits = g.bits[slot], mask = (1u << bits) - 1u;
     const std::uint64_t at = g.first_bit[slot] + std::uint64_t(within) * 3u * bits;
@@ -537,13 +540,13 @@ SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedGroup& g, int slot, co
     return simd::load4(g.lanes[slot][0]) + __builtin_convertvector(q, simd::f4) * simd::load4(g.lanes[slot][1]);
 }
 
-// One key of the 4 joints of a lanes group into g.keys[slot]: the 4 translations, the 4
+// One key of the 4 joints of a lanes group into k.keys[slot]: the 4 translations, the 4
 // rotations in lanes (x, y, z, w of the 4 joints, w rebuilt) and the 4 scales. 4-float loads
 // of the last translation and scale read into what follows, within the struct.
 // Only segmented tracks' lanes are meaningful; the sampler takes the others from the clip's
 // constants or the job's rest every frame.
 SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const CompressedTrack* h, std::uint32_t key,
-                                        detail::DecodedGroup& g, std::uint32_t slot) {
+                                        detail::DecodedKeys& k, detail::DecodedSegment& g, std::uint32_t slot) {
     using simd::f4;
     using simd::i4;
     const std::uint32_t segment = key / CompressedClip::segment_keys, within = key % CompressedClip::segment_keys;
@@ -553,7 +556,7 @@ SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const Compre
         g.segment = segment;
     }
     const std::uint8_t* packed = clip.packed().data();
-    float* out = g.keys[slot];
+    float* out = k.keys[slot];
     f4 q[4];
     i4 rebuilt{};
     int placed = 0;
@@ -595,26 +598,27 @@ SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const Compre
 }
 
 // 4 joints on the fast path, one key for all: the two keys around the time come from the
-// context's group `g`, decoding only what the last call did not leave there. Translations and
+// context's group (`k`, `g`), decoding only what the last call did not leave there. Translations and
 // scales lerped from their lanes, the 4 rotations slerped in lanes; tracks that are not
 // segmented copied from the clip's constants or `rest`.
 SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key,
-                                    const Transform* rest, Transform* out, detail::DecodedGroup& g) {
+                                    const Transform* rest, Transform* out, detail::DecodedKeys& k,
+                                    detail::DecodedSegment& g) {
     using simd::f4;
     std::uint32_t first;  // the slot holding key.k; the other holds key.k + 1
-    if (g.held != ~0u && g.held >> 1 == key.k) {
-        first = g.held & 1u;
-    } else if (g.held != ~0u && (g.held >> 1) + 1 == key.k) {  // one key on: the old second is the new first
-        first = (g.held & 1u) ^ 1u;
-        decode_group_key(clip, h, key.k + 1, g, first ^ 1u);
+    if (k.held != ~0u && k.held >> 1 == key.k) {
+        first = k.held & 1u;
+    } else if (k.held != ~0u && (k.held >> 1) + 1 == key.k) {  // one key on: the old second is the new first
+        first = (k.held & 1u) ^ 1u;
+        decode_group_key(clip, h, key.k + 1, k, g, first ^ 1u);
     } else {
         first = 0;
-        decode_group_key(clip, h, key.k, g, 0);
-        decode_group_key(clip, h, key.k + 1, g, 1);
+        decode_group_key(clip, h, key.k, k, g, 0);
+        decode_group_key(clip, h, key.k + 1, k, g, 1);
     }
-    g.held = 2 * key.k + first;
-    const float* a = g.keys[first];
-    const float* b = g.keys[first ^ 1u];
+    k.held = 2 * key.k + first;
+    const float* a = k.keys[first];
+    const float* b = k.keys[first ^ 1u];
     const float* values = clip.values().data();
     const f4 s = simd::splat(key.s);
     alignas(16) float sr[4];
@@ -652,7 +656,7 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
     }
 }
 
-SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedGroup* decoded) {
+SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedKeys* keys, detail::DecodedSegment* segments) {
     const CompressedClip& clip = *job.compressed;
     const float t = wrap_time(job.time, clip.duration(), job.wrap);
     const CompressedTrack* tracks = clip.tracks().data();
@@ -679,7 +683,7 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedGro
         const std::uint32_t timed = lanes == 4 ? clip.groups()[j / 4] : CompressedClip::general_group;
         if (timed != CompressedClip::general_group) {
             const Key key = timed < clip.track_count() ? key_for(tracks[timed], cursors[timed]) : Key{0, 1.0f};
-            sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j, decoded[j / 4]);
+            sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j, keys[j / 4], segments[j / 4]);
             continue;
         }
         alignas(16) glm::quat r[4][2];
@@ -711,7 +715,7 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedGro
 bool SamplingJob::run() const {
     if (!validate()) return false;
     if (compressed)
-        run_compressed(*this, context->decoded_.data());
+        run_compressed(*this, context->keys_.data(), context->segments_.data());
     else
         run_job(*this);
     return true;

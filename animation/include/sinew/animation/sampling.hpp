@@ -17,16 +17,21 @@ enum class Wrap : std::uint8_t {
 };
 
 namespace detail {
-// Runtime clips, per group of 4 joints on the sampler's lanes path: the two keys held
-// decoded and the segment they come from, unpacked (sampling.cpp fills them).
-struct DecodedGroup {
-    // 2 keys x (4 translations x, y, z, 4 rotations in lanes x, y, z, w, 4 scales x, y, z)
+// Runtime clips, per group of 4 joints on the sampler's lanes path: the two keys held decoded
+// (read every frame) and, apart from them, the segment they come from, unpacked (read only
+// when a key is decoded). sampling.cpp fills them.
+struct DecodedKeys {
+    // 2 keys x (4 translations x, y, z, 4 rotations in lanes x, y, z, w, 4 scales x, y, z);
+    // the last scale's 4-float load reads a float of `tail`
     alignas(16) float keys[2][40];
+    float tail[4];
+    std::uint32_t held;  // 2 x key + which of keys[] holds it; ~0u: none
+};
+struct DecodedSegment {
     float lanes[12][2][4];        // per track: its segment's min and step per component
     std::uint64_t first_bit[12];  // per track: the segment's first key in packed()
     std::uint8_t bits[12];
     std::uint8_t rebuilt[12];
-    std::uint32_t held;     // 2 x key + which of keys[] holds it; ~0u: none
     std::uint32_t segment;  // the segment lanes[] holds; ~0u: none
 };
 }  // namespace detail
@@ -56,7 +61,8 @@ private:
     const Clip* clip_ = nullptr;
     const CompressedClip* compressed_ = nullptr;
     std::vector<std::uint32_t> cursors_;
-    std::vector<detail::DecodedGroup> decoded_;
+    std::vector<detail::DecodedKeys> keys_;
+    std::vector<detail::DecodedSegment> segments_;
 };
 
 // Wraps a time in seconds onto [0, duration] the way SamplingJob does.
