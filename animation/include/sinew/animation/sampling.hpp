@@ -40,8 +40,9 @@ struct DecodedSegment {
 // O(1) per track; a jump backwards or far ahead falls back to a binary search. For a runtime
 // clip it also keeps, per 4 joints sampled together, the two keys around the last time
 // decoded: a frame between the same keys decodes nothing and a step to the next key decodes
-// one key, not two (about 0.8 KiB per 4 joints). One context per playing clip per
-// character. Allocates only in bind()/constructor.
+// one key, not two (about 0.8 KiB per 4 joints), so a clip rebuilt in place (even at the same
+// address) needs bind() again. One context per playing clip per character. Allocates only in
+// bind()/constructor.
 class SamplingContext {
 public:
     SamplingContext() = default;
