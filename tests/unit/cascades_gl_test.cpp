@@ -82,6 +82,26 @@ protected:
         return receive(set, maps, objects, view_camera, cascade_view, mode, bias);
     }
 
+    // The single map's shadow term on the ground plane seen by `camera` (mode 0: r = visibility),
+    // with `program` built for SINEW_SHADOW_SINGLE over a map already drawn.
+    raster::Image receive_single(const engine::Program& program, const LightMatrices& light, const ShadowMap& map,
+                                 const engine::Camera& camera) {
+        target_.bind();
+        glClearColor(0, 0, 0, 1);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        SingleShadowUniforms(program).apply(light, map, 2);
+        const glm::mat4 view = camera.view(), projection = camera.projection(aspect), model(1.0f);
+        glUniformMatrix4fv(program.uniform("uView"), 1, GL_FALSE, &view[0][0]);
+        glUniformMatrix4fv(program.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
+        glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
+        glUniform1i(program.uniform("uShadowTermMode"), 0);
+        plane_.draw();
+        raster::Image image = target_.read();
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        return image;
+    }
+
     // The receiver pass alone, over maps already drawn.
     raster::Image receive(const CascadeSet& set, ShadowMapArray& maps, const std::vector<Object>& objects,
                           const engine::Camera& view_camera, const glm::mat4& cascade_view, int mode = 0,
@@ -319,19 +339,7 @@ TEST_P(ShadowGl, TheThreeByThreeKernelIsATentOverNineTexels) {
         DepthUniforms(depth_.static_mesh).set(l.view_proj, box);
         cube_.draw();
     });
-    target_.bind();
-    glClearColor(0, 0, 0, 1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    SingleShadowUniforms(single).apply(light, map, 2);
-    const glm::mat4 projection = camera.projection(aspect), model(1.0f);
-    glUniformMatrix4fv(single.uniform("uView"), 1, GL_FALSE, &view[0][0]);
-    glUniformMatrix4fv(single.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
-    glUniformMatrix4fv(single.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
-    glUniform1i(single.uniform("uShadowTermMode"), 0);
-    plane_.draw();
-    const raster::Image single_term = target_.read();
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    const raster::Image single_term = receive_single(single, light, map, camera);
     check(single_term, light.view_proj, [](glm::vec3 p) { return std::abs(p.x) < 3.9f && std::abs(p.z) < 3.9f; }, "single map");
     save(single_term, "tent_3x3_single");
 }
@@ -668,19 +676,7 @@ TEST_P(ShadowGl, SingleMapShadowLandsWhereTheLightProjectionSays) {
             DepthUniforms(depth_.static_mesh).set(l.view_proj, glm::mat4(1));
             plane_.draw();
         });
-        target_.bind();
-        glClearColor(0, 0, 0, 1);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        glEnable(GL_DEPTH_TEST);
-        SingleShadowUniforms(program).apply(light, map, 2);
-        const glm::mat4 view = camera.view(), projection = camera.projection(aspect), model(1.0f);
-        glUniformMatrix4fv(program.uniform("uView"), 1, GL_FALSE, &view[0][0]);
-        glUniformMatrix4fv(program.uniform("uProjection"), 1, GL_FALSE, &projection[0][0]);
-        glUniformMatrix4fv(program.uniform("uModel"), 1, GL_FALSE, &model[0][0]);
-        glUniform1i(program.uniform("uShadowTermMode"), 0);
-        plane_.draw();
-        const raster::Image term = target_.read();
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        const raster::Image term = receive_single(program, light, map, camera);
 
         auto texel = [&](glm::vec3 p) {
             const glm::vec4 clip = light.view_proj * glm::vec4(p, 1.0f);
