@@ -16,10 +16,15 @@ using simd::f4;
 static_assert(sizeof(Transform) == 40 && offsetof(Transform, rotation) == 12 && offsetof(Transform, scale) == 28,
               "compose4 reads a Transform as 10 floats: t.xyz, q.xyzw, s.xyz");
 
-// T * R * S of 4 joints at once: the transforms are transposed into x, y, z, w lanes, the 9
-// rotation-scale entries computed for the 4 joints together (the same arithmetic as
-// detail::compose, so the same bits), and transposed back into 4 column-major matrices.
-SINEW_SIMD_INLINE void compose4(const Transform* t, Affine4 (&out)[4]) {
+// T * R * S of 4 joints at once, kept in lanes: the transforms are transposed into x, y, z, w
+// lanes and the 9 rotation-scale entries computed for the 4 joints together (the same
+// arithmetic as detail::compose, so the same bits). m[c][r] is column c, row r of the 4
+// matrices (lane i: joint i); column 3 is the translation.
+struct Local4 {
+    f4 m[4][3];
+};
+
+SINEW_SIMD_INLINE Local4 compose4(const Transform* t) {
     const float* f0 = &t[0].translation.x;
     const float* f1 = &t[1].translation.x;
     const float* f2 = &t[2].translation.x;
@@ -34,18 +39,27 @@ SINEW_SIMD_INLINE void compose4(const Transform* t, Affine4 (&out)[4]) {
     const f4 xx = qx * qx, yy = qy * qy, zz = qz * qz;
     const f4 xy = qx * qy, xz = qx * qz, yz = qy * qz;
     const f4 wx = qw * qx, wy = qw * qy, wz = qw * qz;
-    f4 a0 = (one - two * (yy + zz)) * sx, a1 = (two * (xy + wz)) * sx, a2 = (two * (xz - wy)) * sx, a3{};
-    f4 b0 = (two * (xy - wz)) * sy, b1 = (one - two * (xx + zz)) * sy, b2 = (two * (yz + wx)) * sy, b3{};
-    f4 d0 = (two * (xz + wy)) * sz, d1 = (two * (yz - wx)) * sz, d2 = (one - two * (xx + yy)) * sz, d3{};
-    f4 w = one;
-    simd::transpose(a0, a1, a2, a3);
-    simd::transpose(b0, b1, b2, b3);
-    simd::transpose(d0, d1, d2, d3);
-    simd::transpose(tx, ty, tz, w);
-    out[0] = {{a0, b0, d0, tx}};
-    out[1] = {{a1, b1, d1, ty}};
-    out[2] = {{a2, b2, d2, tz}};
-    out[3] = {{a3, b3, d3, w}};
+    return {{{(one - two * (yy + zz)) * sx, (two * (xy + wz)) * sx, (two * (xz - wy)) * sx},
+             {(two * (xy - wz)) * sy, (one - two * (xx + zz)) * sy, (two * (yz + wx)) * sy},
+             {(two * (xz + wy)) * sz, (two * (yz - wx)) * sz, (one - two * (xx + yy)) * sz},
+             {tx, ty, tz}}};
+}
+
+template <int i>
+SINEW_SIMD_INLINE f4 lane(const f4& v) {
+    return __builtin_shufflevector(v, v, i, i, i, i);
+}
+
+// parent * (joint i of the 4): simd::multiply with the local's entries broadcast from their
+// lanes, so the 4 locals are never transposed back into columns.
+template <int i>
+SINEW_SIMD_INLINE Affine4 multiply_lane(const Affine4& a, const Local4& b) {
+    Affine4 r;
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k)
+        r.c[k] = a.c[0] * lane<i>(b.m[k][0]) + a.c[1] * lane<i>(b.m[k][1]) + a.c[2] * lane<i>(b.m[k][2]);
+    r.c[3] += a.c[3];
+    return r;
 }
 
 struct Outputs {
@@ -101,13 +115,15 @@ SINEW_SIMD_INLINE void run_job(const LocalToModelJob& job) {
             return simd::load(out.models[std::size_t(p)]);
         };
         for (; j + 4 <= n; j += 4) {
-            Affine4 block[4];
-            compose4(local + j, block);
-#pragma GCC unroll 4
-            for (std::size_t i = 0; i < 4; ++i) {
-                previous = simd::multiply(parent_of(j + i), block[i]);
-                write(out, j + i, previous);
-            }
+            const Local4 block = compose4(local + j);
+            previous = multiply_lane<0>(parent_of(j), block);
+            write(out, j, previous);
+            previous = multiply_lane<1>(parent_of(j + 1), block);
+            write(out, j + 1, previous);
+            previous = multiply_lane<2>(parent_of(j + 2), block);
+            write(out, j + 2, previous);
+            previous = multiply_lane<3>(parent_of(j + 3), block);
+            write(out, j + 3, previous);
         }
         for (; j < n; ++j) {
             previous = simd::multiply(parent_of(j), compose1(local[j]));
