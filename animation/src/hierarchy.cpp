@@ -1,10 +1,13 @@
 #include <sinew/animation/hierarchy.hpp>
 
-#include "affine.hpp"
 #include "simd4.hpp"
+#include "wide.hpp"
+
+#include <sinew/animation/isa.hpp>
 
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 
 namespace sinew::animation {
 
@@ -24,11 +27,11 @@ struct Local4 {
     f4 m[4][3];
 };
 
-SINEW_SIMD_INLINE Local4 compose4(const Transform* t) {
-    const float* f0 = &t[0].translation.x;
-    const float* f1 = &t[1].translation.x;
-    const float* f2 = &t[2].translation.x;
-    const float* f3 = &t[3].translation.x;
+SINEW_SIMD_INLINE Local4 compose4(const Transform& t0, const Transform& t1, const Transform& t2, const Transform& t3) {
+    const float* f0 = &t0.translation.x;
+    const float* f1 = &t1.translation.x;
+    const float* f2 = &t2.translation.x;
+    const float* f3 = &t3.translation.x;
     f4 tx = simd::load4(f0), ty = simd::load4(f1), tz = simd::load4(f2), qx = simd::load4(f3);
     simd::transpose(tx, ty, tz, qx);
     f4 qy = simd::load4(f0 + 4), qz = simd::load4(f1 + 4), qw = simd::load4(f2 + 4), sx = simd::load4(f3 + 4);
@@ -50,16 +53,47 @@ SINEW_SIMD_INLINE f4 lane(const f4& v) {
     return __builtin_shufflevector(v, v, i, i, i, i);
 }
 
-// parent * (joint i of the 4): simd::multiply with the local's entries broadcast from their
-// lanes, so the 4 locals are never transposed back into columns.
-template <int i>
-SINEW_SIMD_INLINE Affine4 multiply_lane(const Affine4& a, const Local4& b) {
-    Affine4 r;
+// The 4 composed locals, ready to multiply: on the baseline their entries are broadcast from
+// the lanes they were computed in (never transposed back into columns: the pass is bound by
+// shuffles); with AVX2 they go through a stack copy and are broadcast from memory, on the load
+// ports, and the multiply-adds fuse (wide.hpp). Either way every joint, whichever lane it
+// took, gets the same bits.
+template <bool Wide>
+struct Block {
+    struct Empty {};
+    [[no_unique_address]] std::conditional_t<Wide, Empty, Local4> local;
+    alignas(16) float spill[Wide ? 48 : 1];
+
+    SINEW_SIMD_INLINE explicit Block(const Local4& l) {
+        if constexpr (!Wide) {
+            local = l;
+        } else {
+            for (int k = 0; k < 4; ++k)
+                for (int r = 0; r < 3; ++r) simd::store4(spill + (k * 3 + r) * 4, l.m[k][r]);
+            asm("" : "+m"(spill));  // read the entries back from memory, not from the registers
+        }
+    }
+    // parent * local i.
+    template <int i>
+    SINEW_SIMD_INLINE Affine4 times(const Affine4& parent) const {
+        if constexpr (Wide) {
+            return simd::multiply_broadcast<12, 4>(parent, spill + i);
+        } else {
+            Affine4 r;
 #pragma GCC unroll 4
-    for (int k = 0; k < 4; ++k)
-        r.c[k] = a.c[0] * lane<i>(b.m[k][0]) + a.c[1] * lane<i>(b.m[k][1]) + a.c[2] * lane<i>(b.m[k][2]);
-    r.c[3] += a.c[3];
-    return r;
+            for (int k = 0; k < 4; ++k)
+                r.c[k] = parent.c[0] * lane<i>(local.m[k][0]) + parent.c[1] * lane<i>(local.m[k][1]) +
+                         parent.c[2] * lane<i>(local.m[k][2]);
+            r.c[3] += parent.c[3];
+            return r;
+        }
+    }
+};
+
+// One joint alone: composed in lane 0 as the 4-joint path composes it, for the same bits.
+template <bool Wide>
+SINEW_SIMD_INLINE Affine4 times_local(const Affine4& parent, const Transform& t) {
+    return Block<Wide>(compose4(t, t, t, t)).template times<0>(parent);
 }
 
 struct Outputs {
@@ -69,15 +103,14 @@ struct Outputs {
     AffineRows* rows;
 };
 
+template <bool Wide>
 SINEW_SIMD_INLINE void write(const Outputs& o, std::size_t j, const Affine4& m) {
     simd::store(o.models[j], m);
     if (!o.inverse_bind) return;
-    const Affine4 p = simd::multiply(m, simd::load(o.inverse_bind[j]));
+    const Affine4 p = simd::multiply_by<Wide>(m, o.inverse_bind[j]);
     if (o.palette) simd::store(o.palette[j], p);
     if (o.rows) simd::store_rows(&o.rows[j].rows[0].x, p);
 }
-
-SINEW_SIMD_INLINE Affine4 compose1(const Transform& t) { return simd::load(detail::compose(t)); }
 
 }  // namespace
 
@@ -97,6 +130,7 @@ bool LocalToModelJob::validate() const {
 
 namespace {
 
+template <bool Wide>
 SINEW_SIMD_INLINE void run_job(const LocalToModelJob& job) {
     const std::int32_t* parents = job.skeleton->parents().data();
     const std::size_t n = job.skeleton->size();
@@ -115,19 +149,19 @@ SINEW_SIMD_INLINE void run_job(const LocalToModelJob& job) {
             return simd::load(out.models[std::size_t(p)]);
         };
         for (; j + 4 <= n; j += 4) {
-            const Local4 block = compose4(local + j);
-            previous = multiply_lane<0>(parent_of(j), block);
-            write(out, j, previous);
-            previous = multiply_lane<1>(parent_of(j + 1), block);
-            write(out, j + 1, previous);
-            previous = multiply_lane<2>(parent_of(j + 2), block);
-            write(out, j + 2, previous);
-            previous = multiply_lane<3>(parent_of(j + 3), block);
-            write(out, j + 3, previous);
+            const Block<Wide> block(compose4(local[j], local[j + 1], local[j + 2], local[j + 3]));
+            previous = block.template times<0>(parent_of(j));
+            write<Wide>(out, j, previous);
+            previous = block.template times<1>(parent_of(j + 1));
+            write<Wide>(out, j + 1, previous);
+            previous = block.template times<2>(parent_of(j + 2));
+            write<Wide>(out, j + 2, previous);
+            previous = block.template times<3>(parent_of(j + 3));
+            write<Wide>(out, j + 3, previous);
         }
         for (; j < n; ++j) {
-            previous = simd::multiply(parent_of(j), compose1(local[j]));
-            write(out, j, previous);
+            previous = times_local<Wide>(parent_of(j), local[j]);
+            write<Wide>(out, j, previous);
         }
         return;
     }
@@ -136,22 +170,32 @@ SINEW_SIMD_INLINE void run_job(const LocalToModelJob& job) {
     const std::size_t last = std::min(n - 1, std::size_t(job.to));
     {
         const std::int32_t p = parents[first];
-        write(out, first, simd::multiply(p < 0 ? root4 : simd::load(out.models[std::size_t(p)]), compose1(local[first])));
+        write<Wide>(out, first, times_local<Wide>(p < 0 ? root4 : simd::load(out.models[std::size_t(p)]), local[first]));
     }
     for (std::size_t j = first + 1; j <= last; ++j) {
         // Parents come before children, so an ancestor chain falls below `from` unless it meets it.
         std::int32_t a = parents[j];
         while (a > from) a = parents[std::size_t(a)];
         if (a != from) continue;
-        write(out, j, simd::multiply(simd::load(out.models[std::size_t(parents[j])]), compose1(local[j])));
+        write<Wide>(out, j, times_local<Wide>(simd::load(out.models[std::size_t(parents[j])]), local[j]));
     }
 }
+
+#if SINEW_HAVE_AVX2
+SINEW_AVX2 void run_job_avx2(const LocalToModelJob& job) { run_job<true>(job); }
+#endif
 
 }  // namespace
 
 bool LocalToModelJob::run() const {
     if (!validate()) return false;
-    run_job(*this);
+#if SINEW_HAVE_AVX2
+    if (active_isa() >= Isa::avx2) {
+        run_job_avx2(*this);
+        return true;
+    }
+#endif
+    run_job<false>(*this);
     return true;
 }
 

@@ -1,7 +1,9 @@
 #include <sinew/animation/palette.hpp>
 
-#include "affine.hpp"
 #include "simd4.hpp"
+#include "wide.hpp"
+
+#include <sinew/animation/isa.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -49,34 +51,52 @@ bool PaletteJob::validate() const {
     return true;
 }
 
-bool PaletteJob::run() const {
-    if (!validate()) return false;
-    const std::size_t n = joints.size();
-    const glm::mat4* model = models.data();
-    const std::uint16_t* joint = joints.data();
-    const glm::mat4* inverse = inverse_bind.data();
+namespace {
+
+template <bool Wide>
+SINEW_SIMD_INLINE void run_job(const PaletteJob& job) {
+    const std::size_t n = job.joints.size();
+    const glm::mat4* model = job.models.data();
+    const std::uint16_t* joint = job.joints.data();
+    const glm::mat4* inverse = job.inverse_bind.data();
     // The two common requests get a loop of their own: nothing but the multiply and the store.
-    if (normals.empty() && rows.empty()) {
-        glm::mat4* out = palette.data();
-        for (std::size_t s = 0; s < n; ++s) simd::store(out[s], simd::multiply(simd::load(model[joint[s]]), simd::load(inverse[s])));
-        return true;
+    if (job.normals.empty() && job.rows.empty()) {
+        glm::mat4* out = job.palette.data();
+        for (std::size_t s = 0; s < n; ++s) simd::store(out[s], simd::multiply_by<Wide>(simd::load(model[joint[s]]), inverse[s]));
+        return;
     }
-    if (normals.empty() && palette.empty()) {
-        AffineRows* out = rows.data();
-        for (std::size_t s = 0; s < n; ++s)
-            simd::store_rows(&out[s].rows[0].x, simd::multiply(simd::load(model[joint[s]]), simd::load(inverse[s])));
-        return true;
+    if (job.normals.empty() && job.palette.empty()) {
+        AffineRows* out = job.rows.data();
+        for (std::size_t s = 0; s < n; ++s) simd::store_rows(&out[s].rows[0].x, simd::multiply_by<Wide>(simd::load(model[joint[s]]), inverse[s]));
+        return;
     }
     for (std::size_t s = 0; s < n; ++s) {
-        const simd::Affine4 m = simd::multiply(simd::load(model[joint[s]]), simd::load(inverse[s]));
-        if (!palette.empty()) simd::store(palette[s], m);
-        if (!rows.empty()) simd::store_rows(&rows[s].rows[0].x, m);
-        if (!normals.empty()) {
+        const simd::Affine4 m = simd::multiply_by<Wide>(simd::load(model[joint[s]]), inverse[s]);
+        if (!job.palette.empty()) simd::store(job.palette[s], m);
+        if (!job.rows.empty()) simd::store_rows(&job.rows[s].rows[0].x, m);
+        if (!job.normals.empty()) {
             glm::mat4 full;
             simd::store(full, m);
-            normals[s] = normal_matrix(full);
+            job.normals[s] = normal_matrix(full);
         }
     }
+}
+
+#if SINEW_HAVE_AVX2
+SINEW_AVX2 void run_job_avx2(const PaletteJob& job) { run_job<true>(job); }
+#endif
+
+}  // namespace
+
+bool PaletteJob::run() const {
+    if (!validate()) return false;
+#if SINEW_HAVE_AVX2
+    if (active_isa() >= Isa::avx2) {
+        run_job_avx2(*this);
+        return true;
+    }
+#endif
+    run_job<false>(*this);
     return true;
 }
 

@@ -94,6 +94,35 @@ SINEW_SIMD_INLINE Affine4 multiply(const Affine4& a, const Affine4& b) {
     return r;
 }
 
+// a * b with b's entries read from memory one at a time, entry (column k, row r) at
+// b[k * cs + r * rs]: in a SINEW_AVX2 function (wide.hpp) each is a broadcast load, no shuffle,
+// and each sum one fused multiply-add. Every sum has one product, so the contraction is the
+// same wherever it is inlined (paths meant to agree to the bit do); on the baseline the
+// arithmetic is multiply()'s.
+template <int cs, int rs>
+SINEW_SIMD_INLINE Affine4 multiply_broadcast(const Affine4& a, const float* b) {
+    Affine4 r;
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) {
+        f4 sum = a.c[0] * splat(b[k * cs]);
+        sum = sum + a.c[1] * splat(b[k * cs + rs]);
+        r.c[k] = sum + a.c[2] * splat(b[k * cs + 2 * rs]);
+    }
+    r.c[3] += a.c[3];
+    return r;
+}
+
+// a * b the level's way: Wide (inlined into a SINEW_AVX2 function) broadcasts b from memory,
+// the baseline shuffles it in registers. Jobs that must agree to the bit on one level (the
+// palette fused into local-to-model and PaletteJob) both take it.
+template <bool Wide>
+SINEW_SIMD_INLINE Affine4 multiply_by(const Affine4& a, const glm::mat4& b) {
+    if constexpr (Wide)
+        return multiply_broadcast<4, 1>(a, &b[0][0]);
+    else
+        return multiply(a, load(b));
+}
+
 // The first three rows of an affine matrix (what AffineRows holds): 48 bytes to p.
 SINEW_SIMD_INLINE void store_rows(float* p, const Affine4& a) {
     f4 r0 = a.c[0], r1 = a.c[1], r2 = a.c[2], r3 = a.c[3];

@@ -4,6 +4,7 @@
 // against PaletteJob (mat4 and GPU rows), whole and over a joint range.
 #include <sinew/animation/clip.hpp>
 #include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/isa.hpp>
 #include <sinew/animation/palette.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/sampling.hpp>
@@ -119,7 +120,16 @@ TEST(SimdSampling, GroupsOfFourMatchEachJointAlone) {
     EXPECT_GT(checked, 1000);
 }
 
+// Each level the CPU has a path for, forced: the baseline (SSE2) and AVX2 + FMA, which
+// broadcasts from memory and fuses the multiply-adds. Within a level every path (4 joints at a
+// time, one alone, a joint range, the fused palette and PaletteJob) gives the same bits; across
+// levels the matrices agree to float rounding.
 TEST(SimdHierarchy, FourAtATimeAndFusedPaletteMatchTheDefinition) {
+    std::vector<glm::mat4> first_models, first_palette;
+    for (Isa isa : {Isa::baseline, Isa::avx2}) {
+    if (!isa_available(isa)) continue;
+    force_isa(isa);
+    SCOPED_TRACE(isa_name(isa));
     const Rig rig = make_rig(11);
     const std::size_t n = rig.skeleton.size();
     SamplingContext context(rig.clip);
@@ -174,4 +184,17 @@ TEST(SimdHierarchy, FourAtATimeAndFusedPaletteMatchTheDefinition) {
     EXPECT_TRUE(bad.validate());
     bad.palette = {};
     EXPECT_FALSE(bad.validate());  // inverse binds with nowhere to write
+    // The whole pass again, against the first level's.
+    ASSERT_TRUE((LocalToModelJob{&rig.skeleton, pose.joints, plain, root}.run()));
+    ASSERT_TRUE(fused.run());
+    if (first_models.empty()) {
+        first_models = plain;
+        first_palette = palette;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+        EXPECT_LT(difference(plain[j], first_models[j]), 1e-5f);
+        EXPECT_LT(difference(palette[j], first_palette[j]), 1e-5f);
+    }
+    }
+    force_isa(Isa::automatic);
 }

@@ -1,11 +1,12 @@
 #pragma once
 // The instruction set the runtime jobs use where they have more than one path. By default the
-// best the CPU has, decided once at start-up; today only linear skinning has more than one:
-// 4 vertices at a time on the baseline, 8 with AVX2 + FMA, 16 with AVX-512. Forcing a level
-// caps the jobs at it (the best the CPU has at or below it), so tests cover every path the CPU
-// can run, the baseline included, on machines that would never pick them. Sampling,
-// local-to-model and the palette run 4 joints at a time on the baseline alone: AVX2 did not
-// pay there (measured, see docs/DESIGN.md).
+// best the CPU has, decided once at start-up. Linear skinning runs 4 vertices at a time on the
+// baseline, 8 with AVX2 + FMA, 16 with AVX-512; local-to-model and the palette (fused or
+// PaletteJob) have an AVX2 + FMA path (memory broadcasts and fused multiply-adds: within a
+// level every path agrees to the bit, across levels to float rounding). Forcing a level caps
+// the jobs at it (the best the CPU has at or below it), so tests cover every path the CPU can
+// run, the baseline included, on machines that would never pick them. Sampling runs 4 joints
+// at a time on the baseline alone: AVX2 did not pay there (measured, see docs/DESIGN.md).
 #include <cstdint>
 
 namespace sinew::animation {
