@@ -18,7 +18,7 @@ std::size_t CompressedClip::bytes() const {
     return tracks_.size() * sizeof(CompressedTrack) + times_.size() * sizeof(float) + values_.size() * sizeof(float) +
            packed_.size() + keep_words_.size() * sizeof(std::uint64_t) + keep_ranks_.size() * sizeof(std::uint32_t) +
            segments_.size() + segment_offsets_.size() * sizeof(std::uint32_t) +
-           groups_.size() * sizeof(std::uint32_t);
+           groups_.size() * sizeof(std::uint32_t) + full_groups_.size();
 }
 
 std::size_t CompressedClip::stored_keys() const {
@@ -578,6 +578,9 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
                 timed = CompressedClip::general_group;
         }
         clip.groups_.push_back(timed);
+        bool full = timed != CompressedClip::general_group;
+        for (std::size_t i = g; i < g + 12; ++i) full = full && clip.tracks_[i].format == CompressedTrack::segmented;
+        clip.full_groups_.push_back(full ? 1 : 0);
     }
     clip.packed_.resize(bits.size() * 8 + 8, 0);
     for (std::size_t w = 0; w < bits.size(); ++w)

@@ -597,11 +597,20 @@ SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const Compre
     for (int c = 0; c < 4; ++c) simd::store4(out + 12 + 4 * c, q[c]);
 }
 
+// What slerp4_lanes leaves to the caller (a turn past its range): the 4 lanes' pairs one at a
+// time, at s[i] (1: the second key exactly).
+inline void slerp_lanes_scalar(const float* qa, const float* qb, simd::f4 s, Transform* out) {
+    for (int i = 0; i < 4; ++i) {
+        const glm::quat ra(qa[12 + i], qa[i], qa[4 + i], qa[8 + i]), rb(qb[12 + i], qb[i], qb[4 + i], qb[8 + i]);
+        out[i].rotation = s[i] == 1.0f ? rb : slerp_shortest(ra, rb, s[i]);
+    }
+}
+
 // 4 joints on the fast path, one key for all: the two keys around the time come from the
 // context's group (`k`, `g`), decoding only what the last call did not leave there. Translations and
 // scales lerped from their lanes, the 4 rotations slerped in lanes; tracks that are not
 // segmented copied from the clip's constants or `rest`.
-SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key,
+SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key, bool full,
                                     const Transform* rest, Transform* out, detail::DecodedKeys& k,
                                     detail::DecodedSegment& g) {
     using simd::f4;
@@ -621,6 +630,19 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
     const float* b = k.keys[first ^ 1u];
     const float* values = clip.values().data();
     const f4 s = simd::splat(key.s);
+    const float *qa = a + 12, *qb = b + 12;
+    if (full) {
+        // Every track segmented: the same arithmetic as below, without a header in sight.
+        for (int i = 0; i < 4; ++i) {
+            const f4 ta = simd::load4(a + 3 * i), sa = simd::load4(a + 28 + 3 * i);
+            simd::store3(&out[i].translation.x, ta + (simd::load4(b + 3 * i) - ta) * s);
+            simd::store3(&out[i].scale.x, sa + (simd::load4(b + 28 + 3 * i) - sa) * s);
+        }
+        if (!slerp4_lanes(simd::load4(qa), simd::load4(qa + 4), simd::load4(qa + 8), simd::load4(qa + 12), simd::load4(qb),
+                          simd::load4(qb + 4), simd::load4(qb + 8), simd::load4(qb + 12), s, out))
+            slerp_lanes_scalar(qa, qb, s, out);
+        return;
+    }
     alignas(16) float sr[4];
     for (int i = 0; i < 4; ++i) {
         const CompressedTrack &ht = h[3 * i], &hr = h[3 * i + 1], &hs = h[3 * i + 2];
@@ -640,14 +662,9 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
         }
         sr[i] = hr.format == CompressedTrack::segmented ? key.s : 1.0f;
     }
-    const float *qa = a + 12, *qb = b + 12;
     if (!slerp4_lanes(simd::load4(qa), simd::load4(qa + 4), simd::load4(qa + 8), simd::load4(qa + 12), simd::load4(qb),
-                      simd::load4(qb + 4), simd::load4(qb + 8), simd::load4(qb + 12), simd::load4(sr), out)) {
-        for (int i = 0; i < 4; ++i) {
-            const glm::quat ra(qa[12 + i], qa[i], qa[4 + i], qa[8 + i]), rb(qb[12 + i], qb[i], qb[4 + i], qb[8 + i]);
-            out[i].rotation = sr[i] == 1.0f ? rb : slerp_shortest(ra, rb, sr[i]);
-        }
-    }
+                      simd::load4(qb + 4), simd::load4(qb + 8), simd::load4(qb + 12), simd::load4(sr), out))
+        slerp_lanes_scalar(qa, qb, simd::load4(sr), out);
     for (int i = 0; i < 4; ++i) {
         const CompressedTrack& hr = h[3 * i + 1];
         if (hr.format != CompressedTrack::segmented)
@@ -683,7 +700,8 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedKey
         const std::uint32_t timed = lanes == 4 ? clip.groups()[j / 4] : CompressedClip::general_group;
         if (timed != CompressedClip::general_group) {
             const Key key = timed < clip.track_count() ? key_for(tracks[timed], cursors[timed]) : Key{0, 1.0f};
-            sample_group(clip, tracks + 3 * j, key, job.rest.data() + j, out + j, keys[j / 4], segments[j / 4]);
+            sample_group(clip, tracks + 3 * j, key, clip.full_groups()[j / 4] != 0, job.rest.data() + j, out + j,
+                         keys[j / 4], segments[j / 4]);
             continue;
         }
         alignas(16) glm::quat r[4][2];

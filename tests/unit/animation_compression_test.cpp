@@ -199,6 +199,38 @@ TEST(RuntimeClip, DecodedKeysFollowEveryMoveOfTheTime) {
     }
 }
 
+TEST(RuntimeClip, SamplesBetweenKeysInterpolateTheKeysItDecoded) {
+    // Between two keys the sampler gives the lerp of the two keys it decodes there (what it
+    // gives at their times), to the bit, and their shortest slerp: on the lanes path with
+    // every track segmented (joints 8-11 of the rig, read without track headers) as on the
+    // general one (joints 0-2: joint 3's step rotation keeps their group off the lanes path).
+    const Rig rig = make_rig();
+    const CompressedClip c = compress_clip(rig.clip, rig.skeleton);
+    ASSERT_EQ(c.full_groups().size(), 3u);
+    EXPECT_EQ(c.full_groups()[0], 0);
+    EXPECT_EQ(c.full_groups()[2], 1);
+    for (int k : {0, 7, 31, 58}) {
+        const float t0 = float(k) / 30.0f, t1 = float(k + 1) / 30.0f;  // the rig's key times
+        SamplingContext ca(c), cb(c);
+        const std::vector<Transform> a = sample(nullptr, &c, rig.skeleton, t0, ca);
+        const std::vector<Transform> b = sample(nullptr, &c, rig.skeleton, t1, cb);
+        for (float u : {0.25f, 0.5f, 0.9f}) {
+            const float t = t0 + (t1 - t0) * u;
+            const float s = (t - t0) / (t1 - t0);
+            SamplingContext cm(c);
+            const std::vector<Transform> m = sample(nullptr, &c, rig.skeleton, t, cm);
+            for (std::size_t j : {0u, 1u, 2u, 8u, 9u, 10u, 11u}) {
+                SCOPED_TRACE(testing::Message() << "joint " << j << " at " << t);
+                EXPECT_EQ(m[j].translation, a[j].translation + (b[j].translation - a[j].translation) * s);
+                EXPECT_EQ(m[j].scale, a[j].scale + (b[j].scale - a[j].scale) * s);
+                glm::quat r = slerp_shortest(a[j].rotation, b[j].rotation, s);
+                if (glm::dot(m[j].rotation, r) < 0.0f) r = -r;
+                for (int i = 0; i < 4; ++i) EXPECT_NEAR(m[j].rotation[i], r[i], 1e-6f);
+            }
+        }
+    }
+}
+
 TEST(RuntimeClip, JointToleranceTightensThatJoint) {
     const Rig rig = make_rig();
     const CompressedClip plain = compress_clip(rig.clip, rig.skeleton);

@@ -120,6 +120,9 @@ public:
     // first timed track, or track_count() when none is.
     static constexpr std::uint32_t general_group = ~0u;
     std::span<const std::uint32_t> groups() const { return groups_; }
+    // Per group: 1 when it is on the lanes path with all 12 tracks segmented (a character's
+    // usual case), so the sampler interpolates them without reading a track header.
+    std::span<const std::uint8_t> full_groups() const { return full_groups_; }
 
 private:
     friend class ClipCompressor;
@@ -136,6 +139,7 @@ private:
     std::vector<std::uint8_t> segments_;
     std::vector<std::uint32_t> segment_offsets_;
     std::vector<std::uint32_t> groups_;
+    std::vector<std::uint8_t> full_groups_;
 };
 
 // The height the tolerances are fractions of: the largest extent of the joints' bind-pose
