@@ -166,6 +166,13 @@ SINEW_INLINE f16 load16(const float* p) {
     return v;
 }
 SINEW_INLINE void store16(float* p, const f16& v) { std::memcpy(p, &v, sizeof v); }
+// v, which the compiler can no longer fold into its user: a vector loaded this way takes a
+// load of its own, and the instruction using it keeps its memory operand for another load
+// (blend_block16). Not always_inline, like where_normal below.
+inline SINEW_AVX512 f16 in_register(f16 v) {
+    asm("" : "+v"(v));
+    return v;
+}
 #endif
 
 // a * b + c, a * b - c and c - a * b: one fused instruction each in the AVX2 + FMA functions
@@ -757,7 +764,10 @@ SINEW_INLINE SINEW_AVX512 void matrix_offsets16(const std::uint16_t* slots, std:
 // 8-vertex block would take two); each group of 4 is transposed within 128-bit lanes
 // (shufps, as the other blocks do), which leaves a row of the 4 vertices' columns c in lane
 // c, and the 4 groups' rows are then transposed lane by lane (two 2x2 steps of 256- and of
-// 128-bit halves).
+// 128-bit halves). A slot's matrix is a load of its own and its weight the multiply's memory
+// operand, broadcast by the multiply ({1to16}): left to itself GCC takes the matrix as that
+// operand, which costs a broadcast instruction a slot and, the matrix's address being
+// indexed, a second micro-op for the multiply (5% slower in all).
 template <int K>
 SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32_t* offsets, const float* weights,
                                              f16 (&e)[3][4]) {
@@ -769,9 +779,10 @@ SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32
 #pragma GCC unroll 4
         for (int k = 0; k < 4; ++k) {
             const int j0 = K * (4 * g + k);
-            f16 m = prod(load16(matrix(j0)), f16(_mm512_set1_ps(weights[j0])));
+            f16 m = prod(in_register(load16(matrix(j0))), f16(_mm512_set1_ps(weights[j0])));
 #pragma GCC unroll 8
-            for (int i = 1; i < K; ++i) m = madd(load16(matrix(j0 + i)), f16(_mm512_set1_ps(weights[j0 + i])), m);
+            for (int i = 1; i < K; ++i)
+                m = madd(in_register(load16(matrix(j0 + i))), f16(_mm512_set1_ps(weights[j0 + i])), m);
             blended[k] = m;
         }
         transpose3(blended[0], blended[1], blended[2], blended[3], t[g][0], t[g][1], t[g][2]);
