@@ -771,7 +771,13 @@ SINEW_INLINE SINEW_AVX512 void matrix_offsets16(const std::uint16_t* slots, std:
 template <int K>
 SINEW_INLINE SINEW_AVX512 void blend_block16(const float* pal, const std::uint32_t* offsets, const float* weights,
                                              f16 (&e)[3][4]) {
-    const auto matrix = [&](int j) { return reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(pal) + offsets[j]); };
+    // Two offsets a load: one 8-byte load and a shift, where two 4-byte loads measured 3% slower.
+    const auto matrix = [&](int j) {
+        std::uint64_t pair;
+        std::memcpy(&pair, offsets + (j & ~1), sizeof pair);
+        const std::uint32_t offset = j % 2 ? std::uint32_t(pair >> 32) : std::uint32_t(pair);
+        return reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(pal) + offset);
+    };
     f16 t[4][3];  // [group][row]; lane 4 c + k: column c of vertex 4 group + k
 #pragma GCC unroll 4
     for (int g = 0; g < 4; ++g) {
@@ -892,10 +898,18 @@ bool packed(const Layout& l, int K) {
 }
 
 // The block of vertices from v of a packed layout (packed() true), read and written in place.
+// Each stream's pointer is made opaque, so that it is a register of its own: left to itself GCC
+// addresses all four streams from one index register shared by the loop, and an indexed
+// address splits a load feeding a permute (and a store) into two micro-ops, where base plus
+// displacement keeps one (the AVX-512 block measured 5% faster).
 template <bool Normals>
 SINEW_INLINE PackedIo packed_io(const Layout& l, std::size_t v) {
-    return {reinterpret_cast<const float*>(l.pos + 12 * v), Normals ? reinterpret_cast<const float*>(l.nrm + 12 * v) : nullptr,
-            reinterpret_cast<float*>(l.out_p + 12 * v), Normals ? reinterpret_cast<float*>(l.out_n + 12 * v) : nullptr};
+    const float* pos = reinterpret_cast<const float*>(l.pos + 12 * v);
+    const float* nrm = Normals ? reinterpret_cast<const float*>(l.nrm + 12 * v) : nullptr;
+    float* out_p = reinterpret_cast<float*>(l.out_p + 12 * v);
+    float* out_n = Normals ? reinterpret_cast<float*>(l.out_n + 12 * v) : nullptr;
+    asm("" : "+r"(pos), "+r"(nrm), "+r"(out_p), "+r"(out_n));
+    return {pos, nrm, out_p, out_n};
 }
 
 // The vertices from v on, `width` at a time through block(slots, weights, io), which skins
