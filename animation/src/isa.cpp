@@ -1,5 +1,7 @@
 #include <sinew/animation/isa.hpp>
 
+#include "wide.hpp"
+
 #include <atomic>
 
 namespace sinew::animation {
@@ -8,23 +10,22 @@ namespace {
 std::atomic<Isa> forced{Isa::automatic};
 
 // What the CPU has; libgcc reads CPUID (and whether the OS saves the AVX and AVX-512 state)
-// once, at start-up. The paths themselves are GCC-only (skinning.cpp).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(SINEW_NO_AVX2)
+// once, at start-up. The paths themselves are GCC-only (wide.hpp).
+#if SINEW_HAVE_AVX2
 bool cpu_has_avx2_fma() {
     static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     return has;
 }
-#if !defined(SINEW_NO_AVX512)
+#else
+bool cpu_has_avx2_fma() { return false; }
+#endif
+#if SINEW_HAVE_AVX512
 bool cpu_has_avx512() {
     static const bool has = cpu_has_avx2_fma() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
     return has;
 }
 #else
-bool cpu_has_avx512() { return false; }
-#endif
-#else
-bool cpu_has_avx2_fma() { return false; }
 bool cpu_has_avx512() { return false; }
 #endif
 }  // namespace

@@ -1,5 +1,7 @@
 #include <sinew/animation/skinning.hpp>
 
+#include "wide.hpp"
+
 #include <sinew/animation/isa.hpp>
 
 #include <algorithm>
@@ -114,23 +116,15 @@ typedef std::int32_t i4 __attribute__((vector_size(16)));
 
 #define SINEW_INLINE inline __attribute__((always_inline))
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(SINEW_NO_AVX2)
-#define SINEW_HAVE_AVX2 1
-#define SINEW_AVX2 __attribute__((target("arch=x86-64-v3")))
+#if SINEW_HAVE_AVX2
 typedef float f8 __attribute__((vector_size(32)));
 typedef std::int32_t i8 __attribute__((vector_size(32)));
 // The 8-float helpers are only ever inlined into SINEW_AVX2 functions; GCC's note about
 // passing 32-byte vectors without AVX concerns out-of-line calls, which never happen.
 #pragma GCC diagnostic ignored "-Wpsabi"
-#else
-#define SINEW_HAVE_AVX2 0
 #endif
-#if SINEW_HAVE_AVX2 && !defined(SINEW_NO_AVX512)
-#define SINEW_HAVE_AVX512 1
-#define SINEW_AVX512 __attribute__((target("arch=x86-64-v4")))
+#if SINEW_HAVE_AVX512
 typedef float f16 __attribute__((vector_size(64)));  // 16 floats (not half floats)
-#else
-#define SINEW_HAVE_AVX512 0
 #endif
 
 // (a[i], a[j], b[k], b[l]) in each 128-bit lane, what shufps does. The selections used here
@@ -354,8 +348,12 @@ SINEW_INLINE void transpose4(f4& a, f4& b, f4& c, f4& d) {
 // bytes (the caller's streams may hold anything after them).
 SINEW_INLINE f4 load3(const unsigned char* p) {
 #if defined(__SSE2__)
-    return f4(_mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))),
-                            _mm_load_ss(reinterpret_cast<const float*>(p + 8))));
+    // memcpy, not a cast pointer: a stream's elements need no alignment (still one movsd, one movss).
+    double xy;
+    float z;
+    std::memcpy(&xy, p, sizeof xy);
+    std::memcpy(&z, p + 8, sizeof z);
+    return f4(_mm_movelh_ps(_mm_castpd_ps(_mm_set_sd(xy)), _mm_set_ss(z)));
 #else
     f4 v{};
     std::memcpy(&v, p, 3 * sizeof(float));
@@ -365,7 +363,8 @@ SINEW_INLINE f4 load3(const unsigned char* p) {
 SINEW_INLINE void store3(unsigned char* p, const f4& v) {
 #if defined(__SSE2__)
     _mm_storel_pi(reinterpret_cast<__m64*>(p), v);
-    _mm_store_ss(reinterpret_cast<float*>(p + 8), _mm_movehl_ps(v, v));
+    const float z = _mm_cvtss_f32(_mm_movehl_ps(v, v));
+    std::memcpy(p + 8, &z, sizeof z);
 #else
     std::memcpy(p, &v, 3 * sizeof(float));
 #endif
