@@ -640,7 +640,10 @@ SINEW_INLINE void matrix_offsets(const std::uint16_t* slots, std::uint32_t last,
 
 // The palette matrix of slot j of the block, from matrix_offsets.
 SINEW_INLINE const float* matrix(const float* pal, const std::uint32_t* even, const std::uint32_t* odd, int j) {
-    return reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(pal) + (j % 2 ? odd : even)[j / 2]);
+    // The table picked first: GCC 12's UBSan, instrumenting (j % 2 ? odd : even)[j / 2], read j
+    // uninitialised in one arm and took wrong matrices (its -Wuninitialized said so).
+    const std::uint32_t* table = j % 2 ? odd : even;
+    return reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(pal) + table[j / 2]);
 }
 
 // p, which the compiler no longer knows the origin of: the offsets just stored are read back
