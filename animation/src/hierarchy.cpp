@@ -20,9 +20,9 @@ static_assert(sizeof(Transform) == 40 && offsetof(Transform, rotation) == 12 && 
               "compose4 reads a Transform as 10 floats: t.xyz, q.xyzw, s.xyz");
 
 // T * R * S of 4 joints at once, kept in lanes: the transforms are transposed into x, y, z, w
-// lanes and the 9 rotation-scale entries computed for the 4 joints together (the same
-// arithmetic as detail::compose, so the same bits). m[c][r] is column c, row r of the 4
-// matrices (lane i: joint i); column 3 is the translation.
+// lanes and the 9 rotation-scale entries computed for the 4 joints together (detail::compose's
+// arithmetic). m[c][r] is column c, row r of the 4 matrices (lane i: joint i); column 3 is the
+// translation.
 struct Local4 {
     f4 m[4][3];
 };
