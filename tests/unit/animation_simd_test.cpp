@@ -120,16 +120,9 @@ TEST(SimdSampling, GroupsOfFourMatchEachJointAlone) {
     EXPECT_GT(checked, 1000);
 }
 
-// Each level the CPU has a path for, forced: the baseline (SSE2) and AVX2 + FMA, which
-// broadcasts from memory and fuses the multiply-adds. Within a level every path (4 joints at a
-// time, one alone, a joint range, the fused palette and PaletteJob) gives the same bits; across
-// levels the matrices agree to float rounding.
-TEST(SimdHierarchy, FourAtATimeAndFusedPaletteMatchTheDefinition) {
-    std::vector<glm::mat4> first_models, first_palette;
-    for (Isa isa : {Isa::baseline, Isa::avx2}) {
-    if (!isa_available(isa)) continue;
-    force_isa(isa);
-    SCOPED_TRACE(isa_name(isa));
+// One level's checks (the caller forces it); the first level's matrices are kept in first_*
+// for the others to be compared with.
+static void check_hierarchy_at_this_level(std::vector<glm::mat4>& first_models, std::vector<glm::mat4>& first_palette) {
     const Rig rig = make_rig(11);
     const std::size_t n = rig.skeleton.size();
     SamplingContext context(rig.clip);
@@ -195,6 +188,19 @@ TEST(SimdHierarchy, FourAtATimeAndFusedPaletteMatchTheDefinition) {
         EXPECT_LT(difference(plain[j], first_models[j]), 1e-5f);
         EXPECT_LT(difference(palette[j], first_palette[j]), 1e-5f);
     }
+}
+
+// Each level the CPU has a path for, forced: the baseline (SSE2) and AVX2 + FMA, which
+// broadcasts from memory and fuses the multiply-adds. Within a level every path (4 joints at a
+// time, one alone, a joint range, the fused palette and PaletteJob) gives the same bits; across
+// levels the matrices agree to float rounding.
+TEST(SimdHierarchy, FourAtATimeAndFusedPaletteMatchTheDefinition) {
+    std::vector<glm::mat4> first_models, first_palette;
+    for (Isa isa : {Isa::baseline, Isa::avx2}) {
+        if (!isa_available(isa)) continue;
+        force_isa(isa);
+        SCOPED_TRACE(isa_name(isa));
+        check_hierarchy_at_this_level(first_models, first_palette);
     }
     force_isa(Isa::automatic);
 }
