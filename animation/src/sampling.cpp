@@ -3,7 +3,9 @@
 
 #include "quantize.hpp"
 #include "simd4.hpp"
+#include "wide.hpp"
 
+#include <sinew/animation/isa.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -524,19 +526,54 @@ SINEW_SIMD_INLINE void unpack_segment(const CompressedTrack& track, const Compre
     const simd::f4 unit = simd::load4(range + 3);
     simd::store4(g.lanes[slot][0], simd::load4(range) + unit * __builtin_convertvector(m, simd::f4));
     simd::store4(g.lanes[slot][1], unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]));
-    g.first_bit[slot] = k.at;
-    g.bits[slot] = std::uint8_t(k.bits);
-    g.rebuilt[slot] = std::uint8_t(k.rebuilt);
+    const int joint = slot / 3, channel = slot % 3;
+    g.first_bit[channel][joint] = k.at;
+    g.bits[channel][joint] = k.bits;
+    if (channel == 1) g.rebuilt[joint] = std::uint8_t(k.rebuilt);
 }
 
-// Key `within` (0..segment_keys - 1) of the segment unpacked in track slot `slot`, as lanes x, y, z.
-SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedSegment& g, int slot, const std::uint8_t* packed,
-                                     std::uint32_t within) {
-    const std::uint32_t bits = g.bits[slot], mask = (1u << bits) - 1u;
-    const std::uint64_t at = g.first_bit[slot] + std::uint64_t(within) * 3u * bits;
+// Key `within` (0..segment_keys - 1) of the segment unpacked in track slot `slot`, its
+// quantized x, y, z (lane 3 is 0).
+SINEW_SIMD_INLINE simd::i4 key_bits(const detail::DecodedSegment& g, int slot, const std::uint8_t* packed,
+                                    std::uint32_t within) {
+    const int joint = slot / 3, channel = slot % 3;
+    const std::uint32_t bits = g.bits[channel][joint], mask = (1u << bits) - 1u;
+    const std::uint64_t at = g.first_bit[channel][joint] + std::uint64_t(within) * 3u * bits;
     const std::uint64_t word = read64(packed + (at >> 3)) >> (at & 7u);
-    const simd::i4 q{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
-                     std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
+    return simd::i4{std::int32_t(std::uint32_t(word) & mask), std::int32_t(std::uint32_t(word >> bits) & mask),
+                    std::int32_t(std::uint32_t(word >> (2 * bits)) & mask), 0};
+}
+
+// The same for the 4 joints' tracks of one channel at once, in 4-lane 64-bit vectors: what the
+// AVX2 level compiles to variable shifts (the 4 reads stay scalar loads).
+SINEW_SIMD_INLINE void key_bits4(const detail::DecodedSegment& g, int channel, const std::uint8_t* packed,
+                                 std::uint32_t within, simd::i4 (&q)[4]) {
+    typedef std::uint64_t u64x4 __attribute__((vector_size(32)));
+    typedef std::uint32_t u32x4 __attribute__((vector_size(16)));
+    u32x4 bits32;
+    u64x4 first;
+    std::memcpy(&bits32, g.bits[channel], sizeof bits32);
+    std::memcpy(&first, g.first_bit[channel], sizeof first);
+    const u64x4 bits = __builtin_convertvector(bits32, u64x4);
+    const u64x4 at = first + __builtin_convertvector(bits32 * (3u * within), u64x4);  // a 32-bit product
+    const u64x4 byte = at >> 3;
+    const u64x4 word = u64x4{read64(packed + byte[0]), read64(packed + byte[1]), read64(packed + byte[2]),
+                             read64(packed + byte[3])} >>
+                       (at & 7u);
+    const u64x4 mask = (u64x4{1, 1, 1, 1} << bits) - 1u;
+    const u64x4 xy = (word & mask) | (((word >> bits) & mask) << 32);
+    const u64x4 z = (word >> (bits + bits)) & mask;
+    // Per 64-bit pair: x | y << 32, then z (< 2^19, high half 0): the joint's x, y, z, 0.
+    const u64x4 even = __builtin_shufflevector(xy, z, 0, 4, 2, 6), odd = __builtin_shufflevector(xy, z, 1, 5, 3, 7);
+    typedef std::uint64_t u64x2 __attribute__((vector_size(16)));
+    q[0] = simd::i4(u64x2{even[0], even[1]});
+    q[1] = simd::i4(u64x2{odd[0], odd[1]});
+    q[2] = simd::i4(u64x2{even[2], even[3]});
+    q[3] = simd::i4(u64x2{odd[2], odd[3]});
+}
+
+// The value of a track slot's key from its quantized components.
+SINEW_SIMD_INLINE simd::f4 key_value(const detail::DecodedSegment& g, int slot, const simd::i4& q) {
     return simd::load4(g.lanes[slot][0]) + __builtin_convertvector(q, simd::f4) * simd::load4(g.lanes[slot][1]);
 }
 
@@ -545,6 +582,7 @@ SINEW_SIMD_INLINE simd::f4 key_lanes(const detail::DecodedSegment& g, int slot, 
 // of the last translation and scale read into what follows, within the struct.
 // Only segmented tracks' lanes are meaningful; the sampler takes the others from the clip's
 // constants or the job's rest every frame.
+template <bool Wide>
 SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const CompressedTrack* h, std::uint32_t key,
                                         detail::DecodedKeys& k, detail::DecodedSegment& g, std::uint32_t slot) {
     using simd::f4;
@@ -557,16 +595,24 @@ SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const Compre
     }
     const std::uint8_t* packed = clip.packed().data();
     float* out = k.keys[slot];
+    i4 bits[3][4];
+    if constexpr (Wide) {
+        for (int c = 0; c < 3; ++c) key_bits4(g, c, packed, within, bits[c]);
+    }
+    auto quantized = [&](int i, int c) {
+        if constexpr (Wide) return bits[c][i];
+        else return key_bits(g, 3 * i + c, packed, within);
+    };
     f4 q[4];
     i4 rebuilt{};
     int placed = 0;
     for (int i = 0; i < 4; ++i) {
-        if (h[3 * i].format == CompressedTrack::segmented) simd::store3(out + 3 * i, key_lanes(g, 3 * i, packed, within));
+        if (h[3 * i].format == CompressedTrack::segmented) simd::store3(out + 3 * i, key_value(g, 3 * i, quantized(i, 0)));
         if (h[3 * i + 2].format == CompressedTrack::segmented)
-            simd::store3(out + 28 + 3 * i, key_lanes(g, 3 * i + 2, packed, within));
+            simd::store3(out + 28 + 3 * i, key_value(g, 3 * i + 2, quantized(i, 2)));
         if (h[3 * i + 1].format == CompressedTrack::segmented) {
-            q[i] = key_lanes(g, 3 * i + 1, packed, within);
-            placed |= g.rebuilt[3 * i + 1];
+            q[i] = key_value(g, 3 * i + 1, quantized(i, 1));
+            placed |= g.rebuilt[i];
             rebuilt[i] = -1;
         } else {
             q[i] = f4{0.0f, 0.0f, 0.0f, 1.0f};  // any unit rotation: the lane's output is replaced
@@ -585,7 +631,7 @@ SINEW_SIMD_INLINE void decode_group_key(const CompressedClip& clip, const Compre
     if (placed) {  // a segment near a half turn rebuilt x, y or z (rare): put them in place
         simd::transpose(q[0], q[1], q[2], q[3]);
         for (int i = 0; i < 4; ++i) {
-            const int code = h[3 * i + 1].format == CompressedTrack::segmented ? g.rebuilt[3 * i + 1] : 0;
+            const int code = h[3 * i + 1].format == CompressedTrack::segmented ? g.rebuilt[i] : 0;
             if (!code) continue;
             float v[4];
             std::memcpy(v, &q[i], sizeof v);
@@ -610,6 +656,7 @@ inline void slerp_lanes_scalar(const float* qa, const float* qb, simd::f4 s, Tra
 // context's group (`k`, `g`), decoding only what the last call did not leave there. Translations and
 // scales lerped from their lanes, the 4 rotations slerped in lanes; tracks that are not
 // segmented copied from the clip's constants or `rest`.
+template <bool Wide>
 SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const CompressedTrack* h, const Key& key, bool full,
                                     const Transform* rest, Transform* out, detail::DecodedKeys& k,
                                     detail::DecodedSegment& g) {
@@ -619,11 +666,11 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
         first = k.held & 1u;
     } else if (k.held != ~0u && (k.held >> 1) + 1 == key.k) {  // one key on: the old second is the new first
         first = (k.held & 1u) ^ 1u;
-        decode_group_key(clip, h, key.k + 1, k, g, first ^ 1u);
+        decode_group_key<Wide>(clip, h, key.k + 1, k, g, first ^ 1u);
     } else {
         first = 0;
-        decode_group_key(clip, h, key.k, k, g, 0);
-        decode_group_key(clip, h, key.k + 1, k, g, 1);
+        decode_group_key<Wide>(clip, h, key.k, k, g, 0);
+        decode_group_key<Wide>(clip, h, key.k + 1, k, g, 1);
     }
     k.held = 2 * key.k + first;
     const float* a = k.keys[first];
@@ -673,6 +720,7 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
     }
 }
 
+template <bool Wide>
 SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedKeys* keys, detail::DecodedSegment* segments) {
     const CompressedClip& clip = *job.compressed;
     const float t = wrap_time(job.time, clip.duration(), job.wrap);
@@ -700,7 +748,7 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedKey
         const std::uint32_t timed = lanes == 4 ? clip.groups()[j / 4] : CompressedClip::general_group;
         if (timed != CompressedClip::general_group) {
             const Key key = timed < clip.track_count() ? key_for(tracks[timed], cursors[timed]) : Key{0, 1.0f};
-            sample_group(clip, tracks + 3 * j, key, clip.full_groups()[j / 4] != 0, job.rest.data() + j, out + j,
+            sample_group<Wide>(clip, tracks + 3 * j, key, clip.full_groups()[j / 4] != 0, job.rest.data() + j, out + j,
                          keys[j / 4], segments[j / 4]);
             continue;
         }
@@ -728,13 +776,28 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedKey
     }
 }
 
+#if SINEW_HAVE_AVX2
+// AVX2 without FMA: the decode's variable shifts; the arithmetic stays one product and one sum
+// per value, so the samples are the baseline's to the bit (what the builder measured).
+SINEW_AVX2_NO_FMA void run_compressed_avx2(const SamplingJob& job, detail::DecodedKeys* keys,
+                                           detail::DecodedSegment* segments) {
+    run_compressed<true>(job, keys, segments);
+}
+#endif
+
 }  // namespace
 
 bool SamplingJob::run() const {
     if (!validate()) return false;
-    if (compressed)
-        run_compressed(*this, context->keys_.data(), context->segments_.data());
-    else
+    if (compressed) {
+#if SINEW_HAVE_AVX2
+        if (active_isa() >= Isa::avx2) {
+            run_compressed_avx2(*this, context->keys_.data(), context->segments_.data());
+            return true;
+        }
+#endif
+        run_compressed<false>(*this, context->keys_.data(), context->segments_.data());
+    } else
         run_job(*this);
     return true;
 }

@@ -8,6 +8,9 @@
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(SINEW_NO_AVX2)
 #define SINEW_HAVE_AVX2 1
 #define SINEW_AVX2 __attribute__((target("arch=x86-64-v3")))
+// AVX2 alone, without FMA: for code whose results must match the baseline's to the bit (GCC
+// contracts a * b + c only where FMA is enabled).
+#define SINEW_AVX2_NO_FMA __attribute__((target("avx2")))
 #else
 #define SINEW_HAVE_AVX2 0
 #endif

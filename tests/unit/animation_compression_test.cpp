@@ -4,6 +4,7 @@
 #include <sinew/animation/compressed_clip.hpp>
 #include <sinew/animation/error.hpp>
 #include <sinew/animation/hierarchy.hpp>
+#include <sinew/animation/isa.hpp>
 #include <sinew/animation/pose.hpp>
 #include <sinew/animation/sampling.hpp>
 #include <sinew/demo/character.hpp>
@@ -77,13 +78,17 @@ std::vector<Transform> sample(const Clip* clip, const CompressedClip* compressed
     return out;
 }
 
+// The largest component difference; infinite where either side is NaN (std::max would skip it).
 float largest_difference(const std::vector<Transform>& a, const std::vector<Transform>& b) {
     float d = 0.0f;
-    for (std::size_t j = 0; j < a.size(); ++j)
-        for (int c = 0; c < 3; ++c)
-            d = std::max({d, std::abs(a[j].translation[c] - b[j].translation[c]), std::abs(a[j].scale[c] - b[j].scale[c])});
-    for (std::size_t j = 0; j < a.size(); ++j)
-        for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(a[j].rotation[c] - b[j].rotation[c]));
+    auto take = [&](float x, float y) {
+        const float e = std::abs(x - y);
+        if (!(e <= d)) d = std::isnan(e) ? std::numeric_limits<float>::infinity() : e;
+    };
+    for (std::size_t j = 0; j < a.size(); ++j) {
+        for (int c = 0; c < 3; ++c) take(a[j].translation[c], b[j].translation[c]), take(a[j].scale[c], b[j].scale[c]);
+        for (int c = 0; c < 4; ++c) take(a[j].rotation[c], b[j].rotation[c]);
+    }
     return d;
 }
 
@@ -228,6 +233,52 @@ TEST(RuntimeClip, SamplesBetweenKeysInterpolateTheKeysItDecoded) {
                 for (int i = 0; i < 4; ++i) EXPECT_NEAR(m[j].rotation[i], r[i], 1e-6f);
             }
         }
+    }
+}
+
+TEST(RuntimeClip, EveryLevelSamplesTheSameBits) {
+    // The wider levels decode keys with vector shifts but the same one product and one sum
+    // per value, so every level the CPU has samples what the baseline (and the builder's
+    // error measurement) does, to the bit: forward play past the loop with one context, and
+    // jumps with fresh ones, on the rig (lanes groups full and general) and the demo clips.
+    // The clips are built at the baseline (the builder measures through the sampler), so a
+    // wrong wider path cannot change what they hold.
+    const Rig rig = make_rig();
+    const Model demo = demo::make_character();
+    std::vector<std::pair<const Skeleton*, CompressedClip>> clips;
+    force_isa(Isa::baseline);
+    clips.emplace_back(&rig.skeleton, compress_clip(rig.clip, rig.skeleton));
+    for (const Clip& clip : demo.clips) clips.emplace_back(&demo.skeleton, compress_clip(clip, demo.skeleton));
+    force_isa(Isa::automatic);
+    ASSERT_EQ(clips[0].second.full_groups()[2], 1);
+    for (const auto& [skeleton, c] : clips)
+        ASSERT_TRUE(std::any_of(c.groups().begin(), c.groups().end(),
+                                [](std::uint32_t g) { return g != CompressedClip::general_group; }))
+            << c.name();
+    std::vector<Isa> levels{Isa::baseline};
+    for (Isa isa : {Isa::avx2, Isa::avx512})
+        if (isa_available(isa)) levels.push_back(isa);
+    for (const auto& [skeleton, c] : clips) {
+        std::vector<std::vector<Transform>> expected;
+        for (Isa isa : levels) {
+            force_isa(isa);
+            SamplingContext playing(c);
+            for (int f = 0; f < 150; ++f) {
+                const float t = float(f) * c.duration() / 97.0f + (f % 11 == 0 ? 0.37f * c.duration() : 0.0f);
+                SamplingContext fresh(c);
+                const std::vector<Transform> a = sample(nullptr, &c, *skeleton, t, playing);
+                const std::vector<Transform> b = sample(nullptr, &c, *skeleton, t, fresh);
+                if (isa == Isa::baseline) {
+                    expected.push_back(a);
+                    expected.push_back(b);
+                    continue;
+                }
+                SCOPED_TRACE(testing::Message() << c.name() << " at " << t << ", " << isa_name(isa));
+                EXPECT_EQ(largest_difference(a, expected[std::size_t(2 * f)]), 0.0f);
+                EXPECT_EQ(largest_difference(b, expected[std::size_t(2 * f + 1)]), 0.0f);
+            }
+        }
+        force_isa(Isa::automatic);
     }
 }
 

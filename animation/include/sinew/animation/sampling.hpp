@@ -28,10 +28,10 @@ struct DecodedKeys {
     std::uint32_t held;  // 2 x key + which of keys[] holds it; ~0u: none
 };
 struct DecodedSegment {
-    float lanes[12][2][4];        // per track: its segment's min and step per component
-    std::uint64_t first_bit[12];  // per track: the segment's first key in packed()
-    std::uint8_t bits[12];
-    std::uint8_t rebuilt[12];
+    float lanes[12][2][4];           // per track (3 x joint + channel): its segment's min and step per component
+    std::uint64_t first_bit[3][4];   // per channel and joint: the segment's first key in packed()
+    std::uint32_t bits[3][4];        // per channel and joint; 0 for a track that is not segmented
+    std::uint8_t rebuilt[4];         // per joint: the rotation segment's rebuilt component
     std::uint32_t segment;  // the segment lanes[] holds; ~0u: none
 };
 }  // namespace detail
