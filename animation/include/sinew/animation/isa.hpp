@@ -5,8 +5,9 @@
 // PaletteJob) have an AVX2 + FMA path (memory broadcasts and fused multiply-adds: within a
 // level every path agrees to the bit, across levels to float rounding). Forcing a level caps
 // the jobs at it (the best the CPU has at or below it), so tests cover every path the CPU can
-// run, the baseline included, on machines that would never pick them. Sampling runs 4 joints
-// at a time on the baseline alone: AVX2 did not pay there (measured, see docs/DESIGN.md).
+// run, the baseline included, on machines that would never pick them. Sampling a Clip runs on
+// the baseline alone (AVX2 did not pay there, see docs/DESIGN.md); sampling a CompressedClip
+// decodes its keys with AVX2 vector shifts where the level allows, to the same bits.
 #include <cstdint>
 
 namespace sinew::animation {
