@@ -464,7 +464,10 @@ void visit_errors(const Clip& source, const CompressedClip& compressed, const Sk
             float e = glm::length(dorigin);
             for (int axis = 0; axis < 3; ++axis) {
                 const glm::vec3 d = (glm::vec3(ma[j][axis]) - glm::vec3(mb[j][axis])) * distance[j];
-                e = std::max({e, glm::length(dorigin + d), glm::length(dorigin - d)});
+                // Not std::max: it would pass over a NaN (a joint's own axes can be NaN while
+                // its origin, set by the joints above, is not).
+                for (const float v : {glm::length(dorigin + d), glm::length(dorigin - d)})
+                    if (!(v <= e)) e = v;
             }
             if (!std::isfinite(e)) e = INFINITY;
             visit(t, j, e);

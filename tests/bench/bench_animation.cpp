@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "../alloc_counter.hpp"
+#include "../worst.hpp"
 
 using namespace sinew::animation;
 
@@ -729,7 +730,7 @@ float max_difference(std::span<const glm::mat4> a, std::span<const glm::mat4> b)
     float d = 0.0f;
     for (std::size_t i = 0; i < a.size(); ++i)
         for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 4; ++r) d = std::max(d, std::abs(a[i][c][r] - b[i][c][r]));
+            for (int r = 0; r < 4; ++r) d = sinew::test::worse(d, std::abs(a[i][c][r] - b[i][c][r]));
     return d;
 }
 

@@ -33,6 +33,8 @@
 #include <functional>
 #include <limits>
 
+#include "../worst.hpp"
+
 namespace {
 
 using namespace sinew;
@@ -140,12 +142,12 @@ TEST_P(GpuSkinning, TransformFeedbackPositionsAndNormalsMatchCpuSkinning) {
             float worst = 0.0f, worst_normal = 0.0f;
             std::size_t compared_normals = 0;
             for (std::size_t v = 0; v < cpu.positions.size(); ++v) {
-                worst = std::max(worst, glm::length(gpu_skinned.positions[v] - cpu.positions[v]));
+                worst = sinew::test::worse(worst, glm::length(gpu_skinned.positions[v] - cpu.positions[v]));
                 // Both sides are unit normals of the same cofactor transform; a vertex whose
                 // blended matrix is singular has none (the CPU leaves it zero).
                 if (glm::length(cpu.normals[v]) < 0.5f) continue;
                 ++compared_normals;
-                worst_normal = std::max(worst_normal, glm::length(gpu_skinned.normals[v] - cpu.normals[v]));
+                worst_normal = sinew::test::worse(worst_normal, glm::length(gpu_skinned.normals[v] - cpu.normals[v]));
             }
             EXPECT_LE(worst, tolerance) << "mesh " << m << " '" << model.meshes[m].name << "' at " << fraction * duration
                                         << " s: worst vertex off by " << worst;

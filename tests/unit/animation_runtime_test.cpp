@@ -27,6 +27,8 @@
 #include <string>
 #include <vector>
 
+#include "../worst.hpp"
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #include <unistd.h>
@@ -133,7 +135,7 @@ TEST(Sampling, PolynomialSlerpMatchesTrigonometricSlerp) {
         float t = t01(rng);
         glm::quat expected = glm::slerp(a, b, t);
         glm::quat got = slerp_shortest(a, b, t);
-        for (int k = 0; k < 4; ++k) worst = std::max(worst, std::abs(expected[k] - got[k]));
+        for (int k = 0; k < 4; ++k) worst = sinew::test::worse(worst, std::abs(expected[k] - got[k]));
     }
     EXPECT_LT(worst, 1e-6f);
 }

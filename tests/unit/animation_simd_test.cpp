@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "../worst.hpp"
+
 using namespace sinew::animation;
 
 namespace {
@@ -92,7 +94,7 @@ Transform sample_alone(const Clip& clip, std::size_t j, float t) {
 float difference(const glm::mat4& a, const glm::mat4& b) {
     float d = 0.0f;
     for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) d = std::max(d, std::abs(a[c][r] - b[c][r]));
+        for (int r = 0; r < 4; ++r) d = sinew::test::worse(d, std::abs(a[c][r] - b[c][r]));
     return d;
 }
 

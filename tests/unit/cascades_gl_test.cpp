@@ -30,6 +30,8 @@
 #include <span>
 #include <vector>
 
+#include "../worst.hpp"
+
 namespace {
 
 using namespace sinew;
@@ -294,7 +296,7 @@ TEST_P(ShadowGl, TheThreeByThreeKernelIsATentOverNineTexels) {
                 ++checked;
                 if (expected > 0.02f && expected < 0.98f) ++partial;
                 const float error = std::abs(visibility(term, x, y) - expected);
-                worst = std::max(worst, error);
+                worst = sinew::test::worse(worst, error);
                 if (error > 2.5f / 255.0f) ++wrong;
             }
         EXPECT_GT(checked, 20000) << what;

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <random>
 
+#include "../worst.hpp"
+
 namespace {
 
 using namespace sinew::shadows;
@@ -359,7 +361,7 @@ TEST(CascadeTexture, ScaleAndOffsetFromLightSpaceEqualTheMatrix) {
             for (const glm::vec3& p : set.cascades[std::size_t(i)].corners) {
                 const glm::vec3 expected = glm::vec3(full * glm::vec4(p, 1.0f));
                 const glm::vec3 got = glm::vec3(set.light_space * glm::vec4(p, 1.0f)) * t.scale + t.offset;
-                worst = std::max(worst, glm::length(got - expected));
+                worst = sinew::test::worse(worst, glm::length(got - expected));
             }
         }
     }

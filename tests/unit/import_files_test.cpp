@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "../worst.hpp"
+
 using namespace sinew;
 
 namespace {
@@ -191,7 +193,7 @@ void check_against_reference(const std::string& path, unsigned max_palette = 64,
                 for (std::size_t v = 0; v < theirs[m].size(); ++v) {
                     const glm::vec3& a = mine[m].positions[v];
                     aiVector3D d = aiVector3D(a.x, a.y, a.z) - theirs[m][v];
-                    worst = std::max(worst, double(d.Length()));
+                    worst = sinew::test::worse(worst, double(d.Length()));
                 }
             }
             EXPECT_LE(worst, tolerance) << path << " clip " << clip << " t " << t << " s (diagonal " << diag << ")";

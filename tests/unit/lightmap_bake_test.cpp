@@ -18,6 +18,8 @@
 #include <iterator>
 #include <random>
 
+#include "../worst.hpp"
+
 namespace {
 
 using namespace sinew;
@@ -57,7 +59,7 @@ TEST(LightmapPhysics, OpenPlaneUnderAPointLightIsIcosThetaOverRSquared) {
             const glm::vec3 d = scene.points[0].position - p;
             const float r = glm::length(d);
             const glm::vec3 expected = intensity * (h / r) / (r * r);
-            for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(double(map.light[at][k] / expected[k]) - 1.0));
+            for (int k = 0; k < 3; ++k) worst = sinew::test::worse(worst, std::abs(double(map.light[at][k] / expected[k]) - 1.0));
         }
     EXPECT_LT(worst, 0.01) << "worst relative error over the plane";
     // The bright spot is under the light and the corners get the 1/r^3 falloff: the map is not flat.
@@ -160,7 +162,7 @@ TEST(LightmapSeams, BilinearLookupsAcrossEveryBoxChartEdgeMatchTheEdgeTexels) {
             const glm::vec3 edge = glm::clamp(map.sample({(float(c.x) + s) / W, (float(c.y) + t) / H}), 0.0f, 1.0f);
             const glm::vec3 texel = glm::clamp(map.light[map.index(c.x + inside_x, c.y + inside_y)], 0.0f, 1.0f);
             const glm::vec3 diff = glm::abs(edge - texel);
-            worst = std::max(worst, std::max(diff.x, std::max(diff.y, diff.z)));
+            for (int k = 0; k < 3; ++k) worst = sinew::test::worse(worst, diff[k]);
             ++edges;
         };
         for (int j = 0; j < c.height; ++j) {

@@ -11,6 +11,8 @@
 #include <numbers>
 #include <vector>
 
+#include "../worst.hpp"
+
 namespace {
 
 using namespace sinew::raster;
@@ -202,7 +204,7 @@ TEST(RasterTriangles, PerspectiveCorrectAttributes) {
         const float nx = (f.x + 0.5f) / size * 2 - 1, ny = 1 - (f.y + 0.5f) / size * 2;
         const glm::vec3 ray(nx * std::tan(fovy / 2), ny * std::tan(fovy / 2), -1);
         const glm::vec3 hit = ray * (glm::dot(normal, va) / glm::dot(normal, ray));
-        worst = std::max(worst, double(glm::length(glm::vec3(f.attributes) - hit)));
+        worst = sinew::test::worse(worst, double(glm::length(glm::vec3(f.attributes) - hit)));
         EXPECT_NEAR(f.attributes.w, 1.0f, 1e-4f);
         const glm::vec4 clip = projection * glm::vec4(hit, 1);
         EXPECT_NEAR(f.depth, clip.z / clip.w * 0.5f + 0.5f, 2e-5f);
