@@ -766,8 +766,9 @@ bool check_agreement() {
             std::vector<AffineRows> rows(joint_count);
             if (!PaletteJob{c.models, s.palette_joints, s.inverse_bind, alone, rows, {}}.run()) return false;
             for (int j = 0; j < joint_count; ++j)
-                palette_error = std::max({palette_error, max_difference(std::span(alone).subspan(j, 1), std::span(c.palette).subspan(j, 1)),
-                                          max_difference(std::vector<glm::mat4>{from_rows(rows[j])}, std::span(c.palette).subspan(j, 1))});
+                palette_error = sinew::test::worse(
+                    sinew::test::worse(palette_error, max_difference(std::span(alone).subspan(j, 1), std::span(c.palette).subspan(j, 1))),
+                    max_difference(std::vector<glm::mat4>{from_rows(rows[j])}, std::span(c.palette).subspan(j, 1)));
         }
     }
     {

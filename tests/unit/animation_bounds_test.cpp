@@ -17,6 +17,8 @@
 #include <span>
 #include <vector>
 
+#include "../worst.hpp"
+
 using namespace sinew::animation;
 
 namespace {
@@ -102,7 +104,7 @@ TEST(Bounds, SkinnedBoundsHoldTheDemoCharacterInEveryPose) {
                 ASSERT_TRUE(inside(box, p, 1e-5f)) << clip.name() << " " << k;
                 tight.add(p);
             }
-            worst_growth = std::max(worst_growth, glm::length(box.max - box.min) / glm::length(tight.max - tight.min));
+            worst_growth = sinew::test::worse(worst_growth, glm::length(box.max - box.min) / glm::length(tight.max - tight.min));
         }
     }
     // Each slot's box turns with its joint, so the union is a little looser than the vertices.

@@ -19,6 +19,8 @@
 #include <random>
 #include <string>
 
+#include "../worst.hpp"
+
 using namespace sinew::animation;
 using namespace motion_test;
 
@@ -687,7 +689,7 @@ TEST(AnimatorRootMotion, OneClipMovesByItsTrackAndTenLoopsAreTenStrides) {
     float largest = 0.0f;
     for (int frame = 0; frame < 600; ++frame) {
         const Motion step = animator.root_motion(playing(0, float(frame) / 60.0f), playing(0, float(frame + 1) / 60.0f));
-        largest = std::max(largest, glm::length(step.translation));
+        largest = sinew::test::worse(largest, glm::length(step.translation));
         sum = compose(sum, step);
     }
     EXPECT_NEAR(sum.translation.z, 10.0f * w.motions[0].cycle().translation.z, 1e-3f);

@@ -330,7 +330,7 @@ TEST(Blending, CrossFadeIsContinuous) {
     float largest_step = 0.0f;
     for (float t = dt; t <= duration + 2 * dt; t += dt) {
         ASSERT_TRUE((CrossFadeJob{from.joints, to.joints, t, duration, out.joints}.run()));
-        largest_step = std::max(largest_step, glm::length(out.joints[0].translation - previous.joints[0].translation));
+        largest_step = sinew::test::worse(largest_step, glm::length(out.joints[0].translation - previous.joints[0].translation));
         EXPECT_GT(std::abs(glm::dot(out.joints[0].rotation, previous.joints[0].rotation)), 0.9999f);
         previous = out;
     }

@@ -198,7 +198,7 @@ PhaseChange measure_translation(bool stable) {
         camera = make_camera(position, forward, 60, 16.0f / 9, 0.5f, 150);
         const CascadeSet set = compute_cascades(s, camera, light);
         for (int i = 0; i < s.count; ++i)
-            result.max_phase_change = std::max(result.max_phase_change,
+            result.max_phase_change = sinew::test::worse(result.max_phase_change,
                                                phase_distance(phase_x(set.cascades[std::size_t(i)], s.resolution),
                                                               phase_x(first.cascades[std::size_t(i)], s.resolution)));
     }

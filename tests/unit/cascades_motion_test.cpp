@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../worst.hpp"
+
 using namespace sinew::shadows;
 
 namespace {
@@ -55,8 +57,8 @@ Drift follow_the_walk(bool stable) {
             const Cascade& b = set.cascades[std::size_t(i)];
             const glm::vec3 pa = shadow_texel_position(a, s.resolution, glm::vec3(0.0f));
             const glm::vec3 pb = shadow_texel_position(b, s.resolution, glm::vec3(0.0f));
-            drift.phase = std::max({drift.phase, phase_distance(pa.x, pb.x), phase_distance(pa.y, pb.y)});
-            drift.size = std::max(drift.size, std::abs(b.box_max.x - a.box_max.x) / a.box_max.x);
+            drift.phase = sinew::test::worse(sinew::test::worse(drift.phase, phase_distance(pa.x, pb.x)), phase_distance(pa.y, pb.y));
+            drift.size = sinew::test::worse(drift.size, std::abs(b.box_max.x - a.box_max.x) / a.box_max.x);
         }
     }
     return drift;

@@ -14,6 +14,8 @@
 #include <fstream>
 #include <string>
 
+#include "../worst.hpp"
+
 using namespace sinew;
 
 TEST(ImportCompression, EveryClipOfEveryFileWithinTolerance) {
@@ -45,7 +47,7 @@ TEST(ImportCompression, EveryClipOfEveryFileWithinTolerance) {
                                                 << e.worst_joint << " at " << e.worst_time << " s";
                 EXPECT_LE(c.bytes(), clip.key_bytes() + clip.header_bytes() + 24 * clip.track_count())
                     << "clip '" << clip.name() << "'";
-                worst = std::max(worst, e.max / c.tolerance());
+                worst = sinew::test::worse(worst, e.max / c.tolerance());
                 if (reduce) {
                     raw += clip.key_bytes() + clip.header_bytes();
                     packed += c.bytes();

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "../worst.hpp"
+
 using namespace sinew;
 using namespace sinew::animation;
 
@@ -135,7 +137,7 @@ TEST(RetargetFiles, TheCmuCaptureOntoBcnEpilepticKeepsLimbDirectionsAndFeetOnThe
             const glm::vec3 ds = glm::normalize(at(ms, hs[to]) - at(ms, hs[from]));
             const glm::vec3 dt = glm::normalize(at(mt, ht[to]) - at(mt, ht[from]));
             const double angle = glm::degrees(std::acos(std::clamp(double(glm::dot(ds, dt)), -1.0, 1.0)));
-            worst_angle = std::max(worst_angle, angle);
+            worst_angle = sinew::test::worse(worst_angle, angle);
             ASSERT_LT(angle, 5.0) << "t=" << t << " " << role_name(from);
         }
         // Each foot's height above the ground (y = 0 in both) follows the source's, scaled.
