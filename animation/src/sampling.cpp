@@ -524,8 +524,8 @@ SINEW_SIMD_INLINE void unpack_segment(const CompressedTrack& track, const Compre
     const simd::i4 e = simd::i4(__builtin_shufflevector(w, u16x8{}, 4, 12, 5, 13, 6, 14, 7, 15));
     const float* range = clip.values().data() + track.values;
     const simd::f4 unit = simd::load4(range + 3);
-    simd::store4(g.lanes[slot][0], simd::load4(range) + unit * __builtin_convertvector(m, simd::f4));
-    simd::store4(g.lanes[slot][1], unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]));
+    simd::store3(&g.lanes[slot][0], simd::load4(range) + unit * __builtin_convertvector(m, simd::f4));
+    simd::store3(&g.lanes[slot][3], unit * __builtin_convertvector(e, simd::f4) * simd::splat(detail::inverse_top[k.bits]));
     const int joint = slot / 3, channel = slot % 3;
     g.first_bit[channel][joint] = k.at;
     g.bits[channel][joint] = k.bits;
@@ -574,7 +574,7 @@ SINEW_SIMD_INLINE void key_bits4(const detail::DecodedSegment& g, int channel, c
 
 // The value of a track slot's key from its quantized components.
 SINEW_SIMD_INLINE simd::f4 key_value(const detail::DecodedSegment& g, int slot, const simd::i4& q) {
-    return simd::load4(g.lanes[slot][0]) + __builtin_convertvector(q, simd::f4) * simd::load4(g.lanes[slot][1]);
+    return simd::load4(&g.lanes[slot][0]) + __builtin_convertvector(q, simd::f4) * simd::load4(&g.lanes[slot][3]);
 }
 
 // One key of the 4 joints of a lanes group into k.keys[slot]: the 4 translations, the 4

@@ -28,7 +28,9 @@ struct DecodedKeys {
     std::uint32_t held;  // 2 x key + which of keys[] holds it; ~0u: none
 };
 struct DecodedSegment {
-    float lanes[12][2][4];           // per track (3 x joint + channel): its segment's min and step per component
+    // Per track (3 x joint + channel): its segment's min x, y, z and step x, y, z; read with
+    // 4-float loads, the last of which reads a float of first_bit.
+    float lanes[12][6];
     std::uint64_t first_bit[3][4];   // per channel and joint: the segment's first key in packed()
     std::uint32_t bits[3][4];        // per channel and joint; 0 for a track that is not segmented
     std::uint8_t rebuilt[4];         // per joint: the rotation segment's rebuilt component
