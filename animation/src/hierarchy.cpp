@@ -3,8 +3,6 @@
 #include "simd4.hpp"
 #include "wide.hpp"
 
-#include <sinew/animation/isa.hpp>
-
 #include <algorithm>
 #include <cstddef>
 #include <type_traits>
@@ -189,13 +187,7 @@ SINEW_AVX2 void run_job_avx2(const LocalToModelJob& job) { run_job<true>(job); }
 
 bool LocalToModelJob::run() const {
     if (!validate()) return false;
-#if SINEW_HAVE_AVX2
-    if (active_isa() >= Isa::avx2) {
-        run_job_avx2(*this);
-        return true;
-    }
-#endif
-    run_job<false>(*this);
+    SINEW_AVX2_OR(run_job_avx2(*this), run_job<false>(*this));
     return true;
 }
 

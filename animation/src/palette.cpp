@@ -3,8 +3,6 @@
 #include "simd4.hpp"
 #include "wide.hpp"
 
-#include <sinew/animation/isa.hpp>
-
 #include <algorithm>
 #include <cmath>
 
@@ -90,13 +88,7 @@ SINEW_AVX2 void run_job_avx2(const PaletteJob& job) { run_job<true>(job); }
 
 bool PaletteJob::run() const {
     if (!validate()) return false;
-#if SINEW_HAVE_AVX2
-    if (active_isa() >= Isa::avx2) {
-        run_job_avx2(*this);
-        return true;
-    }
-#endif
-    run_job<false>(*this);
+    SINEW_AVX2_OR(run_job_avx2(*this), run_job<false>(*this));
     return true;
 }
 

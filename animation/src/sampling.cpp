@@ -5,8 +5,6 @@
 #include "simd4.hpp"
 #include "wide.hpp"
 
-#include <sinew/animation/isa.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -789,15 +787,10 @@ SINEW_AVX2_NO_FMA void run_compressed_avx2(const SamplingJob& job, detail::Decod
 
 bool SamplingJob::run() const {
     if (!validate()) return false;
-    if (compressed) {
-#if SINEW_HAVE_AVX2
-        if (active_isa() >= Isa::avx2) {
-            run_compressed_avx2(*this, context->keys_.data(), context->segments_.data());
-            return true;
-        }
-#endif
-        run_compressed<false>(*this, context->keys_.data(), context->segments_.data());
-    } else
+    if (compressed)
+        SINEW_AVX2_OR(run_compressed_avx2(*this, context->keys_.data(), context->segments_.data()),
+                      run_compressed<false>(*this, context->keys_.data(), context->segments_.data()));
+    else
         run_job(*this);
     return true;
 }
