@@ -45,13 +45,18 @@ MeshData make_sphere(float radius, int rings, int segments) {
     return m;
 }
 
-MeshData make_plane(float h, float uv_repeat) {
+MeshData make_plane(float h, float uv_repeat) { return make_plane_tile(h, uv_repeat, {1, 1}, {0, 0}); }
+
+MeshData make_plane_tile(float h, float uv_repeat, glm::ivec2 tiles, glm::ivec2 tile) {
+    // Fractions across the plane: the same expression on both sides of a shared edge, so
+    // neighbouring tiles meet exactly.
+    const float u0 = float(tile.x) / float(tiles.x), u1 = float(tile.x + 1) / float(tiles.x);
+    const float v0 = float(tile.y) / float(tiles.y), v1 = float(tile.y + 1) / float(tiles.y);
+    const auto vertex = [&](float u, float v) {
+        return StaticVertex{{-h + 2.0f * h * u, 0.0f, h - 2.0f * h * v}, {0, 1, 0}, {uv_repeat * u, uv_repeat * v}};
+    };
     MeshData m;
-    const glm::vec3 n(0, 1, 0);
-    m.vertices = {{{-h, 0, h}, n, {0, 0}},
-                  {{h, 0, h}, n, {uv_repeat, 0}},
-                  {{h, 0, -h}, n, {uv_repeat, uv_repeat}},
-                  {{-h, 0, -h}, n, {0, uv_repeat}}};
+    m.vertices = {vertex(u0, v0), vertex(u1, v0), vertex(u1, v1), vertex(u0, v1)};
     m.indices = {0, 1, 2, 0, 2, 3};
     return m;
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sinew::renderer {
 
@@ -101,6 +102,37 @@ animation::Aabb world_box(const animation::Aabb& box, const glm::mat4& world) {
     if (box.empty()) return out;
     for (const glm::vec3& p : box.corners()) out.add(glm::vec3(world * glm::vec4(p, 1.0f)));
     return out;
+}
+
+// Texels a lookup reads beside its pixel: the bilinear tap and the kernel (PCSS's blocker
+// search and filter reach SINEW_PCSS_MAX_TEXELS), then the normal offset.
+float lookup_reach_texels(const ShadowSettings& s) {
+    return 2.0f + (s.pcss_light_size > 0.0f ? 8.0f : float(s.pcf_radius)) + s.bias.normal_offset_texels;
+}
+
+// Can the shadow of the world box `caster` (the box swept away from the light along `d`,
+// without end) touch the world box `receiver` widened by `margin` on every side? Separating
+// axes of the two convex solids: the world axes (the faces of both boxes) and each axis
+// crossed with d (the swept sides), which is exact for the solids, and so conservative for
+// whatever the boxes hold.
+bool shadow_reaches(const animation::Aabb& caster, const animation::Aabb& receiver, glm::vec3 d, float margin) {
+    const glm::vec3 cc = 0.5f * (caster.min + caster.max), ch = caster.max - cc;
+    const glm::vec3 rc = 0.5f * (receiver.min + receiver.max), rh = receiver.max - rc + glm::vec3(margin);
+    const glm::vec3 axes[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, glm::cross(glm::vec3(1, 0, 0), d),
+                               glm::cross(glm::vec3(0, 1, 0), d), glm::cross(glm::vec3(0, 0, 1), d)};
+    for (int i = 0; i < 6; ++i) {
+        const glm::vec3& a = axes[i];
+        const glm::vec3 abs_a = glm::abs(a);
+        const float r = glm::dot(rc, a), r_half = glm::dot(rh, abs_a);
+        const float c = glm::dot(cc, a), c_half = glm::dot(ch, abs_a);
+        // Along a world axis the sweep runs on without end the way d goes; the crossed axes are
+        // perpendicular to d, so the sweep keeps the caster's interval there.
+        const float along = i < 3 ? d[i] : 0.0f;
+        const float lo = along < 0.0f ? -std::numeric_limits<float>::infinity() : c - c_half;
+        const float hi = along > 0.0f ? std::numeric_limits<float>::infinity() : c + c_half;
+        if (r + r_half < lo || r - r_half > hi) return false;
+    }
+    return true;
 }
 
 // admit() with a box, or the whole layer for a caster without one.
@@ -218,8 +250,31 @@ void FrameRenderer::render(const Frame& frame) {
         const shadows::CascadeCamera camera = shadows::cascade_camera(frame.camera, aspect);
         set_ = shadows::compute_cascades(settings_.cascade_settings(), camera, frame.light.direction, bounds);
         depth_pass(frame, choose_layers(frame));
+        // What receiver culling needs (after choose_layers: kept cascades keep their texels).
+        caster_boxes_.clear();
+        unbounded_caster_ = false;
+        for (const StaticMesh& m : frame.meshes) {
+            if (!m.casts) continue;
+            if (m.bounds.empty()) unbounded_caster_ = true;
+            else caster_boxes_.push_back(m.bounds);
+        }
+        for (std::size_t c = 0; c < frame.characters.size(); ++c) {
+            if (!frame.characters[c].casts) continue;
+            if (character_boxes_[c].empty()) unbounded_caster_ = true;
+            else caster_boxes_.push_back(character_boxes_[c]);
+        }
+        float texel = 0.0f;
+        for (const shadows::Cascade& c : set_.active()) texel = std::max(texel, c.texel_world_size);
+        lookup_reach_ = lookup_reach_texels(settings_) * texel;
     }
     lit_pass(frame);
+}
+
+bool FrameRenderer::may_be_shadowed(const animation::Aabb& receiver) const {
+    if (unbounded_caster_ || receiver.empty() || view_.cascade_tint || view_.texel_density) return true;
+    for (const animation::Aabb& caster : caster_boxes_)
+        if (shadow_reaches(caster, receiver, set_.light_direction, lookup_reach_)) return true;
+    return false;
 }
 
 namespace {
@@ -266,8 +321,7 @@ unsigned FrameRenderer::choose_layers(const Frame& frame) {
         return all;
     }
     const bool same_light = set_.light_space == kept_light_space_;
-    // Texels a lookup reads beside its pixel: the bilinear tap, the kernel, the normal offset.
-    const float reach = 2.0f + float(settings_.pcf_radius) + settings_.bias.normal_offset_texels;
+    const float reach = lookup_reach_texels(settings_);
     kept_light_space_ = set_.light_space;
     unsigned layers = 1u;  // the near cascade, always
     for (int i = 1; i < set_.count; ++i) {
@@ -377,8 +431,17 @@ void FrameRenderer::lit_pass(const Frame& frame) {
 
     // Nearest first, as a game would sort: the characters, then the static meshes in the order
     // given, so early depth rejection spares the ground the pixels in front of it.
-    for (const Character& character : frame.characters) {
-        Lit& lit = lit_program(character.model->skinning_defines(), character.receives);
+    unshadowed_receivers_ = 0;
+    // Shadowed when it receives and a caster may reach it; counted when only the second fails.
+    const auto shadowed = [&](bool receives, const animation::Aabb& box) {
+        if (!receives || !maps_) return false;
+        if (may_be_shadowed(box)) return true;
+        ++unshadowed_receivers_;
+        return false;
+    };
+    for (std::size_t c = 0; c < frame.characters.size(); ++c) {
+        const Character& character = frame.characters[c];
+        Lit& lit = lit_program(character.model->skinning_defines(), shadowed(character.receives, character_boxes_[c]));
         lit.program.use();
         if (lit.shadowed) lit.shadow.apply(set_, *maps_, shadow_unit, sampling);
         glUniformMatrix4fv(lit.model, 1, GL_FALSE, glm::value_ptr(character.world));
@@ -403,7 +466,7 @@ void FrameRenderer::lit_pass(const Frame& frame) {
     const Lit* current = nullptr;
     for (const StaticMesh& m : frame.meshes) {
         if (!m.visible) continue;
-        Lit& lit = lit_program({}, m.receives);
+        Lit& lit = lit_program({}, shadowed(m.receives, m.bounds));
         if (&lit != current) {
             current = &lit;
             lit.program.use();

@@ -156,7 +156,6 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
     // radius/2; with the demo's casters it runs 40 radii back so every cascade has ground.
     const float half = radius * 6.0f;
     const float back = demo_casters ? radius * 40.0f : half;
-    ground_ = engine::upload(engine::make_plane(1.0f, 3.0f));
     const glm::mat4 ground_model =
         glm::scale(glm::translate(glm::mat4(1.0f), {center.x, bounds_.min.y, center.z - (back - half) * 0.5f}),
                    glm::vec3(half, 1.0f, (back + half) * 0.5f));
@@ -213,14 +212,22 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
         locals_.resize(sk.size());
         models_.resize(sk.size());
     }
-    renderer::StaticMesh ground;
-    ground.mesh = &ground_;
-    ground.material.texture = &ground_texture_;
-    ground.world = ground_model;
-    ground.casts = false;  // nothing lies below it
-    for (const glm::vec2 corner : {glm::vec2(-1, -1), glm::vec2(1, 1)})
-        ground.bounds.add(glm::vec3(ground_model * glm::vec4(corner.x, 0.0f, corner.y, 1.0f)));
-    statics_.push_back(ground);
+    // In tiles of about 2 radii a side: the renderer draws a tile that no caster's shadow
+    // reaches without the shadow lookups.
+    const glm::ivec2 tiles(6, std::max(1, int(std::lround((back + half) / (2.0f * radius)))));
+    ground_.reserve(std::size_t(tiles.x * tiles.y));
+    for (int z = 0; z < tiles.y; ++z)
+        for (int x = 0; x < tiles.x; ++x) {
+            const engine::MeshData tile = engine::make_plane_tile(1.0f, 3.0f, tiles, {x, z});
+            ground_.push_back(engine::upload(tile));
+            renderer::StaticMesh ground;
+            ground.mesh = &ground_.back();
+            ground.material.texture = &ground_texture_;
+            ground.world = ground_model;
+            ground.casts = false;  // nothing lies below it
+            for (const engine::StaticVertex& v : tile.vertices) ground.bounds.add(glm::vec3(ground_model * glm::vec4(v.position, 1.0f)));
+            statics_.push_back(ground);
+        }
     // Everything that casts or receives: the model's animated bounds, the boxes and the ground.
     scene_bounds_.min = bounds_.min;
     scene_bounds_.max = bounds_.max;

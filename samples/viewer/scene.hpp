@@ -123,10 +123,10 @@ private:
     animation::Animator animator_;
     engine::SkinnedModel skinned_;
     engine::ModelPalettes palettes_;
-    engine::Mesh ground_;
+    std::vector<engine::Mesh> ground_;  // the ground's tiles
     engine::Mesh box_;
     engine::Texture ground_texture_;
-    std::vector<renderer::StaticMesh> statics_;  // the boxes, then the ground
+    std::vector<renderer::StaticMesh> statics_;  // the boxes, then the ground's tiles
     shadows::Aabb scene_bounds_;                 // casters and receivers
     renderer::FrameRenderer renderer_;
     bool model_visible_ = true;

@@ -10,8 +10,9 @@
 //                       cascades, PCF 1, C 0 uncached, 1 far cascades cached every 8 frames;
 //                       how often each far cascade was drawn (cN_drawn, a fraction of frames)
 //
-// Also the draws and triangles each cascade took: culling keeps a caster out of the cascades it
-// does not touch. The _x ratios are wall time; the _cpu_x ones the process's CPU time (every
+// Also the draws and triangles each cascade took (culling keeps a caster out of the cascades it
+// does not touch) and the receivers drawn without the lookups (unshadowed: ground tiles no
+// caster's shadow reaches). The _x ratios are wall time; the _cpu_x ones the process's CPU time (every
 // thread, llvmpipe's rasterizer threads too) per frame against the unshadowed frame's: the work
 // itself, which moves far less than wall time when other jobs share the cores (a frame that
 // waits for a descheduled rasterizer thread pays in wall time only).
@@ -87,6 +88,7 @@ void cascade_counters(benchmark::State& state, const viewer::Scene& scene) {
         state.counters["c" + std::to_string(i) + "_draws"] = stats[i].draws;
         state.counters["c" + std::to_string(i) + "_tris"] = double(stats[i].triangles);
     }
+    state.counters["unshadowed"] = scene.renderer().unshadowed_receivers();
 }
 
 void BM_ShadowCost(benchmark::State& state) {

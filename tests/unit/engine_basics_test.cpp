@@ -3,6 +3,7 @@
 #include <sinew/animation/error.hpp>
 #include <sinew/engine/camera.hpp>
 #include <sinew/engine/context.hpp>
+#include <sinew/engine/geometry.hpp>
 #include <sinew/engine/image.hpp>
 #include <sinew/engine/shader.hpp>
 #include <sinew/engine/transform.hpp>
@@ -17,6 +18,42 @@
 namespace {
 
 using namespace sinew;
+
+// The tiles of a plane draw the plane: one tile is make_plane itself, and every tile's corners
+// carry the plane's own position-to-UV mapping, meeting their neighbours' corners exactly.
+TEST(Geometry, PlaneTilesAreThePlaneCutApart) {
+    const engine::MeshData plane = engine::make_plane(3.0f, 2.0f), one = engine::make_plane_tile(3.0f, 2.0f, {1, 1}, {0, 0});
+    ASSERT_EQ(one.vertices.size(), plane.vertices.size());
+    EXPECT_EQ(one.indices, plane.indices);
+    for (std::size_t i = 0; i < plane.vertices.size(); ++i) {
+        EXPECT_EQ(one.vertices[i].position, plane.vertices[i].position);
+        EXPECT_EQ(one.vertices[i].uv, plane.vertices[i].uv);
+        EXPECT_EQ(one.vertices[i].normal, plane.vertices[i].normal);
+    }
+    // The plane's UV at a position: u from -X, v from +Z, uv_repeat across.
+    const auto uv_at = [](glm::vec3 p) { return glm::vec2((p.x + 3.0f) / 6.0f * 2.0f, (3.0f - p.z) / 6.0f * 2.0f); };
+    const glm::ivec2 tiles(3, 2);
+    float area = 0.0f;
+    for (int z = 0; z < tiles.y; ++z)
+        for (int x = 0; x < tiles.x; ++x) {
+            const engine::MeshData t = engine::make_plane_tile(3.0f, 2.0f, tiles, {x, z});
+            ASSERT_EQ(t.vertices.size(), 4u);
+            for (const auto& v : t.vertices) {
+                EXPECT_NEAR(v.uv.x, uv_at(v.position).x, 1e-6f);
+                EXPECT_NEAR(v.uv.y, uv_at(v.position).y, 1e-6f);
+                EXPECT_EQ(v.position.y, 0.0f);
+            }
+            // The right neighbour starts where this one ends, to the bit.
+            if (x + 1 < tiles.x) {
+                const engine::MeshData n = engine::make_plane_tile(3.0f, 2.0f, tiles, {x + 1, z});
+                EXPECT_EQ(t.vertices[1].position, n.vertices[0].position);
+                EXPECT_EQ(t.vertices[1].uv, n.vertices[0].uv);
+            }
+            const glm::vec3 a = t.vertices[0].position, c = t.vertices[2].position;
+            area += std::abs((c.x - a.x) * (c.z - a.z));
+        }
+    EXPECT_NEAR(area, 36.0f, 1e-4f) << "the tiles cover the 6 x 6 plane";
+}
 
 TEST(TransformTree, WorldIsParentTimesLocalInOnePass) {
     engine::TransformTree tree;

@@ -280,6 +280,57 @@ std::pair<double, double> frame_difference(const raster::Image& a, const raster:
     return {100.0 * double(failing) / double(a.rgba.size() / 4), most / 255.0};
 }
 
+// A receiver no caster's shadow reaches is drawn without the shadow lookups, and the frame is
+// the same to the bit. The ground in 8 x 8 tiles of 2 m under the sun from the upper right; a
+// pillar behind the box throws its shadow 4 m along -x, over tiles no caster stands on, so a
+// test that misplaced shadows would leave some out (and change pixels).
+TEST_P(Renderer, ReceiversNoShadowReachesSkipTheLookupsAndLookTheSame) {
+    World world(GetParam());
+    std::vector<engine::Mesh> tiles;
+    tiles.reserve(64);
+    renderer::StaticMesh pillar = world.box_at({3.0f, 2.0f, -3.0f});
+    pillar.world = glm::scale(pillar.world, {0.4f, 4.0f, 0.4f});
+    pillar.bounds = {{2.8f, 0.0f, -3.2f}, {3.2f, 4.0f, -2.8f}};
+    std::vector<renderer::StaticMesh> meshes{world.meshes[1], pillar};  // the casters first, nearest
+    for (int z = 0; z < 8; ++z)
+        for (int x = 0; x < 8; ++x) {
+            const engine::MeshData tile = engine::make_plane_tile(8.0f, 1.0f, {8, 8}, {x, z});
+            tiles.push_back(engine::upload(tile));
+            renderer::StaticMesh ground{&tiles.back(), {.color = {0.8f, 0.8f, 0.8f, 1.0f}}, glm::mat4(1.0f), {}, false};
+            for (const auto& v : tile.vertices) ground.bounds.add(v.position);
+            meshes.push_back(ground);
+        }
+    // With it in the list culling is off: a caster without a box may reach anything. It lies
+    // far outside every light box and the lit pass leaves it out, so it changes no pixel.
+    renderer::StaticMesh anywhere{&world.cube, {}, glm::translate(glm::mat4(1.0f), glm::vec3(500.0f)), {}};
+    anywhere.visible = false;
+    renderer::Character hero = world.pose(0.4f);
+    world.frame.characters = {&hero, 1};
+    const glm::vec3 pillar_shadow = world.shadow_of({3.0f, 3.5f, -3.0f});  // x -0.5: two tiles from its foot
+    for (const int pcf : {1, 0}) {
+        renderer::FrameRenderer r(*world.context, world.shaders, {.cascades = 4, .resolution = 1024, .pcf_radius = pcf});
+        world.frame.meshes = meshes;
+        const raster::Image culled = world.draw(r);
+        // Most of the 64 tiles; the casters cast onto themselves, so they keep theirs.
+        EXPECT_GT(r.unshadowed_receivers(), 40) << "PCF " << pcf;
+        EXPECT_LT(r.unshadowed_receivers(), 64) << "PCF " << pcf;
+        EXPECT_LT(world.luminance(culled, World::box_shadow), world.luminance(culled, World::open_ground) - 0.15f);
+        EXPECT_LT(world.luminance(culled, pillar_shadow), world.luminance(culled, World::open_ground) - 0.15f);
+        std::vector<renderer::StaticMesh> all = meshes;
+        all.push_back(anywhere);
+        world.frame.meshes = all;
+        const raster::Image looked_up = world.draw(r);
+        EXPECT_EQ(r.unshadowed_receivers(), 0);
+        EXPECT_EQ(frame_difference(culled, looked_up).second, 0.0) << "PCF " << pcf << ": the same pixels";
+        // The cascade tint shows every receiver's cascade: every lookup stays.
+        r.set_view({.cascade_tint = true});
+        world.frame.meshes = meshes;
+        world.draw(r);
+        EXPECT_EQ(r.unshadowed_receivers(), 0);
+    }
+    EXPECT_EQ(world.context->check_errors("receiver culling"), 0);
+}
+
 // Far cascades kept between frames: drawn again only when due, when a caster in them moved or
 // when the camera took the slice out of the kept map; the frames match uncached ones within
 // the golden thresholds (0.5% of pixels past 4/255, none past 0.25) while the camera creeps.

@@ -3,8 +3,9 @@
 // shadows. The game gives the camera, the light, the shadow settings and this frame's draw list;
 // the renderer culls every caster per cascade, fills the shadow layers (skinned and static
 // casters, back faces culled for closed meshes, only what the last frame drew cleared), then
-// draws the lit pass with the shadow lookups (closed static meshes' back faces culled again)
-// and the optional views (cascade tint, skeleton overlay, the shadow-map layers as an image).
+// draws the lit pass with the shadow lookups (closed static meshes' back faces culled again;
+// a receiver no caster's shadow can reach drawn without them) and the optional views (cascade
+// tint, skeleton overlay, the shadow-map layers as an image).
 //
 //   renderer::FrameRenderer frame(*context, shaders, {.cascades = 4});
 //   ...every frame, into the bound framebuffer:
@@ -171,6 +172,13 @@ public:
     // Depth passes into the cascades, then clear and the lit pass into the bound framebuffer.
     // The GL state it touches (depth test, culling, polygon mode, blending off) is its own: it
     // leaves depth test on and culling off, as most games draw next.
+    // A receiver that no caster's shadow can reach is drawn without the shadow lookups: in
+    // light space its box lies beside every caster's box (widened by what a lookup reads beside
+    // its pixel: kernel, normal offset, bilinear tap, in the largest cascade texel) or nearer
+    // the light than all of it. Visibility would be exactly 1 there, so the pixels are the same.
+    // A ground in tiles lets the tiles outside every shadow skip the lookups; an empty box (a
+    // receiver's or a caster's) counts as reaching everything. The cascade tint and texel
+    // density views keep every lookup.
     void render(const Frame& frame);
 
     // Of the last render.
@@ -178,6 +186,9 @@ public:
     const shadows::CascadeSet& cascades() const { return set_; }
     const shadows::ShadowMapArray* shadow_maps() const { return maps_.get(); }
     std::span<const CascadeStats> cascade_stats() const { return {stats_.data(), std::size_t(set_.count)}; }
+    // Receivers (characters and static meshes) whose lit draw skipped the shadow lookups: no
+    // caster's shadow can reach their box (see render()).
+    int unshadowed_receivers() const { return unshadowed_receivers_; }
     // The depth layers side by side, cell_size pixels each (--show shadowmaps). Throws without
     // shadows.
     raster::Image shadow_maps_image(int cell_size) const;
@@ -214,6 +225,13 @@ private:
     std::vector<animation::Aabb> casters_now_;
     glm::mat4 kept_light_space_{0.0f};
     std::vector<animation::Aabb> character_boxes_;  // this frame's, per character
+    // Receiver culling: this frame's casters' world boxes, whether one has no box (it may
+    // shadow anything), and how far beside a receiver a lookup reads (world units).
+    bool may_be_shadowed(const animation::Aabb& receiver) const;
+    std::vector<animation::Aabb> caster_boxes_;
+    bool unbounded_caster_ = false;
+    float lookup_reach_ = 0.0f;
+    int unshadowed_receivers_ = 0;
     // The skeleton overlay's lines.
     engine::Program line_program_;
     std::int32_t line_view_projection_ = -1, line_color_ = -1;
