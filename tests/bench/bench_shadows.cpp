@@ -12,10 +12,11 @@
 //
 // Also the draws and triangles each cascade took (culling keeps a caster out of the cascades it
 // does not touch) and the receivers drawn without the lookups (unshadowed: ground tiles no
-// caster's shadow reaches). The _x ratios are wall time; the _cpu_x ones the process's CPU time (every
-// thread, llvmpipe's rasterizer threads too) per frame against the unshadowed frame's: the work
-// itself, which moves far less than wall time when other jobs share the cores (a frame that
-// waits for a descheduled rasterizer thread pays in wall time only).
+// caster's shadow reaches). The _x ratios are wall time; the _cpu_x ones the process's CPU
+// time (every thread, llvmpipe's rasterizer threads too) per frame against the unshadowed
+// frame's: the work itself, which moves far less than wall time when other jobs share the
+// cores (a frame that waits for a descheduled rasterizer thread pays in wall time only);
+// none_cpu_ms and cascades4_cpu_ms are those CPU times per frame.
 #include "bench_main.hpp"
 #include "scene.hpp"
 
@@ -107,6 +108,8 @@ void BM_ShadowCost(benchmark::State& state) {
     state.counters["none_ms"] = scenes[0].seconds / n * 1e3;
     state.counters["one_map_ms"] = scenes[1].seconds / n * 1e3;
     state.counters["cascades4_ms"] = scenes[2].seconds / n * 1e3;
+    state.counters["none_cpu_ms"] = scenes[0].cpu_seconds / n * 1e3;
+    state.counters["cascades4_cpu_ms"] = scenes[2].cpu_seconds / n * 1e3;
     state.counters["one_map_x"] = scenes[1].seconds / scenes[0].seconds;
     state.counters["cascades4_x"] = scenes[2].seconds / scenes[0].seconds;
     state.counters["one_map_cpu_x"] = scenes[1].cpu_seconds / scenes[0].cpu_seconds;
@@ -130,6 +133,8 @@ void BM_MotionWalk(benchmark::State& state) {
     state.counters["none_ms"] = scenes[0].seconds / n * 1e3;
     state.counters["cascades4_ms"] = scenes[1].seconds / n * 1e3;
     state.counters["cascades4_x"] = scenes[1].seconds / scenes[0].seconds;
+    state.counters["none_cpu_ms"] = scenes[0].cpu_seconds / n * 1e3;
+    state.counters["cascades4_cpu_ms"] = scenes[1].cpu_seconds / n * 1e3;
     state.counters["cascades4_cpu_x"] = scenes[1].cpu_seconds / scenes[0].cpu_seconds;
     for (int i = 1; i < 4; ++i) state.counters["c" + std::to_string(i) + "_drawn"] = double(drawn[std::size_t(i)]) / n;
     if (context->check_errors("bench_shadows") > 0) state.SkipWithError("GL errors");
