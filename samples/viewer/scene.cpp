@@ -225,7 +225,8 @@ Scene::Scene(engine::Context& context, const engine::ShaderLibrary& shaders, con
             ground.material.texture = &ground_texture_;
             ground.world = ground_model;
             ground.casts = false;  // nothing lies below it
-            for (const engine::StaticVertex& v : tile.vertices) ground.bounds.add(glm::vec3(ground_model * glm::vec4(v.position, 1.0f)));
+            for (const engine::StaticVertex& v : tile.vertices)
+                ground.bounds.add(glm::vec3(ground_model * glm::vec4(v.position, 1.0f)));
             statics_.push_back(ground);
         }
     // Everything that casts or receives: the model's animated bounds, the boxes and the ground.

@@ -22,7 +22,8 @@ using namespace sinew;
 // The tiles of a plane draw the plane: one tile is make_plane itself, and every tile's corners
 // carry the plane's own position-to-UV mapping, meeting their neighbours' corners exactly.
 TEST(Geometry, PlaneTilesAreThePlaneCutApart) {
-    const engine::MeshData plane = engine::make_plane(3.0f, 2.0f), one = engine::make_plane_tile(3.0f, 2.0f, {1, 1}, {0, 0});
+    const engine::MeshData plane = engine::make_plane(3.0f, 2.0f);
+    const engine::MeshData one = engine::make_plane_tile(3.0f, 2.0f, {1, 1}, {0, 0});
     ASSERT_EQ(one.vertices.size(), plane.vertices.size());
     EXPECT_EQ(one.indices, plane.indices);
     for (std::size_t i = 0; i < plane.vertices.size(); ++i) {

@@ -172,13 +172,13 @@ public:
     // Depth passes into the cascades, then clear and the lit pass into the bound framebuffer.
     // The GL state it touches (depth test, culling, polygon mode, blending off) is its own: it
     // leaves depth test on and culling off, as most games draw next.
-    // A receiver that no caster's shadow can reach is drawn without the shadow lookups: in
-    // light space its box lies beside every caster's box (widened by what a lookup reads beside
-    // its pixel: kernel, normal offset, bilinear tap, in the largest cascade texel) or nearer
-    // the light than all of it. Visibility would be exactly 1 there, so the pixels are the same.
-    // A ground in tiles lets the tiles outside every shadow skip the lookups; an empty box (a
-    // receiver's or a caster's) counts as reaching everything. The cascade tint and texel
-    // density views keep every lookup.
+    // A receiver that no caster's shadow can reach is drawn without the shadow lookups: its
+    // box, widened by what a lookup reads beside its pixel (bilinear tap, kernel, normal
+    // offset, in the largest cascade texel), meets no caster's box swept away from the light.
+    // Visibility would be exactly 1 there, so the pixels are the same. A ground in tiles lets
+    // the tiles outside every shadow skip the lookups; an empty box (a receiver's or a
+    // caster's) counts as reaching everything. The cascade tint and texel density views keep
+    // every lookup.
     void render(const Frame& frame);
 
     // Of the last render.
