@@ -30,7 +30,7 @@ void SamplingContext::bind(const CompressedClip& clip) {
 
 void SamplingContext::reset() {
     std::fill(cursors_.begin(), cursors_.end(), 0u);
-    for (detail::DecodedKeys& k : keys_) k.held = ~0u;
+    for (detail::DecodedKeys& k : keys_) k.held = ~0u, k.cursor = 0u;
     for (detail::DecodedSegment& g : segments_) g.segment = ~0u;
 }
 
@@ -745,7 +745,7 @@ SINEW_SIMD_INLINE void run_compressed(const SamplingJob& job, detail::DecodedKey
         const std::size_t lanes = std::min<std::size_t>(4, n - j);
         const std::uint32_t timed = lanes == 4 ? clip.groups()[j / 4] : CompressedClip::general_group;
         if (timed != CompressedClip::general_group) {
-            const Key key = timed < clip.track_count() ? key_for(tracks[timed], cursors[timed]) : Key{0, 1.0f};
+            const Key key = timed < clip.track_count() ? key_for(tracks[timed], keys[j / 4].cursor) : Key{0, 1.0f};
             sample_group<Wide>(clip, tracks + 3 * j, key, clip.full_groups()[j / 4] != 0, job.rest.data() + j, out + j,
                          keys[j / 4], segments[j / 4]);
             continue;

@@ -25,7 +25,8 @@ struct DecodedKeys {
     // the last scale's 4-float load reads a float of `tail`
     alignas(16) float keys[2][40];
     float tail[4];
-    std::uint32_t held;  // 2 x key + which of keys[] holds it; ~0u: none
+    std::uint32_t held;    // 2 x key + which of keys[] holds it; ~0u: none
+    std::uint32_t cursor;  // the group's key in its time array last time (in a line read anyway)
 };
 struct DecodedSegment {
     // Per track (3 x joint + channel): its segment's min x, y, z and step x, y, z; read with
