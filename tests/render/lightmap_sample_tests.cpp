@@ -45,7 +45,8 @@ double median(std::vector<double> v) {
 class LightmapSample : public ::testing::TestWithParam<const char*> {
 protected:
     // One frame of the sample at a time (1 s by default) into OUT/lightmap/<api>/<name>, the lightmap cache
-    // shared by every run of the API (baked by the first).
+    // shared by every run of the API (baked by the first). Each call names its own folder: the
+    // tests run in parallel, and one would empty another's.
     Image frame(const std::string& name, std::vector<std::string> flags, const char* time = "1.0") {
         const fs::path folder = root() / name;
         fs::remove_all(folder);
@@ -62,8 +63,12 @@ protected:
         last_output_ = run.output;
         // A run that had to bake (no cache yet, or a stale one) leaves the fresh map for the next.
         if (run.output.find("09_lightmaps: baked ") != std::string::npos && fs::exists(folder / "lightmap.exr")) {
+            // Copied beside it and renamed over it: CTest runs these tests two at a time, and
+            // another one may be copying the cache out meanwhile.
             fs::create_directories(root() / "cache");
-            fs::copy(folder / "lightmap.exr", root() / "cache" / "lightmap.exr", fs::copy_options::overwrite_existing);
+            const fs::path part = root() / "cache" / ("lightmap.exr." + name);
+            fs::copy(folder / "lightmap.exr", part, fs::copy_options::overwrite_existing);
+            fs::rename(part, root() / "cache" / "lightmap.exr");
         }
         return sinew::engine::load_image(folder / "09_lightmaps_0000.png");
     }
@@ -182,7 +187,7 @@ TEST_P(LightmapSample, TheCharactersRealTimeShadowFallsOnTheBakedGround) {
     // ground again (lightmap.frag takes off only the sun's share the bake saw): the static
     // scene with cascades is the static scene without them, bar the few pixels along shadow
     // edges where the two disagree (the agreement test bounds those to 2% of the ground).
-    const Image cascades = frame("lit", {"--no-character"});
+    const Image cascades = frame("lit_cascades", {"--no-character"});
     const Image baked_only = frame("lit_no_cascades", {"--no-character", "--cascades", "0"});
     const auto c = sinew::tooling::compare_images(cascades, baked_only, 3.0 / 255.0);
     std::printf("static scene with and without cascades: %.2f%% of the pixels differ, max %.3f\n",
