@@ -8,6 +8,10 @@ set(SINEW_ASSIMP_MODELS /usr/share/assimp/models CACHE PATH "assimp-testmodels f
 # ends with 112 bytes it cannot name, the driver being unloaded first).
 set(sinew_leak_checked animation import raster engine cli)
 
+# Where tests write what a person can look at. Made here, so that no test depends on another
+# having made it first (a filtered run, ctest -R engine, on a fresh build folder).
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-out)
+
 # One GoogleTest binary per module, from the files named <module>_*.cpp in tests/unit/. The
 # renderer module holds the tests that need a GL context of the engine, the renderer and adoption.
 function(sinew_unit_test module)
