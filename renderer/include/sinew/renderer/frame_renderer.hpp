@@ -65,8 +65,10 @@ struct StaticMesh {
     const engine::Mesh* mesh = nullptr;
     Material material{};
     glm::mat4 world{1.0f};
-    // World-space box of the mesh as placed: culls it per cascade and bounds the texels its
-    // shadow covers. An empty box (the default) makes a caster count as covering every layer.
+    // World-space box of the mesh as placed: culls it per cascade, bounds the texels its
+    // shadow covers and, for a receiver, decides whether any shadow can reach it (render()),
+    // so it must hold the whole mesh. An empty box (the default) makes a caster count as
+    // covering every layer and reaching every receiver, and keeps a receiver's lookups.
     animation::Aabb bounds{};
     bool casts = true;
     bool receives = true;
