@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -566,6 +567,11 @@ CompressedClip ClipCompressor::assemble(const Clip& source, const std::vector<En
             count += std::uint32_t(__builtin_popcountll(word));
         }
     }
+    // Track headers and segment offsets address packed() in 32 bits (bits for a key-reduced
+    // track's first key, bytes for a segment group's): past that the offsets would wrap.
+    if (bit_count > std::uint64_t(UINT32_MAX))
+        throw Error("compress_clip: clip '" + source.name() + "' needs " + std::to_string((bit_count + 7) / 8) +
+                    " bytes of quantized keys, more than a runtime clip addresses (512 MiB): split the clip");
     clip.values_.resize(clip.values_.size() + 4, 0.0f);  // the sampler loads 4 floats at a range's step or unit
     // Which groups of 4 joints take the sampler's lanes path, found once here.
     for (std::size_t g = 0; g + 12 <= clip.tracks_.size(); g += 12) {

@@ -149,7 +149,8 @@ float bind_pose_height(const Skeleton& skeleton);
 
 // The builder. Throws sinew::Error (naming the clip) when the tolerance or vertex distance is
 // zero, negative or not finite, a joint tolerance names no joint of the skeleton, the clip has
-// a non-finite key, or the clip and skeleton differ in joint count. The result's error
+// a non-finite key, the clip and skeleton differ in joint count, or the quantized keys would
+// pass 512 MiB (the runtime clip's offsets into them are 32-bit bit counts). The result's error
 // (measure_clip_error) is within the tolerance of every joint: the builder measures it and
 // spends more bits (or floats) in the segments where it is not.
 CompressedClip compress_clip(const Clip& clip, const Skeleton& skeleton, const CompressionSettings& settings = {});
