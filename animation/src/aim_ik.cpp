@@ -102,6 +102,12 @@ const char* AimChainJob::problem() const {
         if (i && (joints[i] == joints[i - 1] || !is_ancestor(*skeleton, joints[i - 1], joints[i])))
             return "a chain joint is not an ancestor of the next";
         if (!(weights[i] >= 0.0f && weights[i] <= 1.0f)) return "a chain weight is not in [0, 1]";
+        // Each joint's aim inverts its model matrix (the turns before it keep its scale, so
+        // checking them here means run() never stops halfway).
+        const glm::mat4& m = models[std::size_t(joints[i])];
+        const float det = glm::determinant(glm::mat3(m));
+        if (!(std::abs(det) > 0.0f) || !std::isfinite(det) || !detail::finite(glm::vec3(m[3])))
+            return "a chain joint's model matrix is not finite or not invertible";
     }
     return vector_problem(target, forward, offset, up, pole, twist);
 }

@@ -56,7 +56,7 @@ bool BlendingJob::run() const {
             total += w;
         }
         Transform out;
-        if (total < threshold) {
+        if (!(total > 0.0f) || total < threshold) {  // (a threshold of 0 still divides by nothing)
             out = rest[j];
         } else {
             float inv = 1.0f / total;
@@ -67,7 +67,7 @@ bool BlendingJob::run() const {
         }
         for (const AdditiveLayer& l : additive) {
             float w = l.weight * (l.joint_weights.empty() ? 1.0f : l.joint_weights[j]);
-            if (w == 0.0f) continue;
+            if (w == 0.0f || !std::isfinite(w)) continue;  // NaN skipped, as the layers above skip it
             const Transform& p = l.pose[j];
             const Transform& ref = l.reference[j];
             out.translation += (p.translation - ref.translation) * w;
@@ -85,6 +85,7 @@ bool BlendingJob::run() const {
 
 float crossfade_weight(float elapsed, float duration) {
     if (!(duration > 0.0f)) return 1.0f;
+    if (std::isnan(elapsed)) return 0.0f;
     float x = std::clamp(elapsed / duration, 0.0f, 1.0f);
     return x * x * (3.0f - 2.0f * x);
 }

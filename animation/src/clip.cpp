@@ -1,5 +1,6 @@
 #include <sinew/animation/clip.hpp>
 #include <sinew/animation/error.hpp>
+#include <sinew/animation/skeleton.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -16,11 +17,14 @@ bool finite(const glm::quat& q) {
 }  // namespace
 
 Clip::Clip(std::string name, float duration_seconds, std::size_t joint_count)
-    : name_(std::move(name)), duration_(duration_seconds), joint_count_(joint_count),
-      tracks_(joint_count * 3) {
+    : name_(std::move(name)), duration_(duration_seconds), joint_count_(joint_count) {
     if (!std::isfinite(duration_seconds) || duration_seconds < 0.0f)
         throw Error("Clip '" + name_ + "': duration " + std::to_string(duration_seconds) +
                     " is not a finite number >= 0");
+    if (joint_count > Skeleton::max_joints)
+        throw Error("Clip '" + name_ + "': " + std::to_string(joint_count) + " joints, more than a skeleton holds (" +
+                    std::to_string(Skeleton::max_joints) + ")");
+    tracks_.resize(joint_count * 3);
 }
 
 void Clip::check(std::size_t joint, const char* what, std::span<const float> times,
@@ -131,9 +135,16 @@ TrackView<V> view(const TrackHeader& h, const std::vector<float>& times, const s
 }
 }  // namespace
 
-TrackView<glm::vec3> Clip::translation(std::size_t joint) const { return view(tracks_[joint * 3], times_, translations_); }
-TrackView<glm::quat> Clip::rotation(std::size_t joint) const { return view(tracks_[joint * 3 + 1], times_, rotations_); }
-TrackView<glm::vec3> Clip::scale(std::size_t joint) const { return view(tracks_[joint * 3 + 2], times_, scales_); }
+const TrackHeader& Clip::header(std::size_t joint, int channel) const {
+    if (joint >= joint_count_)
+        throw Error("Clip '" + name_ + "': joint " + std::to_string(joint) + ": no such joint (the clip has " +
+                    std::to_string(joint_count_) + ")");
+    return tracks_[joint * 3 + std::size_t(channel)];
+}
+
+TrackView<glm::vec3> Clip::translation(std::size_t joint) const { return view(header(joint, 0), times_, translations_); }
+TrackView<glm::quat> Clip::rotation(std::size_t joint) const { return view(header(joint, 1), times_, rotations_); }
+TrackView<glm::vec3> Clip::scale(std::size_t joint) const { return view(header(joint, 2), times_, scales_); }
 
 std::size_t Clip::key_count(Channel channel) const {
     std::size_t n = 0;

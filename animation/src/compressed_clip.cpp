@@ -490,6 +490,7 @@ ClipError measure_clip_error(const Clip& source, const CompressedClip& compresse
         per_time.back() = std::max(per_time.back(), e);
     });
     result.samples = per_time.size();
+    if (per_time.empty()) return result;  // no joints: nothing to be off
     std::sort(per_time.begin(), per_time.end());
     result.p99 = per_time[std::min(per_time.size() - 1, std::size_t(std::ceil(0.99 * double(per_time.size()))) - 1)];
     return result;

@@ -27,6 +27,7 @@ const char* FootPlacementJob::problem() const {
         if (!detail::finite(leg.knee_axis) || glm::dot(leg.knee_axis, leg.knee_axis) <= 1e-24f)
             return "a knee axis is zero or not finite";
         if (!std::isfinite(leg.ground)) return "a leg's ground height is not finite";
+        if (!std::isfinite(leg.ground - reference_ground)) return "a leg's ground is too far from the reference ground";
     }
     if (!std::isfinite(reference_ground)) return "the reference ground is not finite";
     if (!detail::finite(pole) || glm::dot(pole, pole) <= 1e-24f) return "the pole vector is zero or not finite";
@@ -53,7 +54,7 @@ bool FootPlacementJob::run() const {
     bool all = true;
     for (std::size_t i = 0; i < legs.size(); ++i) {
         const LegChain& leg = legs[i];
-        glm::quat hip, knee;
+        glm::quat hip(1.0f, 0.0f, 0.0f, 0.0f), knee(1.0f, 0.0f, 0.0f, 0.0f);
         bool leg_reached = false;
         // The knee keeps the side the animation bends it to; `pole` only for a straight leg.
         const glm::vec3 h(models[std::size_t(leg.hip)][3]), k(models[std::size_t(leg.knee)][3]),
@@ -67,7 +68,11 @@ bool FootPlacementJob::run() const {
         ik.start_correction = &hip;
         ik.middle_correction = &knee;
         ik.reached = &leg_reached;
-        ik.run();
+        // A target the IK refuses (a pose that is not finite) leaves the leg as it is.
+        if (!ik.run()) {
+            all = false;
+            continue;
+        }
         all = all && leg_reached;
         apply_correction(locals[std::size_t(leg.hip)], hip);
         apply_correction(locals[std::size_t(leg.knee)], knee);

@@ -45,17 +45,26 @@ std::vector<PosedMesh> pose_model(const Model& model, std::span<const glm::mat4>
         out[m].normals.resize(mesh.vertex_count());
         SkinningJob skinning{method, palette, dqs, mesh.joint_slots, mesh.weights, mesh.positions,
                              mesh.normals, out[m].positions, out[m].normals};
-        if (mesh.wide_influences > 0) {
-            // Every influence the import kept (the 4-influence arrays are the GPU's).
+        if (mesh.wide_influences > 0 && mesh.vertex_count() > 0) {
+            // Every influence the import kept (the 4-influence arrays are the GPU's). The
+            // streams carry no sizes, so the arrays are checked here.
+            const std::size_t n = mesh.vertex_count(), k = std::size_t(mesh.wide_influences);
+            if (mesh.wide_influences > 8 || (!mesh.normals.empty() && mesh.normals.size() < n) ||
+                mesh.wide_joint_slots.size() < n * k || mesh.wide_weights.size() < n * k)
+                throw Error("pose: mesh '" + mesh.name + "': " + std::to_string(mesh.wide_influences) +
+                            " influences a vertex, but its normals, slots or weights are fewer than its " +
+                            std::to_string(n) + " vertices need");
             SkinningStreams& s = skinning.streams;
             s.vertex_count = mesh.vertex_count();
             s.influences = mesh.wide_influences;
             s.joint_slots = mesh.wide_joint_slots.data();
             s.weights = mesh.wide_weights.data();
             s.positions = &mesh.positions[0].x;
-            s.normals = &mesh.normals[0].x;
             s.out_positions = &out[m].positions[0].x;
-            s.out_normals = &out[m].normals[0].x;
+            if (!mesh.normals.empty()) {
+                s.normals = &mesh.normals[0].x;
+                s.out_normals = &out[m].normals[0].x;
+            }
         }
         if (!skinning.validate() || !skinning.run()) throw Error("pose: mesh '" + mesh.name + "': skinning failed");
     }

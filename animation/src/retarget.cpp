@@ -5,6 +5,7 @@
 #include <glm/gtc/constants.hpp>
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 
 namespace sinew::animation {
@@ -175,6 +176,16 @@ Retargeter::Retargeter(const Skeleton& source, const Skeleton& target, const Joi
     // ---- Rest poses in world space.
     const WorldRest sw = world_of(source_parents_, source_rest_);
     const WorldRest tw = world_of(target_parents_, target_rest_);
+    // Both rest poses are inverted below (a parent's scale, the root's ancestors' matrix): a
+    // joint scaled to nothing there has no inverse.
+    for (const auto& [rest, skeleton, which] : {std::tuple{&sw, &source, "source"}, std::tuple{&tw, &target, "target"}})
+        for (std::size_t j = 0; j < rest->scales.size(); ++j) {
+            const glm::vec3 s = rest->scales[j];
+            if (!(std::abs(s.x) > 0.0f && std::abs(s.y) > 0.0f && std::abs(s.z) > 0.0f) || !std::isfinite(s.x) ||
+                !std::isfinite(s.y) || !std::isfinite(s.z))
+                throw Error(std::string("retarget: ") + which + " joint " + quoted(skeleton->name(j)) +
+                            " is scaled to nothing (or not finite) in its rest pose");
+        }
     const float source_tiny = tiny_length(sw.positions), target_tiny = tiny_length(tw.positions);
     std::vector<std::vector<std::int32_t>> children(ns);
     for (std::size_t s = 0; s < ns; ++s)
@@ -388,7 +399,12 @@ Clip retarget_clip(const Retargeter& retargeter, const Clip& source, const Retar
 
     std::vector<float> times{0.0f, duration};
     if (options.sample_rate > 0.0f) {
-        const auto steps = std::size_t(std::ceil(double(duration) * options.sample_rate));
+        constexpr double max_keys = 1e6;
+        const double keys = std::ceil(double(duration) * options.sample_rate);
+        if (keys > max_keys)
+            throw Error("retarget: clip '" + source.name() + "': " + std::to_string(options.sample_rate) + " keys a second over " +
+                        std::to_string(duration) + " s is more than 1,000,000 keys");
+        const auto steps = std::size_t(keys);
         for (std::size_t k = 1; k < steps; ++k) times.push_back(float(double(k) / options.sample_rate));
     } else {
         for (std::size_t j = 0; j < source.joint_count(); ++j) {

@@ -28,6 +28,12 @@ float yaw_of(const glm::quat& q) {
     return 2.0f * std::atan2(q.y, q.w);
 }
 
+// The most loops a playback time may be past 0 (2^53: beyond, a double no longer tells one
+// loop from the next, and the loop count would not fit power()'s integer).
+constexpr double max_loops = 9007199254740992.0;
+
+bool loops_fit(double t, double d) { return std::abs(std::floor(t / d)) <= max_loops; }
+
 Motion power(Motion m, std::int64_t k) {
     if (k < 0) {
         m = inverse(m);
@@ -96,6 +102,7 @@ Motion MotionTrack::at(double t, Wrap wrap) const {
     if (!std::isfinite(t) || !(duration_ > 0.0f)) return sample(0.0f);
     const double d = duration_;
     if (wrap == Wrap::clamp) return sample(float(std::clamp(t, 0.0, d)));
+    if (!loops_fit(t, d)) return sample(0.0f);
     const double k = std::floor(t / d);
     const float local = float(std::clamp(t - k * d, 0.0, d));
     return compose(power(cycle(), std::int64_t(k)), sample(local));
@@ -175,7 +182,11 @@ MotionTrack extract_root_motion(Clip& clip, const Skeleton& skeleton, const Moti
     return track;
 }
 
-bool RootMotionJob::validate() const { return track && output && std::isfinite(from) && std::isfinite(to); }
+bool RootMotionJob::validate() const {
+    if (!track || !output || !std::isfinite(from) || !std::isfinite(to)) return false;
+    const double d = track->duration();
+    return wrap == Wrap::clamp || !(d > 0.0) || (loops_fit(from, d) && loops_fit(to, d));
+}
 
 bool RootMotionJob::run() const {
     if (!validate()) return false;
@@ -207,7 +218,7 @@ bool MotionBlendJob::run() const {
         sum.yaw += w * motions[i].yaw;
         total += w;
     }
-    if (!(total >= threshold)) {
+    if (!(total > 0.0f) || !(total >= threshold)) {
         *output = {};
         return true;
     }

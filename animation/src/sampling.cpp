@@ -452,7 +452,12 @@ SINEW_SIMD_INLINE void track_pair(const CompressedTrack& track, const Compressed
                 r[c] = h00 * k0[C + c] + h10 * (k0[2 * C + c] * dt) + h01 * k0[4 * C + c] + h11 * (k0[3 * C + c] * dt);
             if constexpr (C == 4) {
                 const float len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
-                for (int c = 0; c < C; ++c) r[c] /= len;
+                // As glm::normalize in the Clip's sampler: no length (keys q and -q with zero
+                // tangents meet at 0) gives the identity, not a division by 0.
+                if (len > 0.0f)
+                    for (int c = 0; c < C; ++c) r[c] /= len;
+                else
+                    r[0] = r[1] = r[2] = 0.0f, r[3] = 1.0f;
             }
             return both(r);
         }
@@ -689,20 +694,29 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
         return;
     }
     alignas(16) float sr[4];
+    // The rotations the lanes do not interpolate, read before the slerp writes all 4 (`rest`
+    // may be the output itself: sampling in place).
+    glm::quat held[4];
+    for (int i = 0; i < 4; ++i) {
+        const CompressedTrack& hr = h[3 * i + 1];
+        if (hr.format != CompressedTrack::segmented)
+            std::memcpy(&held[i].x, hr.format == CompressedTrack::constant ? values + hr.values : &rest[i].rotation.x,
+                        4 * sizeof(float));
+    }
     for (int i = 0; i < 4; ++i) {
         const CompressedTrack &ht = h[3 * i], &hr = h[3 * i + 1], &hs = h[3 * i + 2];
         if (ht.format == CompressedTrack::segmented) {
             const f4 ta = simd::load4(a + 3 * i);
             simd::store3(&out[i].translation.x, ta + (simd::load4(b + 3 * i) - ta) * s);
         } else {
-            std::memcpy(&out[i].translation.x, ht.format == CompressedTrack::constant ? values + ht.values : &rest[i].translation.x,
+            std::memmove(&out[i].translation.x, ht.format == CompressedTrack::constant ? values + ht.values : &rest[i].translation.x,
                         3 * sizeof(float));
         }
         if (hs.format == CompressedTrack::segmented) {
             const f4 sa = simd::load4(a + 28 + 3 * i);
             simd::store3(&out[i].scale.x, sa + (simd::load4(b + 28 + 3 * i) - sa) * s);
         } else {
-            std::memcpy(&out[i].scale.x, hs.format == CompressedTrack::constant ? values + hs.values : &rest[i].scale.x,
+            std::memmove(&out[i].scale.x, hs.format == CompressedTrack::constant ? values + hs.values : &rest[i].scale.x,
                         3 * sizeof(float));
         }
         sr[i] = hr.format == CompressedTrack::segmented ? key.s : 1.0f;
@@ -710,12 +724,8 @@ SINEW_SIMD_INLINE void sample_group(const CompressedClip& clip, const Compressed
     if (!slerp4_lanes(simd::load4(qa), simd::load4(qa + 4), simd::load4(qa + 8), simd::load4(qa + 12), simd::load4(qb),
                       simd::load4(qb + 4), simd::load4(qb + 8), simd::load4(qb + 12), simd::load4(sr), out))
         slerp_lanes_scalar(qa, qb, simd::load4(sr), out);
-    for (int i = 0; i < 4; ++i) {
-        const CompressedTrack& hr = h[3 * i + 1];
-        if (hr.format != CompressedTrack::segmented)
-            std::memcpy(&out[i].rotation.x, hr.format == CompressedTrack::constant ? values + hr.values : &rest[i].rotation.x,
-                        4 * sizeof(float));
-    }
+    for (int i = 0; i < 4; ++i)
+        if (h[3 * i + 1].format != CompressedTrack::segmented) out[i].rotation = held[i];
 }
 
 template <bool Wide>

@@ -83,8 +83,15 @@ bool crossing(const Cycle& c, std::size_t i, float threshold, double& t) {
 }  // namespace
 
 bool TrackTriggeringJob::validate() const {
-    return track && track->size() && count && std::isfinite(duration) && duration >= 0.0f && std::isfinite(from) &&
-           std::isfinite(to) && std::isfinite(threshold);
+    if (!(track && track->size() && count && std::isfinite(duration) && duration >= 0.0f && std::isfinite(from) &&
+          std::isfinite(to) && std::isfinite(threshold)))
+        return false;
+    // Looping, the cycle counts are integers: at most 2^53 from 0 (past that a double no longer
+    // tells one cycle from the next).
+    constexpr double max_loops = 9007199254740992.0;
+    const double d = duration;
+    return wrap != Wrap::loop || !(d > 0.0) ||
+           (std::abs(std::floor(double(from) / d)) <= max_loops && std::abs(std::floor(double(to) / d)) <= max_loops);
 }
 
 bool TrackTriggeringJob::run() const {

@@ -27,8 +27,8 @@ struct AdditiveLayer {
 
 // Per joint: the normalised weighted average of the layers (translation and scale averaged,
 // rotations summed with signs aligned to the first contributing layer and normalised), then
-// the additive layers in order. A joint whose total weight is below `threshold` takes `rest`
-// instead. No allocation, no throw.
+// the additive layers in order. A joint whose total weight is below `threshold`, or 0, takes
+// `rest` instead; a weight that is NaN counts as 0. No allocation, no throw.
 struct BlendingJob {
     std::span<const BlendLayer> layers;
     std::span<const AdditiveLayer> additive;
@@ -42,7 +42,7 @@ struct BlendingJob {
 
 // Weight of the incoming pose `elapsed` seconds into a cross-fade lasting `duration`:
 // smoothstep from 0 to 1, so both the pose and its rate of change are continuous at the ends.
-// duration <= 0 gives 1.
+// duration <= 0 (or NaN) gives 1, a NaN elapsed 0.
 float crossfade_weight(float elapsed, float duration);
 
 // Cross-fade: output = blend(from, to) with crossfade_weight(elapsed, duration). Per joint,

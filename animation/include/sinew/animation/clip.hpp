@@ -42,7 +42,8 @@ struct TrackView {
 class Clip {
 public:
     Clip() = default;
-    // duration < 0 or non-finite throws sinew::Error. A clip of zero duration is one pose.
+    // duration < 0 or non-finite, or more joints than Skeleton::max_joints, throws
+    // sinew::Error. A clip of zero duration is one pose.
     Clip(std::string name, float duration_seconds, std::size_t joint_count);
 
     const std::string& name() const { return name_; }
@@ -59,6 +60,7 @@ public:
     void set_scale(std::size_t joint, std::span<const float> times,
                    std::span<const glm::vec3> values, Interpolation = Interpolation::linear);
 
+    // A joint outside the clip throws sinew::Error.
     TrackView<glm::vec3> translation(std::size_t joint) const;
     TrackView<glm::quat> rotation(std::size_t joint) const;
     TrackView<glm::vec3> scale(std::size_t joint) const;
@@ -86,6 +88,7 @@ public:
 
 private:
     std::uint32_t add_times(std::size_t joint, std::span<const float> times);
+    const TrackHeader& header(std::size_t joint, int channel) const;  // throws for a joint outside
     void check(std::size_t joint, const char* what, std::span<const float> times,
                std::size_t value_count, Interpolation interpolation) const;
 

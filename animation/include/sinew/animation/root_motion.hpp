@@ -49,6 +49,7 @@ public:
     Motion sample(float seconds) const;
     // Since playback time 0, with loops accumulated (looping: cycle^k then the rest of the
     // cycle, k = floor(t / duration), negative for negative times; clamp: sample(clamp(t))).
+    // A time that is not finite, or (looping) more than 2^53 loops from 0, gives sample(0).
     Motion at(double seconds, Wrap wrap = Wrap::loop) const;
     // What one full loop adds.
     Motion cycle() const { return sample(duration_); }
@@ -81,7 +82,8 @@ MotionTrack extract_root_motion(Clip& clip, const Skeleton& skeleton, std::strin
                                 MotionExtraction settings = {});
 
 // The motion from playback time `from` to `to` (either direction, across any number of
-// loops): at(from)^-1 * at(to), in the character's frame at `from`. No allocation, no throw.
+// loops): at(from)^-1 * at(to), in the character's frame at `from`. validate() refuses times
+// that are not finite or (looping) more than 2^53 loops from 0. No allocation, no throw.
 struct RootMotionJob {
     const MotionTrack* track = nullptr;
     double from = 0.0;

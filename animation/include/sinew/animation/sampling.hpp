@@ -76,7 +76,7 @@ float wrap_time(float seconds, float duration, Wrap wrap);
 // whose track has no keys take the component from `rest` (usually Skeleton::rest(), or
 // identity transforms for an additive clip).
 // Clamped at both ends of each track: before the first key its value, after the last key its.
-// No allocation, no throw.
+// `output` may be `rest` itself (sampling in place). No allocation, no throw.
 struct SamplingJob {
     const Clip* clip = nullptr;
     float time = 0.0f;

@@ -25,7 +25,9 @@ struct TrackEdge {
 // direction. Linear keys cross at the exact interpolated time; step keys at the key. Looping,
 // the value also jumps at each wrap (from its value just before `duration` to its value at 0),
 // and that edge is reported at the wrap. `edges` receives up to its size; `count` says how many
-// were written and `truncated` whether more were passed. No allocation, no throw.
+// were written and `truncated` whether more were passed. validate() refuses a missing or empty
+// track, a duration or times that are not finite, and (looping) times more than 2^53 cycles
+// from 0. No allocation, no throw.
 struct TrackTriggeringJob {
     const FloatTrack* track = nullptr;
     float duration = 0.0f;
