@@ -79,20 +79,31 @@ Image decode_image(const std::uint8_t* bytes, std::size_t size, const std::strin
 void save_image(const Image& image, const std::filesystem::path& path) {
     if (image.empty() || image.rgba.size() != std::size_t(image.width) * image.height * 4)
         throw Error("image: " + path.string() + ": nothing to save (empty or inconsistent image)");
+    // A folder, device or pipe of that name is not replaced by the rename below.
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw Error("image: " + path.string() + ": " +
+                    (std::filesystem::is_directory(status) ? "is a folder" : "is not a regular file"));
     // Write beside the target and rename, so a failure never leaves a half-written file.
     auto temporary = path;
     temporary += ".partial" + path.extension().string();
     OIIO::ImageBuf buffer = to_buffer(image);
     if (!buffer.write(temporary.string())) {
-        std::error_code ec;
+        std::string why = buffer.geterror();
+        if (why.empty()) {
+            const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+            why = std::filesystem::is_directory(folder, ec) ? "cannot be written there"
+                                                             : "its folder " + folder.string() + " does not exist";
+        }
         std::filesystem::remove(temporary, ec);
-        throw Error("image: " + path.string() + ": " + buffer.geterror());
+        throw Error("image: " + path.string() + ": " + why);
     }
-    std::error_code ec;
     std::filesystem::rename(temporary, path, ec);
     if (ec) {
+        const std::string why = ec.message();
         std::filesystem::remove(temporary, ec);
-        throw Error("image: " + path.string() + ": " + ec.message());
+        throw Error("image: " + path.string() + ": " + why);
     }
 }
 

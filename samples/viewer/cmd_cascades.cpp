@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,8 +50,7 @@ DemoView demo_view(float time, cli::Size size) {
     return view;
 }
 
-void write_report(const shadows::CascadeReport& report, const std::filesystem::path& dir) {
-    ReportFolder folder(dir, "--report");
+void write_report(const shadows::CascadeReport& report, ReportFolder& folder) {
     folder.write_text(shadows::report_json, report.json);
     const std::pair<const char*, const raster::Image*> images[] = {{shadows::report_top_view, &report.top_view},
                                                                    {shadows::report_side_view, &report.side_view},
@@ -145,9 +145,13 @@ int cascades_command(cli::Args& args) {
     const shadows::CascadeSet set = shadows::compute_cascades(settings, camera, light, bounds);
     if (set.count == 0) throw Error("the cascades could not be fitted to this camera");
 
-    // The pictures first: a bad --diagram or --report path fails before anything is printed.
+    // The pictures first: a bad --diagram or --report path fails before anything is printed,
+    // the report's folder is proved writable before the diagram is written, and a report that
+    // fails after it takes the diagram away again.
+    std::optional<ReportFolder> folder;
+    if (report_dir) folder.emplace(*report_dir, "--report");
     if (diagram) engine::save_image(shadows::cascade_top_view(set, camera, light, bounds, 900), *diagram);
-    if (report_dir) {
+    if (report_dir) try {
         shadows::CascadeReportInput input;
         input.settings = settings;
         input.camera = camera;
@@ -161,7 +165,11 @@ int cascades_command(cli::Args& args) {
                       depth_fit ? " depth-fitted" : "", settings.resolution, settings.stable ? "stable" : "unstable",
                       size.width, size.height);
         input.title = title;
-        write_report(shadows::cascade_report(input), *report_dir);
+        write_report(shadows::cascade_report(input), *folder);
+    } catch (...) {
+        std::error_code ec;
+        if (diagram) std::filesystem::remove(*diagram, ec);
+        throw;
     }
     if (json) {
         std::fputs(shadows::cascades_json(set).c_str(), stdout);

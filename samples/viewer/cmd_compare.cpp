@@ -17,13 +17,15 @@ int compare_command(cli::Args& args) {
     auto a_path = args.positional(), b_path = args.positional();
     args.finish();
     if (!a_path || !b_path) throw Error("needs two images: sinew compare A.png B.png");
-    if (t.fail < 0) throw Error("--fail: must not be negative");
-    if (t.fail_percent < 0 || t.fail_percent > 100) throw Error("--fail-percent: must be 0..100");
+    if (const std::string problem = tooling::thresholds_problem(t); !problem.empty())
+        throw Error("thresholds: " + problem + " (--fail, --fail-percent, --hard-fail)");
 
     const auto a = engine::load_image(*a_path);
     const auto b = engine::load_image(*b_path);
     const auto c = tooling::compare_images(a, b, t);
     const bool pass = tooling::passes(c, t);
+    // The diff first: a path it cannot go to fails before anything is printed.
+    if (diff_path) engine::save_image(tooling::difference_image(a, b, t), *diff_path);
 
     std::printf("max error   %.6f at (%d, %d)\n", c.max_error, c.max_x, c.max_y);
     std::printf("mean error  %.6f\n", c.mean_error);
@@ -31,7 +33,6 @@ int compare_command(cli::Args& args) {
     std::printf("failing     %zu of %zu pixels (%.4f%%) above %.6f\n", c.failing_pixels, c.pixels,
                 tooling::failing_percent(c), t.fail);
     std::printf("%s\n", pass ? "PASS" : "FAIL");
-    if (diff_path) engine::save_image(tooling::difference_image(a, b, t), *diff_path);
     return pass ? 0 : 1;
 }
 

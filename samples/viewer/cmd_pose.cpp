@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -73,6 +74,13 @@ struct Output {
 };
 
 void write(Output& out, const std::function<void(std::FILE*)>& body) {
+    // The rename below would replace a device or pipe of that name, and fail on a folder only
+    // after the other output is written.
+    std::error_code ec;
+    const auto status = std::filesystem::status(out.path, ec);
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw Error(out.flag + ": " + out.path + " " +
+                    (std::filesystem::is_directory(status) ? "is a folder" : "is not a regular file"));
     out.temp = out.path + ".tmp." + std::to_string(::getpid());
     std::FILE* f = std::fopen(out.temp.c_str(), "w");
     if (!f) throw Error(out.flag + ": cannot write " + out.temp + ": " + std::strerror(errno));
@@ -120,6 +128,8 @@ int pose_command(cli::Args& args) {
     if (!demo && !path) throw Error("needs a model file or --demo: sinew pose (MODEL | --demo) --obj OUT.obj");
     if (demo && influences) throw Error("--influences: only for a MODEL file");
     if (!obj && !joints_json) throw Error("--obj or --joints: needed (where to write the pose)");
+    if (obj && joints_json && std::filesystem::path(*obj).lexically_normal() == std::filesystem::path(*joints_json).lexically_normal())
+        throw Error("--obj and --joints: both name " + *obj);
     if (root_joint && !root_motion) throw Error("--root-joint: only with --root-motion");
     if (pole_text && !ik) throw Error("--pole: only with --ik");
     if (map && !retarget) throw Error("--map: only with --retarget SOURCE");

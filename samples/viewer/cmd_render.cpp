@@ -76,15 +76,16 @@ int render_command(cli::Args& args) {
             if (scene_options.show == SceneOptions::Show::texel_density) shadows::draw_texel_density_legend(image);
             if (context->check_errors("render frame " + std::to_string(k)) > 0)
                 throw Error(std::to_string(context->error_count()) + " GL errors while rendering");
+            // Listed once written: what stood there before (a folder of that name) is not ours to remove.
+            engine::save_image(image, out / frame_name(k));
             written.push_back(out / frame_name(k));
-            engine::save_image(image, written.back());
             thumbnails.push_back(std::move(image));
             progress.step(k + 1);
         }
         if (frames > 1) {
-            written.push_back(out / "contact_sheet.png");
             const int columns = int(std::ceil(std::sqrt(double(frames))));
-            engine::save_image(tooling::contact_sheet(thumbnails, columns, std::min(size.width, 240)), written.back());
+            engine::save_image(tooling::contact_sheet(thumbnails, columns, std::min(size.width, 240)), out / "contact_sheet.png");
+            written.push_back(out / "contact_sheet.png");
         }
     } catch (...) {
         for (auto& p : written) std::filesystem::remove(p, ec);

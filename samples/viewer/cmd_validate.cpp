@@ -42,6 +42,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace sinew::viewer {
@@ -116,22 +117,41 @@ std::string worst_of(const Outcome& o) {
 }
 
 std::vector<Case> parse_spec(const fs::path& path) {
+    if (fs::is_directory(path)) throw Error(path.string() + ": is a folder, not a spec file");
     std::ifstream in(path);
     if (!in) throw Error(path.string() + ": cannot read the spec");
     json spec;
     try {
-        in >> spec;
+        spec = json::parse(in);  // strict: nothing after the spec
     } catch (const json::exception& e) {
         throw Error(path.string() + ": not JSON (" + e.what() + ")");
     }
     if (!spec.is_object() || !spec.contains("cases") || !spec["cases"].is_array() || spec["cases"].empty())
         throw Error(path.string() + ": needs {\"cases\": [...]} with at least one case");
+    for (const auto& [key, value] : spec.items())
+        if (key != "cases") throw Error(path.string() + ": unknown key '" + key + "' (the spec holds \"cases\")");
     std::vector<Case> cases;
     std::map<std::string, int> names;
     for (std::size_t i = 0; i < spec["cases"].size(); ++i) {
         const json& c = spec["cases"][i];
         const std::string where = path.string() + ": case " + std::to_string(i);
         try {
+            if (!c.is_object()) throw Error(where + ": not an object");
+            static const std::set<std::string> known = {"name",     "demo",   "model",   "clip",     "time",   "size",
+                                                        "api",      "camera", "skeleton", "skinning", "cascades",
+                                                        "lambda",   "shadow_size", "stable", "casters", "show",
+                                                        "thresholds", "checks", "golden"};
+            for (const auto& [key, value] : c.items())
+                if (!known.count(key)) throw Error(where + ": unknown key '" + key + "'");
+            // A whole number in range (a JSON number converted to int as is wraps: 1e30 read
+            // as -2147483648).
+            const auto whole = [&](const json& v, const char* key, int lo, int hi) {
+                if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi) ||
+                    v.get<double>() != std::floor(v.get<double>()))
+                    throw Error(where + ": '" + key + "' must be a whole number " + std::to_string(lo) + ".." +
+                                std::to_string(hi));
+                return v.get<int>();
+            };
             Case k;
             k.name = c.at("name").get<std::string>();
             if (k.name.empty() || k.name.find_first_of("/\\") != std::string::npos)
@@ -144,19 +164,20 @@ std::vector<Case> parse_spec(const fs::path& path) {
                 fs::path model = c.at("model").get<std::string>();
                 k.scene.model = (model.is_relative() ? path.parent_path() / model : model).string();
             }
-            k.scene.clip = c.contains("clip") ? (c["clip"].is_number() ? std::to_string(c["clip"].get<int>())
+            k.scene.clip = c.contains("clip") ? (c["clip"].is_number() ? std::to_string(whole(c["clip"], "clip", 0, 1 << 20))
                                                                         : c["clip"].get<std::string>())
                                               : "";
+            if (c.contains("clip") && k.scene.clip.empty()) throw Error(where + ": 'clip' is empty");
             k.time = c.value("time", 0.0f);
             if (c.contains("size")) {
                 const auto& s = c["size"];
                 if (!s.is_array() || s.size() != 2) throw Error(where + ": 'size' must be [width, height]");
-                k.width = s[0].get<int>();
-                k.height = s[1].get<int>();
-                if (k.width < 1 || k.height < 1 || k.width > 8192 || k.height > 8192)
-                    throw Error(where + ": 'size' must be 1..8192 pixels on each side");
+                k.width = whole(s[0], "size", 1, 8192);
+                k.height = whole(s[1], "size", 1, 8192);
             }
             k.api = engine::parse_api(c.value("api", std::string("gl33")));
+            if (c.contains("camera") && !c["camera"].is_array() && c["camera"] != "auto")
+                throw Error(where + ": 'camera' must be \"auto\" or [x, y, z]");
             if (c.contains("camera") && c["camera"].is_array()) {
                 const auto& v = c["camera"];
                 if (v.size() != 3) throw Error(where + ": 'camera' must be \"auto\" or [x, y, z]");
@@ -164,11 +185,9 @@ std::vector<Case> parse_spec(const fs::path& path) {
             }
             k.scene.skeleton = c.value("skeleton", false);
             k.scene.skinning = parse_skinning(where + ": 'skinning'", c.value("skinning", std::string("linear")));
-            k.scene.cascades = c.value("cascades", 0);
-            if (k.scene.cascades < 0 || k.scene.cascades > shadows::max_cascades)
-                throw Error(where + ": 'cascades' must be 0.." + std::to_string(shadows::max_cascades));
+            if (c.contains("cascades")) k.scene.cascades = whole(c["cascades"], "cascades", 0, shadows::max_cascades);
             k.scene.lambda = c.value("lambda", k.scene.lambda);
-            k.scene.shadow_size = c.value("shadow_size", k.scene.shadow_size);
+            if (c.contains("shadow_size")) k.scene.shadow_size = whole(c["shadow_size"], "shadow_size", 16, 8192);
             k.scene.stable = c.value("stable", true);
             k.scene.casters = c.value("casters", false);
             const std::string show = c.value("show", std::string("lit"));
@@ -182,7 +201,13 @@ std::vector<Case> parse_spec(const fs::path& path) {
                 k.thresholds.fail = t.value("fail", k.thresholds.fail);
                 k.thresholds.fail_percent = t.value("fail_percent", k.thresholds.fail_percent);
                 k.thresholds.hard_fail = t.value("hard_fail", k.thresholds.hard_fail);
+                for (const auto& [key, value] : t.items())
+                    if (key != "fail" && key != "fail_percent" && key != "hard_fail")
+                        throw Error(where + ": unknown threshold '" + key + "' (fail, fail_percent, hard_fail)");
+                if (const std::string problem = tooling::thresholds_problem(k.thresholds); !problem.empty())
+                    throw Error(where + ": 'thresholds': " + problem);
             }
+            if (c.contains("checks") && !c["checks"].is_array()) throw Error(where + ": 'checks' must be a list");
             for (const auto& check : c.value("checks", json::array())) {
                 const auto name = check.get<std::string>();
                 if (name != "covers_pose" && name != "ground_lit" && name != "model_shadow")
@@ -192,6 +217,11 @@ std::vector<Case> parse_spec(const fs::path& path) {
                 k.checks.push_back(name);
             }
             k.golden = c.value("golden", k.name + ".png");
+            // Inside --golden: --update writes it.
+            const fs::path golden(k.golden);
+            if (k.golden.empty() || golden.is_absolute() || golden.has_root_path() ||
+                std::any_of(golden.begin(), golden.end(), [](const fs::path& part) { return part == ".."; }))
+                throw Error(where + ": 'golden' must be a file name inside the --golden folder");
             cases.push_back(std::move(k));
         } catch (const json::exception& e) {
             throw Error(where + ": " + e.what());
@@ -488,6 +518,7 @@ int validate_command(cli::Args& args) {
     const engine::ShaderLibrary shaders(shader_folder ? fs::path(*shader_folder) : fs::path());
     std::map<engine::Api, std::unique_ptr<engine::Context>> contexts;
     std::vector<Outcome> outcomes;
+    std::vector<std::pair<fs::path, raster::Image>> pending;  // goldens --update writes at the end
     outcomes.reserve(cases.size());
     const Progress progress("validate", int(cases.size()));
     for (const auto& k : cases) {
@@ -524,12 +555,13 @@ int validate_command(cli::Args& args) {
         bool checks_pass = o.problems.empty();
         for (const auto& m : o.measures) checks_pass = checks_pass && m.pass();
         const fs::path golden = golden_folder / k.golden;
+        // Written after the last case, so a case that cannot run leaves every golden as it was.
         if (update && checks_pass) {
-            engine::save_image(frame, golden);
+            pending.push_back({golden, frame});
             o.updated = true;
         }
-        if (fs::exists(golden)) {
-            raster::Image expected = engine::load_image(golden);
+        if (o.updated || fs::exists(golden)) {
+            raster::Image expected = o.updated ? frame : engine::load_image(golden);
             if (expected.width != frame.width || expected.height != frame.height) {
                 o.problems.push_back("golden " + golden.string() + " is " + std::to_string(expected.width) + "x" +
                                      std::to_string(expected.height) + ", the frame " + std::to_string(frame.width) +
@@ -564,6 +596,7 @@ int validate_command(cli::Args& args) {
         outcomes.push_back(std::move(o));
         progress.step(int(outcomes.size()));
     }
+    for (const auto& [path, frame] : pending) engine::save_image(frame, path);
     if (report) write_report(*report, *spec_text, golden_folder, outcomes);
     int failed = 0;
     for (const auto& o : outcomes) failed += !o.pass;

@@ -67,9 +67,13 @@ int main(int argc, char** argv) {
     }
     argc = int(kept.size());
     argv = kept.data();
-    if (argc < 2 || std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h") {
-        print_usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
+    if (argc < 2) {
+        std::fputs("sinew: needs a command (sinew --help lists them)\n", stderr);
+        return 2;
+    }
+    if (std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h") {
+        print_usage(stdout);
+        return 0;
     }
     std::string_view name = argv[1];
     for (auto& c : commands) {
@@ -88,7 +92,6 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    std::fprintf(stderr, "sinew: unknown command '%s'\n", argv[1]);
-    print_usage(stderr);
+    std::fprintf(stderr, "sinew: unknown command '%s' (sinew --help lists them)\n", argv[1]);
     return 2;
 }

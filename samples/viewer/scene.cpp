@@ -24,7 +24,10 @@ namespace sinew::viewer {
 SceneOptions parse_scene_options(cli::Args& args) {
     SceneOptions o;
     const bool demo = args.flag("--demo");
-    o.clip = args.value_or("--clip", "");
+    if (const auto clip = args.value("--clip")) {
+        if (clip->empty()) throw Error("--clip: empty (a clip's name or index)");
+        o.clip = *clip;
+    }
     o.camera = samples::parse_camera(args);
     o.skeleton = args.flag("--skeleton");
     o.skinning = parse_skinning("--skinning", args.value_or("--skinning", "linear"));

@@ -5,6 +5,8 @@
 #include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -201,7 +203,105 @@ TEST(ValidateInput, BrokenSpecIsOneLine) {
     const auto folder = fresh_folder("validate_broken");
     std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "x", "demo": true, "size": [0, 10]}]})";
     const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden", folder.string()});
-    EXPECT_TRUE(refused(r, R"(^sinew validate: .*spec\.json: case 0: 'size' must be 1\.\.8192)"));
+    EXPECT_TRUE(refused(r, R"(^sinew validate: .*spec\.json: case 0: 'size' must be a whole number 1\.\.8192)"));
+}
+
+// Specs that were accepted as something else: a golden outside --golden (which --update would
+// write), unknown keys, text after the JSON, thresholds out of range, numbers that wrapped when
+// read as int, a camera or checks of the wrong kind.
+TEST(ValidateInput, SpecsThatMeanSomethingElseAreRefused) {
+    const auto folder = fresh_folder("validate_strict");
+    const std::pair<const char*, const char*> cases[] = {
+        {R"({"cases": [{"name": "x", "demo": true, "golden": "../x.png"}]})", "'golden' must be a file name inside"},
+        {R"({"cases": [{"name": "x", "demo": true, "golden": "/tmp/x.png"}]})", "'golden' must be a file name inside"},
+        {R"({"cases": [{"name": "x", "demo": true, "frobnicate": 1}]})", "unknown key 'frobnicate'"},
+        {R"({"cases": [{"name": "x", "demo": true}], "more": 1})", "unknown key 'more'"},
+        {R"({"cases": [{"name": "x", "demo": true}]} junk)", "not JSON"},
+        {R"({"cases": [{"name": "x", "demo": true, "thresholds": {"fail_percent": -5}}]})", "fail_percent must be 0\\.\\.100"},
+        {R"({"cases": [{"name": "x", "demo": true, "thresholds": {"failing": 1}}]})", "unknown threshold 'failing'"},
+        {R"({"cases": [{"name": "x", "demo": true, "cascades": 4, "shadow_size": 1e12}]})", "'shadow_size' must be a whole number"},
+        {R"({"cases": [{"name": "x", "demo": true, "clip": 1e30}]})", "'clip' must be a whole number"},
+        {R"({"cases": [{"name": "x", "demo": true, "clip": ""}]})", "'clip' is empty"},
+        {R"({"cases": [{"name": "x", "demo": true, "camera": "front"}]})", "'camera' must be"},
+        {R"({"cases": [{"name": "x", "demo": true, "checks": "covers_pose"}]})", "'checks' must be a list"},
+    };
+    for (const auto& [spec, message] : cases) {
+        std::ofstream(folder / "spec.json", std::ios::trunc) << spec;
+        const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden",
+                                                  (folder / "golden").string(), "--update"});
+        EXPECT_TRUE(refused(r, std::string("^sinew validate: .*spec\\.json.*") + message)) << spec;
+    }
+    EXPECT_FALSE(fs::exists(folder / "x.png"));
+    EXPECT_TRUE(empty_folder(folder / "golden"));
+    const auto r = run_program(bin("sinew"), {"validate", folder.string(), "--golden", folder.string()});
+    EXPECT_TRUE(refused(r, "^sinew validate: .*validate_strict: is a folder, not a spec file"));
+}
+
+// --update writes the goldens once every case has run: a case that cannot leaves them all.
+TEST(ValidateInput, UpdateWritesNoGoldenWhenALaterCaseFails) {
+    const auto folder = fresh_folder("validate_update_all");
+    std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "walk", "demo": true, "size": [32, 24]},
+                                                         {"name": "gone", "model": "/nonexistent/gone.gltf"}]})";
+    const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden",
+                                              (folder / "golden").string(), "--update"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("sinew validate: import: /nonexistent/gone.gltf"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(folder / "golden/walk.png"));
+}
+
+// Outputs that are not plain files: a pipe or device is not replaced by the rename (a pose to
+// /dev/full once turned it into a file and exited 0), a folder is refused before anything is
+// written, and one that stood there is left as it was.
+TEST(OutputInput, NotAPlainFileIsRefusedAndLeftAsItWas) {
+    const auto folder = fresh_folder("output_not_a_file");
+    const fs::path fifo = folder / "pipe";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    auto r = run_program(bin("sinew"), {"pose", "--demo", "--obj", fifo.string()});
+    EXPECT_TRUE(refused(r, "^sinew pose: --obj: .*pipe is not a regular file"));
+    EXPECT_TRUE(fs::is_fifo(fifo));
+    fs::create_directories(folder / "joints");
+    r = run_program(bin("sinew"), {"pose", "--demo", "--obj", (folder / "q.obj").string(), "--joints", (folder / "joints").string()});
+    EXPECT_TRUE(refused(r, "^sinew pose: --joints: .*joints is a folder"));
+    EXPECT_FALSE(fs::exists(folder / "q.obj"));
+    r = run_program(bin("sinew"), {"pose", "--demo", "--obj", (folder / "x").string(), "--joints", (folder / "x").string()});
+    EXPECT_TRUE(refused(r, "^sinew pose: --obj and --joints: both name"));
+    EXPECT_FALSE(fs::exists(folder / "x"));
+
+    fs::create_directories(folder / "out/frame_0000.png");
+    r = run_program(bin("sinew"), {"render", "--demo", "--size", "32x24", "--out", (folder / "out").string()});
+    EXPECT_TRUE(refused(r, "^sinew render: image: .*frame_0000\\.png: is a folder"));
+    EXPECT_TRUE(fs::is_directory(folder / "out/frame_0000.png"));
+    const fs::path image = fs::path(SINEW_SOURCE_DIR) / "docs/images/candy_wrapper.png";
+    r = run_program(bin("sinew"), {"compare", image.string(), image.string(), "--diff", fifo.string()});
+    EXPECT_TRUE(refused(r, "^sinew compare: image: .*pipe: is not a regular file"));
+    EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
+// The diagram is written only once the report's folder is known to take files, and goes again
+// when the report fails after it.
+TEST(OutputInput, CascadeDiagramLeavesNothingWhenTheReportCannotBeWritten) {
+    const auto folder = fresh_folder("cascades_diagram_report");
+    std::ofstream(folder / "blocker") << "a file where the report's folder would go";
+    const auto r = run_program(bin("sinew"), {"cascades", "--diagram", (folder / "d.png").string(), "--report",
+                                              (folder / "blocker/report").string()});
+    EXPECT_TRUE(refused(r, "^sinew cascades: --report: "));
+    EXPECT_FALSE(fs::exists(folder / "d.png"));
+}
+
+TEST(OutputInput, NumbersOutOfRangeAndEmptyNamesAreRefused) {
+    const auto folder = fresh_folder("numbers_out_of_range");
+    const fs::path image = fs::path(SINEW_SOURCE_DIR) / "docs/images/candy_wrapper.png";
+    auto r = run_program(bin("sinew"), {"compare", image.string(), image.string(), "--hard-fail", "-1"});
+    EXPECT_TRUE(refused(r, "^sinew compare: thresholds: hard_fail must be 0\\.\\.1"));
+    // 1e30 texels a unit once wrapped to a 36x32 lightmap.
+    r = run_program(bin("sinew"), {"bake", "--demo", "--density", "1e30", "--out", (folder / "bake").string()});
+    EXPECT_TRUE(refused(r, "^sinew bake: lightmap: .*lower the texel density"));
+    EXPECT_TRUE(empty_folder(folder / "bake"));
+    r = run_program(bin("sinew"), {"render", "--demo", "--clip", "", "--size", "32x24", "--out", (folder / "render").string()});
+    EXPECT_TRUE(refused(r, "^sinew render: --clip: empty"));
+    EXPECT_TRUE(empty_folder(folder / "render"));
+    r = run_program(bin("sinew"), {"frobnicate"});
+    EXPECT_TRUE(refused(r, "^sinew: unknown command 'frobnicate'"));
 }
 
 }  // namespace

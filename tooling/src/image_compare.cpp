@@ -46,6 +46,13 @@ double failing_percent(const ImageComparison& c) {
     return c.pixels ? 100.0 * double(c.failing_pixels) / double(c.pixels) : 0.0;
 }
 
+std::string thresholds_problem(const CompareThresholds& t) {
+    if (!(t.fail >= 0.0 && t.fail <= 1.0)) return "fail must be 0..1 (a pixel's largest channel difference)";
+    if (!(t.fail_percent >= 0.0 && t.fail_percent <= 100.0)) return "fail_percent must be 0..100";
+    if (!(t.hard_fail >= 0.0 && t.hard_fail <= 1.0)) return "hard_fail must be 0..1";
+    return {};
+}
+
 bool passes(const ImageComparison& c, const CompareThresholds& t) {
     return failing_percent(c) <= t.fail_percent && c.max_error <= t.hard_fail;
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -37,7 +38,9 @@ void plane_axes(glm::vec3 n, glm::vec3& u, glm::vec3& v) {
 
 int texels_along(float extent, float density) {
     // A hair below the product, so 1.0 unit at 8 texels is 8 texels and not 9 from rounding.
-    return std::max(1, int(std::ceil(double(extent) * double(density) - 1e-4)));
+    // Held within int before the conversion (1e30 texels a unit wrapped to a small chart); the
+    // caller refuses anything past its max_size.
+    return int(std::clamp(std::ceil(double(extent) * double(density) - 1e-4), 1.0, double(std::numeric_limits<int>::max())));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <sinew/raster/raster.hpp>
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace sinew::tooling {
@@ -31,6 +32,9 @@ struct CompareThresholds {
     double fail_percent = 0.0;
     double hard_fail = 1.0;
 };
+// What is wrong with the thresholds (fail and hard_fail outside 0..1, fail_percent outside
+// 0..100, or not numbers), or empty.
+std::string thresholds_problem(const CompareThresholds& thresholds);
 ImageComparison compare_images(const Image& actual, const Image& expected, const CompareThresholds& thresholds);
 bool passes(const ImageComparison& comparison, const CompareThresholds& thresholds);
 double failing_percent(const ImageComparison& comparison);
