@@ -402,8 +402,8 @@ Clip retarget_clip(const Retargeter& retargeter, const Clip& source, const Retar
         constexpr double max_keys = 1e6;
         const double keys = std::ceil(double(duration) * options.sample_rate);
         if (keys > max_keys)
-            throw Error("retarget: clip '" + source.name() + "': " + std::to_string(options.sample_rate) + " keys a second over " +
-                        std::to_string(duration) + " s is more than 1,000,000 keys");
+            throw Error("retarget: clip '" + source.name() + "': " + std::to_string(options.sample_rate) +
+                        " keys a second over " + std::to_string(duration) + " s is more than 1,000,000 keys");
         const auto steps = std::size_t(keys);
         for (std::size_t k = 1; k < steps; ++k) times.push_back(float(double(k) / options.sample_rate));
     } else {

@@ -128,7 +128,8 @@ int pose_command(cli::Args& args) {
     if (!demo && !path) throw Error("needs a model file or --demo: sinew pose (MODEL | --demo) --obj OUT.obj");
     if (demo && influences) throw Error("--influences: only for a MODEL file");
     if (!obj && !joints_json) throw Error("--obj or --joints: needed (where to write the pose)");
-    if (obj && joints_json && std::filesystem::path(*obj).lexically_normal() == std::filesystem::path(*joints_json).lexically_normal())
+    if (obj && joints_json &&
+        std::filesystem::path(*obj).lexically_normal() == std::filesystem::path(*joints_json).lexically_normal())
         throw Error("--obj and --joints: both name " + *obj);
     if (root_joint && !root_motion) throw Error("--root-joint: only with --root-motion");
     if (pole_text && !ik) throw Error("--pole: only with --ik");

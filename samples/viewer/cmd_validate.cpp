@@ -10,7 +10,9 @@
 //               "show": "lit" | "cascades" | "shadowmaps",
 //               "thresholds": {"fail": 0.016, "fail_percent": 0.5, "hard_fail": 0.25},
 //               "checks": ["covers_pose", "ground_lit", "model_shadow"],
-//               "golden": "other.png"}]}        // optional, instead of NAME.png
+//               "golden": "other.png"}]}        // optional, instead of NAME.png; inside DIR
+// Keys not listed here, text after the JSON and numbers out of range are refused, so a typo
+// is an error rather than a default.
 // Every case is rendered, checked (checks are semantic: "covers_pose" wants every CPU-skinned
 // vertex to land on a pixel the model changed; "ground_lit" wants the ground beside the model
 // lit; "model_shadow" wants the ground where the light ray through the model's centre lands
