@@ -56,7 +56,9 @@ Image read_buffer(OIIO::ImageBuf& buffer, const std::string& name) {
 
 Image load_image(const std::filesystem::path& path) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw Error("image: " + path.string() + ": no such file");
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw Error("image: " + path.string() + ": " +
+                    (std::filesystem::is_directory(path, ec) ? "is a folder, not an image" : "no such file"));
     // Keep alpha straight as stored; by default OpenImageIO premultiplies PNG colors on read.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);

@@ -533,7 +533,13 @@ int validate_command(cli::Args& args) {
         context->make_current();
         Outcome o;
         o.spec = &k;
-        Scene scene(*context, shaders, k.scene);
+        std::optional<Scene> built;  // a model that cannot load says which case it is
+        try {
+            built.emplace(*context, shaders, k.scene);
+        } catch (const Error& e) {
+            throw Error("case '" + k.name + "': " + e.what());
+        }
+        Scene& scene = *built;
         engine::RenderTarget target(k.width, k.height);
         target.bind();
         scene.draw(k.time, k.width, k.height);

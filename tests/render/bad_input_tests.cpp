@@ -245,7 +245,7 @@ TEST(ValidateInput, UpdateWritesNoGoldenWhenALaterCaseFails) {
     const auto r = run_program(bin("sinew"), {"validate", (folder / "spec.json").string(), "--golden",
                                               (folder / "golden").string(), "--update"});
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.output.find("sinew validate: import: /nonexistent/gone.gltf"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("sinew validate: case 'gone': import: /nonexistent/gone.gltf"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(folder / "golden/walk.png"));
 }
 
@@ -300,6 +300,10 @@ TEST(OutputInput, NumbersOutOfRangeAndEmptyNamesAreRefused) {
     r = run_program(bin("sinew"), {"render", "--demo", "--clip", "", "--size", "32x24", "--out", (folder / "render").string()});
     EXPECT_TRUE(refused(r, "^sinew render: --clip: empty"));
     EXPECT_TRUE(empty_folder(folder / "render"));
+    r = run_program(bin("sinew"), {"compare", image.string(), folder.string()});
+    EXPECT_TRUE(refused(r, "^sinew compare: image: .*numbers_out_of_range: is a folder, not an image"));
+    r = run_program(bin("sinew"), {"info", folder.string()});
+    EXPECT_TRUE(refused(r, "^sinew info: .*numbers_out_of_range: is a folder, not a model file"));
     r = run_program(bin("sinew"), {"frobnicate"});
     EXPECT_TRUE(refused(r, "^sinew: unknown command 'frobnicate'"));
 }

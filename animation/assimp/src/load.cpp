@@ -557,6 +557,7 @@ void check_before_reading(const std::string& path, const Assimp::Importer& impor
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
     std::error_code ec;
     if (!std::filesystem::exists(p, ec)) return;  // Assimp says so in its own words
+    if (std::filesystem::is_directory(p, ec)) throw Error("import: " + path + ": is a folder, not a model file");
     if (ext.empty() || !importer.IsExtensionSupported(ext))
         throw Error("import: " + path + ": '" + (ext.empty() ? std::string("(no extension)") : ext) +
                     "' is not a file type Assimp reads");
