@@ -1,5 +1,5 @@
 #pragma once
-// Affine helpers shared by the jobs (private to the library).
+// Affine and playback helpers shared by the jobs (private to the library).
 #include <sinew/animation/transform.hpp>
 
 #include <glm/gtc/quaternion.hpp>
@@ -7,6 +7,11 @@
 #include <cmath>
 
 namespace sinew::animation::detail {
+
+// Is looping playback time t (duration d > 0) within 2^53 loops of 0? Past that a double no
+// longer tells one loop from the next and a loop count does not fit a 64-bit integer: root
+// motion and track triggering refuse such times.
+inline bool loops_fit(double t, double d) { return std::abs(std::floor(t / d)) <= 9007199254740992.0; }
 
 // T * R * S without building three matrices.
 inline glm::mat4 compose(const Transform& t) {

@@ -28,12 +28,6 @@ float yaw_of(const glm::quat& q) {
     return 2.0f * std::atan2(q.y, q.w);
 }
 
-// The most loops a playback time may be past 0 (2^53: beyond, a double no longer tells one
-// loop from the next, and the loop count would not fit power()'s integer).
-constexpr double max_loops = 9007199254740992.0;
-
-bool loops_fit(double t, double d) { return std::abs(std::floor(t / d)) <= max_loops; }
-
 Motion power(Motion m, std::int64_t k) {
     if (k < 0) {
         m = inverse(m);
@@ -102,7 +96,7 @@ Motion MotionTrack::at(double t, Wrap wrap) const {
     if (!std::isfinite(t) || !(duration_ > 0.0f)) return sample(0.0f);
     const double d = duration_;
     if (wrap == Wrap::clamp) return sample(float(std::clamp(t, 0.0, d)));
-    if (!loops_fit(t, d)) return sample(0.0f);
+    if (!detail::loops_fit(t, d)) return sample(0.0f);
     const double k = std::floor(t / d);
     const float local = float(std::clamp(t - k * d, 0.0, d));
     return compose(power(cycle(), std::int64_t(k)), sample(local));
@@ -185,7 +179,7 @@ MotionTrack extract_root_motion(Clip& clip, const Skeleton& skeleton, const Moti
 bool RootMotionJob::validate() const {
     if (!track || !output || !std::isfinite(from) || !std::isfinite(to)) return false;
     const double d = track->duration();
-    return wrap == Wrap::clamp || !(d > 0.0) || (loops_fit(from, d) && loops_fit(to, d));
+    return wrap == Wrap::clamp || !(d > 0.0) || (detail::loops_fit(from, d) && detail::loops_fit(to, d));
 }
 
 bool RootMotionJob::run() const {

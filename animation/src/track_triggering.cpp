@@ -1,5 +1,7 @@
 #include <sinew/animation/track_triggering.hpp>
 
+#include "affine.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -86,12 +88,9 @@ bool TrackTriggeringJob::validate() const {
     if (!(track && track->size() && count && std::isfinite(duration) && duration >= 0.0f && std::isfinite(from) &&
           std::isfinite(to) && std::isfinite(threshold)))
         return false;
-    // Looping, the cycle counts are integers: at most 2^53 from 0 (past that a double no longer
-    // tells one cycle from the next).
-    constexpr double max_loops = 9007199254740992.0;
+    // Looping, the cycle counts are integers.
     const double d = duration;
-    return wrap != Wrap::loop || !(d > 0.0) ||
-           (std::abs(std::floor(double(from) / d)) <= max_loops && std::abs(std::floor(double(to) / d)) <= max_loops);
+    return wrap != Wrap::loop || !(d > 0.0) || (detail::loops_fit(from, d) && detail::loops_fit(to, d));
 }
 
 bool TrackTriggeringJob::run() const {

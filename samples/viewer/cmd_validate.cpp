@@ -221,7 +221,7 @@ std::vector<Case> parse_spec(const fs::path& path) {
             k.golden = c.value("golden", k.name + ".png");
             // Inside --golden: --update writes it.
             const fs::path golden(k.golden);
-            if (k.golden.empty() || golden.is_absolute() || golden.has_root_path() ||
+            if (k.golden.empty() || golden.has_root_path() ||
                 std::any_of(golden.begin(), golden.end(), [](const fs::path& part) { return part == ".."; }))
                 throw Error(where + ": 'golden' must be a file name inside the --golden folder");
             cases.push_back(std::move(k));
