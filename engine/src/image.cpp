@@ -22,12 +22,17 @@ OIIO::ImageBuf to_buffer(const Image& image) {
     return buffer;
 }
 
-}  // namespace
-
-namespace {
+// OpenImageIO's error for a failed read or write: its first line. It stacks one line per layer
+// (a truncated PNG gives "Read error: hit end of file", then libpng's words for the same);
+// a sinew error is one line.
+std::string first_error_line(OIIO::ImageBuf& buffer) {
+    std::string why = buffer.geterror();
+    why.erase(std::min(why.find('\n'), why.size()));
+    return why;
+}
 
 Image read_buffer(OIIO::ImageBuf& buffer, const std::string& name) {
-    if (!buffer.read(0, 0, true, OIIO::TypeDesc::UINT8)) throw Error("image: " + name + ": " + buffer.geterror());
+    if (!buffer.read(0, 0, true, OIIO::TypeDesc::UINT8)) throw Error("image: " + name + ": " + first_error_line(buffer));
     const auto& spec = buffer.spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw Error("image: " + name + ": empty image");
     Image image(spec.width, spec.height);
@@ -92,7 +97,7 @@ void save_image(const Image& image, const std::filesystem::path& path) {
     temporary += ".partial" + path.extension().string();
     OIIO::ImageBuf buffer = to_buffer(image);
     if (!buffer.write(temporary.string())) {
-        std::string why = buffer.geterror();
+        std::string why = first_error_line(buffer);
         if (why.empty()) {
             const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
             why = std::filesystem::is_directory(folder, ec) ? "cannot be written there"

@@ -3,6 +3,7 @@
 // ground and boxes (09_lightmaps' scene); a MODEL's meshes that no clip moves, at the rest pose,
 // under a sun (--sun X,Y,Z, its direction) and optionally a point light (--point X,Y,Z,I).
 #include "commands.hpp"
+#include "output_folder.hpp"
 #include "progress.hpp"
 
 #include <sinew/animation/model_pose.hpp>
@@ -13,7 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <system_error>
 
 namespace sinew::viewer {
@@ -83,14 +83,7 @@ int bake_command(cli::Args& args) {
     if (!demo && !model) throw Error("needs a MODEL file or --demo");
 
     // Before the bake, which can take a while: can the results be written at all?
-    {
-        std::error_code ec;
-        std::filesystem::create_directories(*out, ec);
-        if (ec) throw Error("--out: cannot create " + *out + " (" + ec.message() + ")");
-        const auto probe = std::filesystem::path(*out) / ".sinew-write-test";
-        if (!std::ofstream(probe)) throw Error("--out: cannot write to " + *out);
-        std::filesystem::remove(probe, ec);
-    }
+    OutputFolder folder(*out, "--out");
 
     std::size_t skipped = 0;
     lightmap::Scene scene = demo ? lightmap::demo_scene() : model_scene(*model, all_meshes, skip_degenerate, skipped);
@@ -110,7 +103,8 @@ int bake_command(cli::Args& args) {
         settings.progress = [&progress](float done) { progress.step(int(std::lround(done * 100.0f))); };
         const lightmap::Lightmap map = lightmap::bake(scene, settings);
         settings.progress = nullptr;
-        lightmap::write_lightmap(map, *out, "lightmap", lightmap::bake_hash(scene, settings));
+        lightmap::write_lightmap(map, folder.path(), "lightmap", lightmap::bake_hash(scene, settings));
+        folder.commit();
         const double rays = double(map.stats.shadow_rays + map.stats.ao_rays + map.stats.bounce_rays);
         std::printf("wrote %s/lightmap.exr and lightmap.png: %dx%d atlas, %zu charts, %llu texels, %.2fM rays in %.2f s "
                     "(%d threads, %.2fM rays/s)\n",

@@ -1,18 +1,17 @@
 // sinew render (MODEL | --demo): headless frames of a model playing a clip, plus a contact sheet.
 #include "commands.hpp"
 #include "follow_camera.hpp"
+#include "output_folder.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
 
 #include <sinew/engine/framebuffer.hpp>
-#include <sinew/engine/image.hpp>
 #include <sinew/platform/context.hpp>
 #include <sinew/shadows/cascade_report.hpp>
 #include <sinew/tooling/image_compare.hpp>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <vector>
 
 namespace sinew::viewer {
@@ -55,42 +54,28 @@ int render_command(cli::Args& args) {
         follow ? std::optional<FollowCamera>(std::in_place, scene.model(), scene.clip(), scene_options.camera) : std::nullopt;
 
     // The output folder only once the inputs are known good: a refused model leaves nothing.
-    const std::filesystem::path out(*out_text);
-    std::error_code ec;
-    std::filesystem::create_directories(out, ec);
-    if (ec) throw Error("--out: cannot create " + out.string() + " (" + ec.message() + ")");
-    if (!std::ofstream(out / ".sinew-write-test")) throw Error("--out: cannot write to " + out.string());
-    std::filesystem::remove(out / ".sinew-write-test", ec);
-
+    OutputFolder out(*out_text, "--out");
     engine::RenderTarget target(size.width, size.height);
-    std::vector<std::filesystem::path> written;
     std::vector<raster::Image> thumbnails;
     const Progress progress("render", frames);
-    try {
-        for (int k = 0; k < frames; ++k) {
-            target.bind();
-            if (follower) scene.set_camera(follower->at(float(start + double(k) / fps)));
-            scene.draw(float(start + double(k) / fps), size.width, size.height);
-            auto image = scene_options.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(size.height / 2)
-                                                                              : target.read();
-            if (scene_options.show == SceneOptions::Show::texel_density) shadows::draw_texel_density_legend(image);
-            if (context->check_errors("render frame " + std::to_string(k)) > 0)
-                throw Error(std::to_string(context->error_count()) + " GL errors while rendering");
-            // Listed once written: what stood there before (a folder of that name) is not ours to remove.
-            engine::save_image(image, out / frame_name(k));
-            written.push_back(out / frame_name(k));
-            thumbnails.push_back(std::move(image));
-            progress.step(k + 1);
-        }
-        if (frames > 1) {
-            const int columns = int(std::ceil(std::sqrt(double(frames))));
-            engine::save_image(tooling::contact_sheet(thumbnails, columns, std::min(size.width, 240)), out / "contact_sheet.png");
-            written.push_back(out / "contact_sheet.png");
-        }
-    } catch (...) {
-        for (auto& p : written) std::filesystem::remove(p, ec);
-        throw;
+    for (int k = 0; k < frames; ++k) {
+        target.bind();
+        if (follower) scene.set_camera(follower->at(float(start + double(k) / fps)));
+        scene.draw(float(start + double(k) / fps), size.width, size.height);
+        auto image = scene_options.show == SceneOptions::Show::shadowmaps ? scene.shadow_maps_image(size.height / 2)
+                                                                          : target.read();
+        if (scene_options.show == SceneOptions::Show::texel_density) shadows::draw_texel_density_legend(image);
+        if (context->check_errors("render frame " + std::to_string(k)) > 0)
+            throw Error(std::to_string(context->error_count()) + " GL errors while rendering");
+        out.write_image(frame_name(k), image);
+        thumbnails.push_back(std::move(image));
+        progress.step(k + 1);
     }
+    if (frames > 1) {
+        const int columns = int(std::ceil(std::sqrt(double(frames))));
+        out.write_image("contact_sheet.png", tooling::contact_sheet(thumbnails, columns, std::min(size.width, 240)));
+    }
+    out.commit();
     return 0;
 }
 

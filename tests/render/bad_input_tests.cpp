@@ -269,7 +269,7 @@ TEST(OutputInput, NotAPlainFileIsRefusedAndLeftAsItWas) {
 
     fs::create_directories(folder / "out/frame_0000.png");
     r = run_program(bin("sinew"), {"render", "--demo", "--size", "32x24", "--out", (folder / "out").string()});
-    EXPECT_TRUE(refused(r, "^sinew render: image: .*frame_0000\\.png: is a folder"));
+    EXPECT_TRUE(refused(r, "^sinew render: --out: image: .*frame_0000\\.png: is a folder"));
     EXPECT_TRUE(fs::is_directory(folder / "out/frame_0000.png"));
     const fs::path image = fs::path(SINEW_SOURCE_DIR) / "docs/images/candy_wrapper.png";
     r = run_program(bin("sinew"), {"compare", image.string(), image.string(), "--diff", fifo.string()});
@@ -288,18 +288,43 @@ TEST(OutputInput, CascadeDiagramLeavesNothingWhenTheReportCannotBeWritten) {
     EXPECT_FALSE(fs::exists(folder / "d.png"));
 }
 
+// What the libraries underneath say on their own does not make a second line: Assimp's OpenDDL
+// parser writes to std::cerr inside the importer's process, and OpenImageIO stacks a line per
+// layer for a truncated PNG (libpng itself still prints one "libpng error:" line to stderr
+// before OpenImageIO sees it, which no caller can turn off).
+TEST(OutputInput, LibraryChatterIsNotASecondLine) {
+    const fs::path ogex = "/usr/share/assimp/models/OpenGEX/empty_camera.ogex";
+    auto r = run_program(bin("sinew"), {"info", ogex.string()});
+    EXPECT_TRUE(refused(r, "^sinew info: import: .*empty_camera\\.ogex: "));
+    EXPECT_FALSE(search(r.output, "DDLNode"));
+
+    const auto folder = fresh_folder("library_chatter");
+    const fs::path image = fs::path(SINEW_SOURCE_DIR) / "docs/images/candy_wrapper.png";
+    {
+        std::ifstream in(image, std::ios::binary);
+        std::string bytes(3000, '\0');
+        in.read(bytes.data(), std::streamsize(bytes.size()));
+        std::ofstream(folder / "truncated.png", std::ios::binary) << bytes;
+    }
+    r = run_program(bin("sinew"), {"compare", (folder / "truncated.png").string(), image.string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_TRUE(search(r.output, "(^|\n)sinew compare: image: .*truncated\\.png: Read error: hit end of file\n$")) << r.output;
+    EXPECT_FALSE(search(r.output, "PNG library error")) << r.output;
+}
+
 TEST(OutputInput, NumbersOutOfRangeAndEmptyNamesAreRefused) {
     const auto folder = fresh_folder("numbers_out_of_range");
     const fs::path image = fs::path(SINEW_SOURCE_DIR) / "docs/images/candy_wrapper.png";
     auto r = run_program(bin("sinew"), {"compare", image.string(), image.string(), "--hard-fail", "-1"});
     EXPECT_TRUE(refused(r, "^sinew compare: thresholds: hard_fail must be 0\\.\\.1"));
     // 1e30 texels a unit once wrapped to a 36x32 lightmap.
-    r = run_program(bin("sinew"), {"bake", "--demo", "--density", "1e30", "--out", (folder / "bake").string()});
+    // The bake fails after its --out folders were made (to prove they take files): they go again.
+    r = run_program(bin("sinew"), {"bake", "--demo", "--density", "1e30", "--out", (folder / "bake/maps").string()});
     EXPECT_TRUE(refused(r, "^sinew bake: lightmap: .*lower the texel density"));
-    EXPECT_TRUE(empty_folder(folder / "bake"));
+    EXPECT_FALSE(fs::exists(folder / "bake"));
     r = run_program(bin("sinew"), {"render", "--demo", "--clip", "", "--size", "32x24", "--out", (folder / "render").string()});
     EXPECT_TRUE(refused(r, "^sinew render: --clip: empty"));
-    EXPECT_TRUE(empty_folder(folder / "render"));
+    EXPECT_FALSE(fs::exists(folder / "render"));
     r = run_program(bin("sinew"), {"compare", image.string(), folder.string()});
     EXPECT_TRUE(refused(r, "^sinew compare: image: .*numbers_out_of_range: is a folder, not an image"));
     r = run_program(bin("sinew"), {"info", folder.string()});

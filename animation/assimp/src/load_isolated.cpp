@@ -14,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <new>
 
 namespace sinew::import {
@@ -48,6 +49,11 @@ std::size_t mapped_bytes() {
     // host program (or a sanitizer, or a fuzzer) installed.
     for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGTRAP, SIGSYS}) std::signal(sig, SIG_DFL);
     std::signal(SIGPIPE, SIG_IGN);
+    // Some of Assimp's parsers write straight to std::cerr or std::cout (OpenDDL's "nullptr
+    // returned by creating DDLNode."); the caller gets the import's error as one line instead.
+    // File descriptor 2 stays open, so a sanitizer's report of a crash is still seen.
+    std::cerr.rdbuf(nullptr);
+    std::cout.rdbuf(nullptr);
     rlimit none{0, 0};
     setrlimit(RLIMIT_CORE, &none);
     if (isolation.memory_mib) {

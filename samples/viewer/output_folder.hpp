@@ -1,0 +1,38 @@
+#pragma once
+// A folder a command writes its results into (`render --out`, `bake --out`, `cascades --report`,
+// `validate --report`), all or nothing: opening it creates the folder and proves it takes a
+// file before any work is done; what is written is removed again (and the folder, when it was
+// made here) unless commit() is reached, so a failure leaves nothing half-written. A file is
+// counted as written only once it is complete, so what stood there before (a folder of that
+// name) is never removed. Errors are sinew::Error naming the flag.
+#include <sinew/raster/image.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sinew::viewer {
+
+class OutputFolder {
+public:
+    OutputFolder(std::filesystem::path folder, std::string flag);
+    ~OutputFolder();
+    OutputFolder(const OutputFolder&) = delete;
+    OutputFolder& operator=(const OutputFolder&) = delete;
+
+    const std::filesystem::path& path() const { return folder_; }
+    void write_text(const std::string& name, const std::string& content);
+    void write_image(const std::string& name, const raster::Image& image);
+    // A file of the folder that something else wrote, to remove with the rest.
+    void adopt(const std::string& name) { written_.push_back(folder_ / name); }
+    void commit() { committed_ = true; }
+
+private:
+    std::filesystem::path folder_;
+    std::string flag_;
+    std::filesystem::path made_;  // the outermost folder made here, or empty
+    bool committed_ = false;
+    std::vector<std::filesystem::path> written_;
+};
+
+}  // namespace sinew::viewer
