@@ -41,6 +41,8 @@ int render_command(cli::Args& args) {
     if (!out_text) throw Error("--out DIR is required");
     if (time_text && frames_text) throw Error("--time and --frames: give one (a still, or frames from time 0)");
     if (fps <= 0) throw Error("--fps: must be positive");
+    if (scene_options.cascades == 0 && !scene_options.shadow_flag.empty())
+        throw Error(scene_options.shadow_flag + ": only with --cascades M (without it the frame has no shadows)");
     const double start = time_text ? cli::parse_double("--time", *time_text) : 0.0;
 
     engine::ContextDesc desc;

@@ -189,8 +189,13 @@ std::vector<Case> parse_spec(const fs::path& path) {
             k.scene.skinning = parse_skinning(where + ": 'skinning'", c.value("skinning", std::string("linear")));
             if (c.contains("cascades")) k.scene.cascades = whole(c["cascades"], "cascades", 0, shadows::max_cascades);
             k.scene.lambda = c.value("lambda", k.scene.lambda);
+            if (!(k.scene.lambda >= 0.0f && k.scene.lambda <= 1.0f))
+                throw Error(where + ": 'lambda' must be 0..1");
             if (c.contains("shadow_size")) k.scene.shadow_size = whole(c["shadow_size"], "shadow_size", 16, 8192);
             k.scene.stable = c.value("stable", true);
+            for (const char* key : {"lambda", "shadow_size", "stable"})
+                if (c.contains(key) && k.scene.cascades == 0)
+                    throw Error(where + ": '" + key + "' only with \"cascades\" > 0 (without it the frame has no shadows)");
             k.scene.casters = c.value("casters", false);
             const std::string show = c.value("show", std::string("lit"));
             if (show == "cascades") k.scene.show = SceneOptions::Show::cascades;

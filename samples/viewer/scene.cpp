@@ -32,19 +32,38 @@ SceneOptions parse_scene_options(cli::Args& args) {
     o.skeleton = args.flag("--skeleton");
     o.skinning = parse_skinning("--skinning", args.value_or("--skinning", "linear"));
     if (auto v = args.value("--cascades")) o.cascades = cli::parse_int("--cascades", *v, 0, shadows::max_cascades);
+    // Flags that only shape shadows; the first given is remembered for render to refuse
+    // without --cascades.
+    auto shadow_flag = [&](const char* flag) {
+        if (o.shadow_flag.empty()) o.shadow_flag = flag;
+    };
     if (auto v = args.value("--lambda")) {
+        shadow_flag("--lambda");
         o.lambda = float(cli::parse_double("--lambda", *v));
         if (o.lambda < 0.0f || o.lambda > 1.0f) throw Error("--lambda: '" + *v + "' is outside 0..1");
     }
-    if (auto v = args.value("--shadow-size")) o.shadow_size = cli::parse_int("--shadow-size", *v, 16, 8192);
-    if (auto v = args.value("--pcf")) o.pcf_radius = cli::parse_int("--pcf", *v, 0, shadows::max_pcf_radius);
-    if (auto v = args.value("--shadow-cache")) o.shadow_cache = cli::parse_int("--shadow-cache", *v, 1, 1000);
+    if (auto v = args.value("--shadow-size")) {
+        shadow_flag("--shadow-size");
+        o.shadow_size = cli::parse_int("--shadow-size", *v, 16, 8192);
+    }
+    if (auto v = args.value("--pcf")) {
+        shadow_flag("--pcf");
+        o.pcf_radius = cli::parse_int("--pcf", *v, 0, shadows::max_pcf_radius);
+    }
+    if (auto v = args.value("--shadow-cache")) {
+        shadow_flag("--shadow-cache");
+        o.shadow_cache = cli::parse_int("--shadow-cache", *v, 1, 1000);
+    }
     if (auto v = args.value("--pcss")) {
+        shadow_flag("--pcss");
         o.pcss_light_size = float(cli::parse_double("--pcss", *v));
         if (!(o.pcss_light_size > 0.0f) || !std::isfinite(o.pcss_light_size))
             throw Error("--pcss: light size '" + *v + "' must be positive and finite");
     }
-    o.stable = !args.flag("--unstable");
+    if (args.flag("--unstable")) {
+        shadow_flag("--unstable");
+        o.stable = false;
+    }
     o.casters = args.flag("--casters");
     if (auto v = args.value("--show")) {
         if (*v == "lit") o.show = SceneOptions::Show::lit;

@@ -40,8 +40,9 @@ struct SceneOptions {
     bool stable = true;
     bool casters = false;
     int pcf_radius = 0;  // compiled into the lit programs (shadows::shadow_defines)
-    int shadow_cache = 1;
-    float pcss_light_size = 0.0f;  // > 0: PCSS soft shadows with this light size  // far cascades drawn at most every N frames (ShadowSettings::cache_interval)
+    int shadow_cache = 1;          // far cascades drawn at most every N frames (ShadowSettings::cache_interval)
+    float pcss_light_size = 0.0f;  // > 0: PCSS soft shadows with this light size
+    std::string shadow_flag;       // the first of the flags above that was given, or empty
     enum class Show { lit, cascades, shadowmaps, texel_density } show = Show::lit;
     // The demo walks across the ground with its root motion (over a step, feet placed on what
     // is under them, head and spine turned to a moving target), the camera following.

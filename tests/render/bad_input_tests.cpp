@@ -161,6 +161,15 @@ TEST(RenderInput, ShadowCacheAndPcssOutOfRange) {
         EXPECT_TRUE(refused(r, expected));
         EXPECT_TRUE(empty_folder(out)) << flags[0];
     }
+    // Shadow flags on a frame without shadows mean nothing, so they are refused, not ignored.
+    const std::pair<std::string, const char*> flags[] = {
+        {"--pcf", "1"}, {"--lambda", "0.5"}, {"--shadow-size", "512"}, {"--shadow-cache", "2"}, {"--pcss", "1"}};
+    for (const auto& [flag, value] : flags) {
+        const auto out = fresh_folder("render_shadow_flag_without_cascades") / "out";
+        const auto r = run_program(bin("sinew"), {"render", "--demo", flag, value, "--out", out.string()});
+        EXPECT_TRUE(refused(r, std::string("^sinew render: ") + flag + ": only with --cascades M"));
+        EXPECT_FALSE(fs::exists(out)) << flag;
+    }
 }
 
 TEST(RenderInput, ModelWithoutSkinRendersStatic) {
@@ -224,6 +233,8 @@ TEST(ValidateInput, SpecsThatMeanSomethingElseAreRefused) {
         {R"({"cases": [{"name": "x", "demo": true, "clip": ""}]})", "'clip' is empty"},
         {R"({"cases": [{"name": "x", "demo": true, "camera": "front"}]})", "'camera' must be"},
         {R"({"cases": [{"name": "x", "demo": true, "checks": "covers_pose"}]})", "'checks' must be a list"},
+        {R"({"cases": [{"name": "x", "demo": true, "cascades": 4, "lambda": 3}]})", "'lambda' must be 0\\.\\.1"},
+        {R"({"cases": [{"name": "x", "demo": true, "stable": false}]})", "'stable' only with \"cascades\" > 0"},
     };
     for (const auto& [spec, message] : cases) {
         std::ofstream(folder / "spec.json", std::ios::trunc) << spec;
