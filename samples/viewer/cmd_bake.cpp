@@ -59,6 +59,9 @@ lightmap::Scene model_scene(const std::string& path, bool all_meshes, bool skip_
     return scene;
 }
 
+// Texels over a model's surface when --density is not given (the demo scene has about 44K).
+constexpr double model_texels = 65536.0;
+
 glm::vec3 vector_flag(const std::string& flag, const std::string& text) {
     const auto v = cli::parse_numbers(flag, text, 3);
     return {float(v[0]), float(v[1]), float(v[2])};
@@ -70,7 +73,8 @@ int bake_command(cli::Args& args) {
     const bool demo = args.flag("--demo");
     const auto out = args.value("--out");
     lightmap::BakeSettings settings = lightmap::demo_bake_settings();
-    if (auto v = args.value("--density")) settings.atlas.texels_per_unit = float(cli::parse_double("--density", *v));
+    const auto density = args.value("--density");
+    if (density) settings.atlas.texels_per_unit = float(cli::parse_double("--density", *density));
     if (auto v = args.value("--ao")) settings.ao_samples = cli::parse_int("--ao", *v, 0, 4096);
     if (auto v = args.value("--threads")) settings.threads = cli::parse_int("--threads", *v, 1, 256);
     const auto sun = args.value("--sun");
@@ -97,6 +101,14 @@ int bake_command(cli::Args& args) {
         throw Error("--sun and --point are for a MODEL; the demo has its own lights");
     }
     if (skipped > 0) std::printf("skipped %zu degenerate triangles\n", skipped);
+    if (!demo && !density) {
+        // The demo's 8 texels a metre would be 67M texels for a model in centimetres (hours of
+        // rays) and a few dozen for one in kilometres: a model gets the density that gives its
+        // surface about as many texels as the demo's.
+        settings.atlas.texels_per_unit = lightmap::texel_density_for(scene, model_texels);
+        std::printf("density %.3g texels per unit (about %.0f texels over the model's surface; --density to choose)\n",
+                    double(settings.atlas.texels_per_unit), model_texels);
+    }
 
     {
         Progress progress("bake", 100);

@@ -285,6 +285,26 @@ TEST(BakeCommand, ModelFileStaticMeshes) {
     EXPECT_THAT(r.output, HasSubstr(", 6 charts, "));
 }
 
+// Without --density a model's surface gets about 65536 texels whatever its units: huesitos.fbx
+// is some 540 units across (centimetres), where the demo's 8 texels a unit made a 67M-texel
+// atlas that baked for hours; the 0.5-unit box.obj got a few dozen texels.
+TEST(BakeCommand, ModelWithoutDensityGetsOneForItsSize) {
+    const fs::path out = fs::path(SINEW_TEST_OUT) / "lightmap" / "bake_model_density";
+    for (const char* model : {"/FBX/huesitos.fbx", "/OBJ/box.obj"}) {
+        fs::remove_all(out);
+        const auto r = run_program(bin("sinew"), {"bake", std::string(SINEW_ASSIMP_MODELS) + model, "--all-meshes", "--ao", "4",
+                                                  "--out", out.string()});
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        std::vector<std::string> texels;
+        ASSERT_TRUE(sinew::test::search(r.output, "density [0-9.e+-]+ texels per unit \\(about 65536 texels.*\n.* atlas, [0-9]+ charts, ([0-9]+) texels",
+                                        &texels))
+            << r.output;
+        // Interior texels: the surface's 65536 plus each chart's partly covered rows and columns.
+        EXPECT_GE(std::stoi(texels[1]), 65536) << model;
+        EXPECT_LE(std::stoi(texels[1]), 2 * 65536) << model;
+    }
+}
+
 TEST(BakeCommand, BadInputIsOneLineExitTwoAndNoFile) {
     const fs::path root = fs::path(SINEW_TEST_OUT) / "lightmap" / "bake_bad";
     fs::remove_all(root);

@@ -420,6 +420,26 @@ TEST(LightmapBadInput, TexelDensityZeroOrNotFinite) {
     EXPECT_THAT(bake_error(scene, settings), HasSubstr("limit; lower the texel density"));
 }
 
+// The density for a texel budget is the budget over the receiving area, square-rooted: a 2 x 2
+// x 2 box (24 square units) takes 10 texels a unit for 2400 texels, and an atlas built at it
+// has 6 charts of 20 x 20. A mesh that does not receive is not counted.
+TEST(LightmapAtlas, DensityForABudgetCoversTheReceivingSurface) {
+    Scene scene;
+    scene.meshes.push_back(make_box("box", {0, 1, 0}, {2, 2, 2}));
+    Mesh blocker = make_box("blocker", {5, 1, 0}, {4, 4, 4});
+    blocker.receives = false;
+    scene.meshes.push_back(blocker);
+    const float density = texel_density_for(scene, 2400.0);
+    EXPECT_NEAR(density, 10.0f, 1e-4f);
+    AtlasSettings settings;
+    settings.texels_per_unit = density;
+    const Atlas atlas = build_atlas(scene, settings);
+    ASSERT_EQ(atlas.charts.size(), 6u);
+    for (const Chart& c : atlas.charts) EXPECT_EQ(c.width * c.height, 400) << c.width << "x" << c.height;
+    for (const double budget : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()})
+        EXPECT_THROW(texel_density_for(scene, budget), sinew::Error);
+}
+
 TEST(LightmapBadInput, PointLightInsideGeometry) {
     Scene scene;
     scene.meshes.push_back(make_ground("ground", -4, -4, 4, 4));

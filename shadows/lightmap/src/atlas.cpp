@@ -45,6 +45,22 @@ int texels_along(float extent, float density) {
 
 }  // namespace
 
+float texel_density_for(const Scene& scene, double texels) {
+    validate(scene);
+    if (!(texels > 0.0) || !std::isfinite(texels)) throw Error("lightmap: a texel budget must be a finite number > 0");
+    double area = 0.0;
+    for (const Mesh& mesh : scene.meshes) {
+        if (!mesh.receives) continue;
+        for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+            const glm::dvec3 a = mesh.positions[mesh.indices[t]], b = mesh.positions[mesh.indices[t + 1]],
+                             c = mesh.positions[mesh.indices[t + 2]];
+            area += 0.5 * glm::length(glm::cross(b - a, c - a));
+        }
+    }
+    // validate() has refused degenerate triangles and scenes without a receiver.
+    return float(std::sqrt(texels / area));
+}
+
 Atlas build_atlas(const Scene& scene, const AtlasSettings& settings) {
     if (!std::isfinite(settings.texels_per_unit) || !(settings.texels_per_unit > 0.0f)) {
         char text[32];

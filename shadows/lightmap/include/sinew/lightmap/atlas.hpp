@@ -47,6 +47,11 @@ struct Atlas {
     std::vector<std::vector<std::uint32_t>> triangle_chart;
 };
 
+// The texel density at which the receiving meshes' triangles cover about `texels` texels (their
+// area times the density squared; the charts' rectangles and gutters add to that): a density
+// that suits a scene in any units. Validates the scene; `texels` must be finite and > 0.
+float texel_density_for(const Scene& scene, double texels);
+
 // Validates the scene and the settings (sinew::Error on bad input: "lightmap: texel density
 // 'nan' is not a finite positive number").
 Atlas build_atlas(const Scene& scene, const AtlasSettings& settings);
