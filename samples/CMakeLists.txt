@@ -1,5 +1,5 @@
 
-add_library(sinew_sample_support STATIC common/sample.cpp common/framing.cpp)
+add_library(sinew_sample_support STATIC common/sample.cpp common/framing.cpp common/output_folder.cpp)
 target_link_libraries(sinew_sample_support PUBLIC sinew_cli sinew::engine sinew::platform PkgConfig::epoxy)
 target_compile_definitions(sinew_sample_support PRIVATE SINEW_SAMPLE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
@@ -25,7 +25,7 @@ add_library(sinew_scene STATIC viewer/scene.cpp viewer/model_file.cpp viewer/ret
 target_link_libraries(sinew_scene PUBLIC sinew_sample_support sinew::import sinew::renderer sinew::demo)
 target_include_directories(sinew_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
 
-file(GLOB sinew_command_sources CONFIGURE_DEPENDS viewer/cmd_*.cpp viewer/main.cpp viewer/output_folder.cpp)
+file(GLOB sinew_command_sources CONFIGURE_DEPENDS viewer/cmd_*.cpp viewer/main.cpp)
 add_executable(sinew ${sinew_command_sources})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)

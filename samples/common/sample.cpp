@@ -1,16 +1,16 @@
 #include "sample.hpp"
 
+#include "output_folder.hpp"
+
 #include <sinew/engine/framebuffer.hpp>
-#include <sinew/engine/image.hpp>
 #include <sinew/platform/context.hpp>
 
 #include <epoxy/gl.h>
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
+#include <optional>
 #include <string>
-#include <system_error>
 #include <vector>
 
 namespace sinew::samples {
@@ -18,19 +18,6 @@ namespace sinew::samples {
 std::filesystem::path assets_folder() { return SINEW_SAMPLE_ASSETS; }
 
 namespace {
-
-// Fails early, before any rendering, when frames could not be written there.
-void check_writable(const std::filesystem::path& folder) {
-    std::error_code ec;
-    std::filesystem::create_directories(folder, ec);
-    if (ec) throw Error("--out: cannot create " + folder.string() + " (" + ec.message() + ")");
-    const auto probe = folder / ".sinew-write-test";
-    {
-        std::ofstream out(probe);
-        if (!out) throw Error("--out: cannot write to " + folder.string());
-    }
-    std::filesystem::remove(probe, ec);
-}
 
 std::string frame_name(std::string_view name, int index) {
     char number[16];
@@ -53,7 +40,6 @@ SampleOptions parse_sample_options(cli::Args& args, bool always_headless) {
     }
     if (auto v = args.value("--out")) options.out = *v;
     if (options.headless && options.frames == 0) options.frames = 1;
-    if (options.headless) check_writable(options.out);
     return options;
 }
 
@@ -61,19 +47,10 @@ Frame frame_at(const SampleOptions& options, int k, int width, int height) {
     return Frame{k, options.time + double(k) / options.fps, width, height};
 }
 
-// Called once every frame has rendered; a failure removes the frames already written.
-void write_frames(const std::vector<raster::Image>& images, const std::filesystem::path& out, std::string_view name) {
-    std::vector<std::filesystem::path> written;
-    try {
-        for (std::size_t k = 0; k < images.size(); ++k) {
-            written.push_back(out / frame_name(name, int(k)));
-            engine::save_image(images[k], written.back());
-        }
-    } catch (...) {
-        std::error_code ec;
-        for (auto& p : written) std::filesystem::remove(p, ec);
-        throw;
-    }
+// Called once every frame has rendered; `out` takes them all or, on a failure, none.
+void write_frames(const std::vector<raster::Image>& images, OutputFolder& out, std::string_view name) {
+    for (std::size_t k = 0; k < images.size(); ++k) out.write_image(frame_name(name, int(k)), images[k]);
+    out.commit();
 }
 
 int report_errors(std::string_view name, const std::function<int()>& body) {
@@ -89,6 +66,9 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
     cli::Args args(argc, argv);
     const SampleOptions options = parse_sample_options(args, false);
     const auto shader_folder = args.value("--shaders");
+    // Made (and proved writable) before any rendering; what goes wrong later takes it away again.
+    std::optional<OutputFolder> out;
+    if (options.headless) out.emplace(options.out, "--out");
 
     engine::ContextDesc desc;
     desc.api = options.api;
@@ -116,7 +96,7 @@ int run(int argc, char** argv, std::string_view name, const SampleFactory& facto
                          context->error_count());
             return 1;
         }
-        write_frames(images, options.out, name);
+        write_frames(images, *out, name);
         return 0;
     }
 
@@ -168,12 +148,13 @@ int run_software_sample(int argc, char** argv, std::string_view name, const Soft
         const SampleOptions options = parse_sample_options(args, true);
         // Taken here so that its value is not read as the sample's positional argument.
         if (args.value("--shaders")) throw Error("--shaders: this sample draws without GL shaders");
+        OutputFolder out(options.out, "--out");
         auto sample = factory(options, args);
         args.finish();
         std::vector<raster::Image> images;
         for (int k = 0; k < options.frames; ++k)
             images.push_back(sample->render(frame_at(options, k, options.size.width, options.size.height)));
-        write_frames(images, options.out, name);
+        write_frames(images, out, name);
         return 0;
     });
 }

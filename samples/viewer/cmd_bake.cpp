@@ -3,7 +3,7 @@
 // ground and boxes (09_lightmaps' scene); a MODEL's meshes that no clip moves, at the rest pose,
 // under a sun (--sun X,Y,Z, its direction) and optionally a point light (--point X,Y,Z,I).
 #include "commands.hpp"
-#include "output_folder.hpp"
+#include "../common/output_folder.hpp"
 #include "progress.hpp"
 
 #include <sinew/animation/model_pose.hpp>
@@ -87,7 +87,7 @@ int bake_command(cli::Args& args) {
     if (!demo && !model) throw Error("needs a MODEL file or --demo");
 
     // Before the bake, which can take a while: can the results be written at all?
-    OutputFolder folder(*out, "--out");
+    samples::OutputFolder folder(*out, "--out");
 
     std::size_t skipped = 0;
     lightmap::Scene scene = demo ? lightmap::demo_scene() : model_scene(*model, all_meshes, skip_degenerate, skipped);

@@ -2,7 +2,7 @@
 // camera at the origin looking down -Z or the demo scene's (text, --json, a labelled top-down
 // --diagram PNG, and the --report folder: an HTML page, its PNGs and the JSON).
 #include "commands.hpp"
-#include "output_folder.hpp"
+#include "../common/output_folder.hpp"
 #include "scene.hpp"
 
 #include <sinew/engine/framebuffer.hpp>
@@ -50,7 +50,7 @@ DemoView demo_view(float time, cli::Size size) {
     return view;
 }
 
-void write_report(const shadows::CascadeReport& report, OutputFolder& folder) {
+void write_report(const shadows::CascadeReport& report, samples::OutputFolder& folder) {
     folder.write_text(shadows::report_json, report.json);
     const std::pair<const char*, const raster::Image*> images[] = {{shadows::report_top_view, &report.top_view},
                                                                    {shadows::report_side_view, &report.side_view},
@@ -148,7 +148,7 @@ int cascades_command(cli::Args& args) {
     // The pictures first: a bad --diagram or --report path fails before anything is printed,
     // the report's folder is proved writable before the diagram is written, and a report that
     // fails after it takes the diagram away again.
-    std::optional<OutputFolder> folder;
+    std::optional<samples::OutputFolder> folder;
     if (report_dir) folder.emplace(*report_dir, "--report");
     if (diagram) engine::save_image(shadows::cascade_top_view(set, camera, light, bounds, 900), *diagram);
     if (report_dir) try {

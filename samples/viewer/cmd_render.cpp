@@ -1,7 +1,7 @@
 // sinew render (MODEL | --demo): headless frames of a model playing a clip, plus a contact sheet.
 #include "commands.hpp"
 #include "follow_camera.hpp"
-#include "output_folder.hpp"
+#include "../common/output_folder.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
 
@@ -56,7 +56,7 @@ int render_command(cli::Args& args) {
         follow ? std::optional<FollowCamera>(std::in_place, scene.model(), scene.clip(), scene_options.camera) : std::nullopt;
 
     // The output folder only once the inputs are known good: a refused model leaves nothing.
-    OutputFolder out(*out_text, "--out");
+    samples::OutputFolder out(*out_text, "--out");
     engine::RenderTarget target(size.width, size.height);
     std::vector<raster::Image> thumbnails;
     const Progress progress("render", frames);

@@ -25,7 +25,7 @@
 #include "commands.hpp"
 #include "model_file.hpp"
 #include "progress.hpp"
-#include "output_folder.hpp"
+#include "../common/output_folder.hpp"
 #include "scene.hpp"
 
 #include <sinew/animation/model_pose.hpp>
@@ -404,7 +404,7 @@ std::string summary_line(const std::vector<Outcome>& outcomes) {
            (failed ? "worst: " : "nearest its limit: ") + worst->spec->name + ": " + worst_of(*worst);
 }
 
-void write_report(OutputFolder& folder, const fs::path& spec, const fs::path& goldens,
+void write_report(samples::OutputFolder& folder, const fs::path& spec, const fs::path& goldens,
                   const std::vector<Outcome>& outcomes) {
     int failed = 0;
     for (const auto& o : outcomes) failed += !o.pass;
@@ -519,7 +519,7 @@ int validate_command(cli::Args& args) {
     if (!fs::is_directory(golden_folder)) throw Error("--golden: " + golden_folder.string() + " is not a folder");
     // Opened before any frame is drawn, so a folder that takes no files fails at once; the files
     // are written only once every case has run.
-    std::optional<OutputFolder> report;
+    std::optional<samples::OutputFolder> report;
     if (report_text) report.emplace(fs::path(*report_text), "--report");
 
     const engine::ShaderLibrary shaders(shader_folder ? fs::path(*shader_folder) : fs::path());

@@ -45,8 +45,9 @@ TEST(BadInput, ShaderSyntaxErrorNamesFileAndLine) {
         broken << "out vec4 fragColor;\nvoid main() {\n    fragColor = vec4(undeclared_thing);\n}\n";
     }
     for (const char* api : {"gl33", "gles30"}) {
-        const auto r = run_program(bin("02_cube"),
-                                   {"--headless", "--api", api, "--shaders", shaders.string(), "--out", out.string()});
+        // The sample makes its --out folder before it compiles anything, and takes it away again.
+        const auto r = run_program(bin("02_cube"), {"--headless", "--api", api, "--shaders", shaders.string(), "--out",
+                                                    (out / "frames").string()});
         EXPECT_TRUE(refused(r, R"(lit\.frag:3: .*undeclared_thing)"));
     }
     EXPECT_TRUE(empty_folder(out));
@@ -77,7 +78,7 @@ TEST(BadInput, UnwritableOutputFolder) {
 TEST(BadInput, NoEglDisplay) {
     // glvnd finds no EGL vendor library: the situation of a machine without any EGL driver.
     const auto out = fresh_folder("no_egl");
-    const auto r = run_program(bin("01_triangle"), {"--headless", "--out", out.string()},
+    const auto r = run_program(bin("01_triangle"), {"--headless", "--out", (out / "frames").string()},
                                {"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/vendor.json",
                                 "__EGL_VENDOR_LIBRARY_DIRS=/nonexistent"});
     EXPECT_TRUE(refused(r, R"(^01_triangle: egl: no EGL display available)"));

@@ -1,6 +1,6 @@
 #pragma once
-// A folder a command writes its results into (`render --out`, `bake --out`, `cascades --report`,
-// `validate --report`), all or nothing: opening it creates the folder and proves it takes a
+// A folder a program writes its results into (a sample's and `sinew render`'s or `bake`'s
+// `--out`, `cascades --report`, `validate --report`), all or nothing: opening it creates the folder and proves it takes a
 // file before any work is done; what is written is removed again (and the folder, when it was
 // made here) unless commit() is reached, so a failure leaves nothing half-written. A file is
 // counted as written only once it is complete, so what stood there before (a folder of that
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace sinew::viewer {
+namespace sinew::samples {
 
 class OutputFolder {
 public:
@@ -35,4 +35,4 @@ private:
     std::vector<std::filesystem::path> written_;
 };
 
-}  // namespace sinew::viewer
+}  // namespace sinew::samples

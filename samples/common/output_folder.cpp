@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-namespace sinew::viewer {
+namespace sinew::samples {
 
 namespace fs = std::filesystem;
 
@@ -64,4 +64,4 @@ void OutputFolder::write_image(const std::string& name, const raster::Image& ima
     written_.push_back(folder_ / name);
 }
 
-}  // namespace sinew::viewer
+}  // namespace sinew::samples
