@@ -4,6 +4,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 namespace sinew::engine {
@@ -11,6 +12,15 @@ namespace sinew::engine {
 RenderTarget::RenderTarget(int width, int height)
     : framebuffer_(make_framebuffer()), color_(make_texture()), depth_(make_renderbuffer()), width_(width),
       height_(height) {
+    // Checked before GL sees the size: a negative or too large one is a GL error, not an
+    // incomplete framebuffer.
+    GLint max_texture = 0, max_renderbuffer = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
+    const int largest = std::min(max_texture, max_renderbuffer);
+    if (width < 1 || height < 1 || width > largest || height > largest)
+        throw Error("framebuffer: render target of " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is outside 1.." + std::to_string(largest) + " a side");
     glBindTexture(GL_TEXTURE_2D, color_.get());
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -24,9 +34,12 @@ RenderTarget::RenderTarget(int width, int height)
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.get());
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (status != GL_FRAMEBUFFER_COMPLETE)
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+        char code[16];
+        std::snprintf(code, sizeof code, "0x%04X", unsigned(status));
         throw Error("framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +
-                    " render target is incomplete (status 0x" + std::to_string(status) + ")");
+                    " render target is incomplete (status " + code + ")");
+    }
 }
 
 void RenderTarget::bind() const {

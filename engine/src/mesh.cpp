@@ -29,6 +29,7 @@ Mesh::Mesh(std::span<const std::byte> vertices, GLsizei stride, std::span<const 
 }
 
 void Mesh::draw() const {
+    if (!vao_) return;  // an empty or moved-from mesh draws nothing
     glBindVertexArray(vao_.get());
     glDrawElements(primitive_, index_count_, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);

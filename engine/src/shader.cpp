@@ -4,6 +4,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <regex>
@@ -68,30 +69,38 @@ void expand_into(const ShaderLibrary& library, std::string_view name, ShaderLibr
 }
 
 // Compiler logs say "0:12(5): error: ..." (Mesa) or "0(12) : error ..." (others): the first
-// number is the source-string number set by #line, mapped back to a file here.
+// number is the source-string number set by #line, mapped back to a file here. The line named
+// is the log's first error (a warning before it is not the cause), or its first line when no
+// line says error.
 std::string map_log(const std::string& log, const std::vector<std::string>& files, const std::string& fallback) {
     static const std::regex mesa(R"(^\s*(\d+):(\d+)\(\d+\):\s*(?:error:|warning:)?\s*(.*)$)");
     static const std::regex other(R"(^\s*(?:ERROR:\s*)?(\d+)[:(](\d+)\)?\s*:?\s*(?:error\s*:?)?\s*(.*)$)");
     std::istringstream lines(log);
-    std::string line, result;
-    int more = 0;
+    std::string line, first, first_error;
+    int messages = 0;
     while (std::getline(lines, line)) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        // The first message is the cause; the rest usually follow from it, so only count them.
-        if (!result.empty()) {
-            ++more;
-            continue;
-        }
+        ++messages;
+        if (!first_error.empty()) continue;
+        std::string lower = line;
+        for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+        const bool error = lower.find("error") != std::string::npos;
+        if (!first.empty() && !error) continue;
         std::smatch m;
+        std::string text;
         if (std::regex_match(line, m, mesa) || std::regex_match(line, m, other)) {
             const std::size_t file = std::stoul(m[1].str());
             const std::string name = file < files.size() ? files[file] : fallback;
-            result = name + ":" + m[2].str() + ": " + m[3].str();
+            text = name + ":" + m[2].str() + ": " + m[3].str();
         } else {
-            result = fallback + ": " + line;
+            text = fallback + ": " + line;
         }
+        if (first.empty()) first = text;
+        if (error) first_error = text;
     }
-    if (more > 0) result += " (and " + std::to_string(more) + " more)";
+    // The rest usually follow from the cause, so they are only counted.
+    std::string result = first_error.empty() ? first : first_error;
+    if (messages > 1) result += " (and " + std::to_string(messages - 1) + " more)";
     return result.empty() ? fallback + ": compilation failed with no log" : result;
 }
 
@@ -126,7 +135,9 @@ ShaderLibrary::Expanded ShaderLibrary::expand(Api api, std::string_view name, st
 
 void Program::use() const { glUseProgram(handle_.get()); }
 
-std::int32_t Program::uniform(const char* name) const { return glGetUniformLocation(handle_.get(), name); }
+std::int32_t Program::uniform(const char* name) const {
+    return handle_ ? glGetUniformLocation(handle_.get(), name) : -1;  // -1: GL's "no such uniform"
+}
 
 Program build_program(const ShaderLibrary& library, Api api, const ProgramDesc& desc) {
     const auto vertex = compile(GL_VERTEX_SHADER, library.expand(api, desc.vertex, desc.defines));

@@ -1,6 +1,9 @@
+#include <sinew/animation/error.hpp>
 #include <sinew/engine/texture.hpp>
 
 #include <epoxy/gl.h>
+
+#include <string>
 
 namespace sinew::engine {
 
@@ -8,8 +11,18 @@ static_assert(texture_param::repeat == GL_REPEAT && texture_param::clamp_to_edge
               texture_param::mirrored_repeat == GL_MIRRORED_REPEAT && texture_param::nearest == GL_NEAREST &&
               texture_param::linear == GL_LINEAR && texture_param::linear_mipmap_linear == GL_LINEAR_MIPMAP_LINEAR);
 
-Texture::Texture(const Image& image, const TextureDesc& desc)
-    : handle_(make_texture()), width_(image.width), height_(image.height) {
+Texture::Texture(const Image& image, const TextureDesc& desc) : width_(image.width), height_(image.height) {
+    // Checked before GL reads the pixels: a short buffer would be read past its end.
+    if (image.width < 0 || image.height < 0 ||
+        image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
+        throw Error("texture: a " + std::to_string(image.width) + "x" + std::to_string(image.height) + " image with " +
+                    std::to_string(image.rgba.size()) + " bytes of RGBA (inconsistent)");
+    GLint largest = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &largest);
+    if (image.width > largest || image.height > largest)
+        throw Error("texture: " + std::to_string(image.width) + "x" + std::to_string(image.height) + " is past the GL's " +
+                    std::to_string(largest) + " texels a side");
+    handle_ = make_texture();
     glBindTexture(GL_TEXTURE_2D, handle_.get());
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,

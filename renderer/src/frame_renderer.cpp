@@ -228,12 +228,20 @@ FrameRenderer::Depth& FrameRenderer::depth_program(const std::string& skinning) 
 }
 
 void FrameRenderer::render(const Frame& frame) {
+    // The draw list is checked whole before anything is drawn.
+    for (std::size_t c = 0; c < frame.characters.size(); ++c) {
+        const Character& character = frame.characters[c];
+        if (!character.model || !character.palettes)
+            throw Error("renderer: character " + std::to_string(c) + " has no " + (character.model ? "palettes" : "model"));
+        character.model->check(*character.palettes);
+    }
+    for (std::size_t m = 0; m < frame.meshes.size(); ++m)
+        if (!frame.meshes[m].mesh) throw Error("renderer: static mesh " + std::to_string(m) + " has no mesh");
     const float aspect = float(std::max(1, frame.width)) / float(std::max(1, frame.height));
     // This frame's character boxes, from the palettes (animation::skinned_bounds for their method).
     character_boxes_.resize(frame.characters.size());
     for (std::size_t c = 0; c < frame.characters.size(); ++c) {
         const Character& character = frame.characters[c];
-        character.model->check(*character.palettes);
         animation::Aabb box;
         const auto parts = character.model->parts();
         for (std::size_t i = 0; i < parts.size(); ++i)

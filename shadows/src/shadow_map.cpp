@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -22,11 +23,17 @@ void set_depth_texture_parameters(GLenum target) {
     glTexParameteri(target, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
 }
 
+std::string hex(GLenum code) {
+    char text[16];
+    std::snprintf(text, sizeof text, "0x%04X", unsigned(code));
+    return text;
+}
+
 void check_complete(const char* what, int resolution, int layers) {
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
         throw Error(std::string("shadows: ") + what + " " + std::to_string(resolution) + "x" + std::to_string(resolution) +
-                    "x" + std::to_string(layers) + " framebuffer is incomplete (status " + std::to_string(status) + ")");
+                    "x" + std::to_string(layers) + " framebuffer is incomplete (status " + hex(status) + ")");
 }
 
 SavedDepthPassState save_state() {
@@ -212,6 +219,15 @@ ShadowMapArray::ShadowMapArray(int resolution, int layers, int depth_bits) {
     else
         glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT24, resolution, resolution, layers, 0, GL_DEPTH_COMPONENT,
                      GL_UNSIGNED_INT, nullptr);
+    // Settings validate() takes can still be more than this GL holds (8 layers of 8192 are
+    // 2 GiB); the incomplete framebuffer that follows would not say why. The GL error itself
+    // is reported too, by the context's debug output where it has one.
+    if (glGetError() == GL_OUT_OF_MEMORY) {
+        const double mib = double(resolution) * resolution * layers * (depth_bits == 16 ? 2 : 4) / (1024.0 * 1024.0);
+        throw Error("shadows: cascade array " + std::to_string(resolution) + "x" + std::to_string(resolution) + "x" +
+                    std::to_string(layers) + " (" + std::to_string(std::lround(mib)) +
+                    " MiB) is more than the GL can allocate; lower the resolution or the cascade count");
+    }
     set_depth_texture_parameters(GL_TEXTURE_2D_ARRAY);
     glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
 
@@ -270,7 +286,9 @@ void ShadowMapArray::invalidate() {
 
 void ShadowMapArray::end(const SavedDepthPassState& saved) const { restore_state(saved); }
 
-LightMatrices directional_light(glm::vec3 direction, const Aabb& scene_bounds, int resolution) {
+LightMatrices directional_light(glm::vec3 direction, const Aabb& bounds, int resolution) {
+    check_resolution(resolution, 1);
+    const Aabb scene_bounds = usable_bounds(bounds);
     LightMatrices m;
     const glm::mat4 rotation = light_rotation(direction);
     glm::vec3 lo(1e30f), hi(-1e30f);
@@ -291,15 +309,14 @@ LightMatrices directional_light(glm::vec3 direction, const Aabb& scene_bounds, i
     m.view_proj = m.projection * m.view;
     m.depth_range = depth;
     m.texel_world_size = texel;
-    const float length = glm::length(direction);
-    m.direction = length > 1e-12f ? direction / length : glm::vec3(0, -1, 0);
+    m.direction = unit_light_direction(direction);
     return m;
 }
 
 LightMatrices spot_light(glm::vec3 position, glm::vec3 direction, float cone_degrees, float near_plane,
                          float far_plane, int resolution) {
     LightMatrices m;
-    const glm::vec3 d = glm::normalize(direction);
+    const glm::vec3 d = unit_light_direction(direction);
     const glm::vec3 up = std::abs(d.y) > 0.99f ? glm::vec3(0, 0, -1) : glm::vec3(0, 1, 0);
     m.view = glm::lookAt(position, position + d, up);
     m.projection = glm::perspective(glm::radians(cone_degrees), 1.0f, near_plane, far_plane);
@@ -337,6 +354,8 @@ ShadowMap::ShadowMap(int resolution) {
 }
 
 SavedDepthPassState ShadowMap::begin(const LightMatrices& light, const DepthBias& bias) const {
+    // An empty map's framebuffer is 0: the game's own, whose depth the clear below would wipe.
+    if (!*this) throw Error("shadows: the shadow map is empty (default-made or moved from)");
     SavedDepthPassState saved = save_state();
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
     // A perspective depth buffer is not linear: the constant part is a plain unit count there.

@@ -1,9 +1,11 @@
+#include <sinew/animation/error.hpp>
 #include <sinew/engine/framebuffer.hpp>
 #include <sinew/shadows/shadow_map_view.hpp>
 
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <string>
 
 namespace sinew::shadows {
 
@@ -12,6 +14,10 @@ ShadowMapView::ShadowMapView(const engine::ShaderLibrary& library, engine::Api a
       empty_vao_(engine::make_vertex_array()) {}
 
 raster::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, int count) const {
+    // Checked before anything is changed: the array's compare mode is put back only at the end.
+    if (maps.layers() < 1) throw Error("shadows: the map view has no cascade array to show");
+    if (cell_size < 1 || cell_size > 8192)
+        throw Error("shadows: map view cell size " + std::to_string(cell_size) + " is outside 1..8192");
     const int layers = count <= 0 ? maps.layers() : std::min(count, maps.layers());
     const int gap = 4;
     raster::Image out(layers * cell_size + (layers - 1) * gap, cell_size);
@@ -22,6 +28,7 @@ raster::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, i
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
     glGetIntegerv(GL_VIEWPORT, viewport);
     const GLboolean depth_test = glIsEnabled(GL_DEPTH_TEST);
+    engine::RenderTarget target(cell_size, cell_size);
 
     // Plain depth reads need compare mode off, and GLES 3.0 needs NEAREST for them.
     glActiveTexture(GL_TEXTURE0);
@@ -30,7 +37,6 @@ raster::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, i
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
-    engine::RenderTarget target(cell_size, cell_size);
     target.bind();
     glDisable(GL_DEPTH_TEST);
     program_.use();

@@ -450,6 +450,7 @@ float texels_per_pixel_at(const CascadeSet& set, const CascadeCamera& camera, in
 
 Image cascade_top_view(const CascadeSet& set, const CascadeCamera& camera, glm::vec3 light_direction,
                        const Aabb& scene_bounds, int width, int frame_count) {
+    if (width <= 0) return Image{};
     const int row = 13 * text_scale;
     const int drawing = width * 3 / 4;
     const int height = drawing + 16 + legend_lines(set) * row + 12;

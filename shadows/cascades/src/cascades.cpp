@@ -162,6 +162,12 @@ std::string CascadeCamera::validate() const {
     if (!(near_plane > 0.0f)) return "cascades: near " + number(near_plane) + " must be greater than 0";
     if (!(far_plane > near_plane))
         return "cascades: far " + number(far_plane) + " must be greater than near " + number(near_plane);
+    if (!std::isfinite(far_plane)) return "cascades: far " + number(far_plane) + " must be finite";
+    // A camera on its target (or with up along its view) gives lookAt a NaN matrix.
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(view[c][r])) return "cascades: the view matrix is not finite";
+    if (!(std::abs(glm::determinant(glm::mat3(view))) > 1e-6f)) return "cascades: the view matrix is not invertible";
     if (!(fov_y_degrees > 0.0f && fov_y_degrees < 180.0f))
         return "cascades: fov " + number(fov_y_degrees) + " is outside (0, 180) degrees";
     if (!(aspect > 0.0f) || !std::isfinite(aspect)) return "cascades: aspect " + number(aspect) + " must be positive";
@@ -188,7 +194,8 @@ std::string CascadeSettings::validate() const {
     return {};
 }
 
-bool view_depth_range(const CascadeCamera& camera, const Aabb& scene_bounds, float& lo, float& hi) {
+bool view_depth_range(const CascadeCamera& camera, const Aabb& bounds, float& lo, float& hi) {
+    const Aabb scene_bounds = usable_bounds(bounds);
     if (scene_bounds.empty() || !camera.validate().empty()) return false;
     const CameraFrame frame = camera_frame(camera);
     float depth_lo = std::numeric_limits<float>::infinity(), depth_hi = -depth_lo;
@@ -219,9 +226,25 @@ void practical_splits(float near_plane, float far_plane, float lambda, std::span
     if (m > 0) out[std::size_t(m)] = far_plane;
 }
 
+glm::vec3 unit_light_direction(glm::vec3 direction) {
+    // Scaled by its largest component first, so a long finite vector does not overflow the
+    // length (1e20 squared is past float).
+    const float largest = std::max({std::abs(direction.x), std::abs(direction.y), std::abs(direction.z)});
+    if (!std::isfinite(largest) || !(largest > 0.0f)) return {0, -1, 0};
+    const glm::vec3 scaled = direction / largest;
+    const float length = glm::length(scaled);
+    return length > 1e-6f ? scaled / length : glm::vec3(0, -1, 0);
+}
+
+Aabb usable_bounds(const Aabb& bounds) {
+    if (bounds.empty()) return bounds;
+    for (int a = 0; a < 3; ++a)
+        if (!std::isfinite(bounds.min[a]) || !std::isfinite(bounds.max[a])) return Aabb{};
+    return bounds;
+}
+
 glm::mat4 light_rotation(glm::vec3 light_direction) {
-    const float length = glm::length(light_direction);
-    const glm::vec3 d = length > 1e-12f ? light_direction / length : glm::vec3(0, -1, 0);
+    const glm::vec3 d = unit_light_direction(light_direction);
     const glm::vec3 up = std::abs(d.y) > 0.99f ? glm::vec3(0, 0, -1) : glm::vec3(0, 1, 0);
     return glm::lookAt(glm::vec3(0.0f), d, up);
 }
@@ -231,14 +254,14 @@ std::array<glm::vec3, 8> frustum_slice_corners(const CascadeCamera& camera, floa
 }
 
 CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera& camera, glm::vec3 light_direction,
-                            const Aabb& scene_bounds) {
+                            const Aabb& bounds) {
     CascadeSet set;
     if (!settings.validate().empty() || !camera.validate().empty()) return set;
+    const Aabb scene_bounds = usable_bounds(bounds);
     set.count = settings.count;
     set.resolution = settings.resolution;
     set.blend_band = settings.blend_band;
-    const float length = glm::length(light_direction);
-    set.light_direction = length > 1e-12f ? light_direction / length : glm::vec3(0, -1, 0);
+    set.light_direction = unit_light_direction(light_direction);
 
     const std::span<float> splits(set.splits.data(), std::size_t(set.count) + 1);
     if (settings.use_split_override) {

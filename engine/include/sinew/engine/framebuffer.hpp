@@ -9,7 +9,9 @@ namespace sinew::engine {
 class RenderTarget {
 public:
     RenderTarget() = default;
-    RenderTarget(int width, int height);  // throws sinew::Error when the FBO is incomplete
+    // Throws sinew::Error for a size outside 1..the GL's largest texture and renderbuffer, or an
+    // incomplete FBO.
+    RenderTarget(int width, int height);
 
     void bind() const;  // binds it for drawing and sets the viewport
     Image read() const;  // the color attachment, rows top to bottom, alpha set opaque

@@ -29,8 +29,8 @@ public:
     Mesh(std::span<const std::byte> vertices, std::int32_t stride, std::span<const VertexAttribute> attributes,
          std::span<const std::uint32_t> indices, std::uint32_t primitive = 0x0004 /* GL_TRIANGLES */);
 
-    void draw() const;
-    std::int32_t index_count() const { return index_count_; }
+    void draw() const;  // nothing for an empty or moved-from mesh
+    std::int32_t index_count() const { return vao_ ? index_count_ : 0; }
     std::uint32_t vertex_array() const { return vao_.get(); }
 
 private:

@@ -25,6 +25,8 @@ struct TextureDesc {
 class Texture {
 public:
     Texture() = default;
+    // Throws sinew::Error for an image whose pixels do not match its size, or one past the
+    // GL's largest texture.
     Texture(const Image& image, const TextureDesc& desc = {});
 
     void bind(int unit) const;

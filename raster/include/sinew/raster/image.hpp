@@ -14,7 +14,9 @@ struct Image {
     std::vector<std::uint8_t> rgba;  // width * height * 4
 
     Image() = default;
-    Image(int w, int h) : width(w), height(h), rgba(std::size_t(w) * std::size_t(h) * 4, 0) {}
+    // A size that is zero or negative either way makes an empty (0x0) image.
+    Image(int w, int h)
+        : width(w > 0 && h > 0 ? w : 0), height(w > 0 && h > 0 ? h : 0), rgba(std::size_t(width) * std::size_t(height) * 4, 0) {}
 
     bool empty() const { return width <= 0 || height <= 0; }
     std::uint8_t* pixel(int x, int y) { return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }

@@ -15,7 +15,9 @@
 //
 // Programs are compiled once per variant (defines) and their uniform locations looked up once;
 // render() sets them through typed setters and allocates nothing once every variant it needs
-// has been met (the first frames). Errors at creation throw sinew::Error; render() never throws.
+// has been met (the first frames). Errors at creation throw sinew::Error; render() throws one
+// only for a draw list it cannot draw (a draw without its mesh, model or palettes, palettes
+// made for another model or method), checked before anything is drawn.
 //
 // Games with their own shaders keep the lower path: include shadow_vertex.glsl / shadow.glsl
 // with shadows::shadow_defines(), and bind the last frame's cascades to their program with

@@ -186,9 +186,12 @@ struct LightMatrices {
     bool perspective = false;
 };
 
-// A directional light covering the whole scene box (orthographic, texel-snapped).
+// A directional light covering the whole scene box (orthographic, texel-snapped). The direction
+// goes through unit_light_direction (zero or not finite: straight down), bounds that are not
+// finite count as none, and a resolution outside 16..8192 (no map has one) throws sinew::Error.
 LightMatrices directional_light(glm::vec3 direction, const Aabb& scene_bounds, int resolution);
-// A spot light: position, direction, full cone angle in degrees, near and far distances.
+// A spot light: position, direction (through unit_light_direction), full cone angle in
+// degrees, near and far distances.
 LightMatrices spot_light(glm::vec3 position, glm::vec3 direction, float cone_degrees, float near_plane,
                          float far_plane, int resolution);
 

@@ -16,7 +16,8 @@ std::string cascades_json(const CascadeSet& set);
 std::string cascades_text(const CascadeSet& set);
 
 // Top-down (world XZ, -Z up the image, +X right): the camera frustum in white, each split plane
-// and each cascade's light box (its 12 edges projected onto XZ) in the cascade's colour.
+// and each cascade's light box (its 12 edges projected onto XZ) in the cascade's colour. A size
+// that is not positive gives an empty image.
 raster::Image cascade_diagram(const CascadeSet& set, const CascadeCamera& camera, int width, int height);
 
 }  // namespace sinew::shadows
@@ -85,7 +86,8 @@ glm::vec3 texel_density_color(float texels_per_pixel);
 void draw_texel_density_legend(raster::Image& image);
 
 // The labelled top-down view alone (sinew cascades --diagram): legend, frustum, light, bounds;
-// framed on cascades 0..frame_count-1 (0: all of them).
+// framed on cascades 0..frame_count-1 (0: all of them). A width that is not positive gives an
+// empty image.
 raster::Image cascade_top_view(const CascadeSet& set, const CascadeCamera& camera, glm::vec3 light_direction,
                                const Aabb& scene_bounds, int width, int frame_count = 0);
 

@@ -32,7 +32,8 @@ struct CascadeCamera {
     float near_plane = 0.1f;
     float far_plane = 100.0f;
 
-    // Empty when usable: near > 0, far > near, fov in (0, 180), aspect > 0.
+    // Empty when usable: near > 0, far > near and finite, fov in (0, 180), aspect > 0, a
+    // finite, invertible view (a camera on its target, or with up along its view, is not).
     std::string validate() const;
 };
 
@@ -118,8 +119,16 @@ bool view_depth_range(const CascadeCamera& camera, const Aabb& scene_bounds, flo
 // C_i = lambda n (f/n)^(i/m) + (1 - lambda)(n + (f - n) i/m), i = 0..m; out.size() == m + 1.
 void practical_splits(float near_plane, float far_plane, float lambda, std::span<float> out);
 
-// The rotation-only light view looking along direction (any length; up chosen from it alone,
-// so the light space does not depend on the camera).
+// A light direction normalised; straight down (0, -1, 0) when it is zero or not finite. Every
+// light here (cascades, directional_light, spot_light) goes through it, so what a CascadeSet or
+// LightMatrices stores is the direction its matrices were built from.
+glm::vec3 unit_light_direction(glm::vec3 direction);
+
+// The bounds, or empty bounds (none) when they are not finite.
+Aabb usable_bounds(const Aabb& bounds);
+
+// The rotation-only light view looking along unit_light_direction(direction) (up chosen from
+// it alone, so the light space does not depend on the camera).
 glm::mat4 light_rotation(glm::vec3 light_direction);
 
 // World-space corners of the camera frustum between view depths near_depth and far_depth:
@@ -129,7 +138,7 @@ std::array<glm::vec3, 8> frustum_slice_corners(const CascadeCamera& camera, floa
 // Fits every cascade. scene_bounds (world) holds every caster and every receiver: each light box
 // reaches toward the light far enough to include the casters, so one outside a slice still
 // shadows it, and culling cuts each slice to the bounds (the sky and the ground's underside
-// receive nothing). Empty bounds: no cut. Call validate() on the settings first; invalid
+// receive nothing). Empty (or not finite) bounds: no cut. Call validate() on the settings first; invalid
 // settings give count 0, and so do depth-fitted ones without bounds. Bounds that miss the
 // frustum leave depth-fitted splits on the camera's near..far.
 CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera& camera, glm::vec3 light_direction,
