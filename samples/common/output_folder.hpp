@@ -1,10 +1,11 @@
 #pragma once
-// A folder a program writes its results into (a sample's and `sinew render`'s or `bake`'s
-// `--out`, `cascades --report`, `validate --report`), all or nothing: opening it creates the folder and proves it takes a
-// file before any work is done; what is written is removed again (and the folder, when it was
-// made here) unless commit() is reached, so a failure leaves nothing half-written. A file is
-// counted as written only once it is complete, so what stood there before (a folder of that
-// name) is never removed. Errors are sinew::Error naming the flag.
+// A folder a program writes its results into (a sample's, `sinew render`'s and `bake`'s
+// `--out`, `cascades --report`, `validate --report`), all or nothing: opening it creates the
+// folder and proves it takes a file before any work is done; what is written is removed again
+// (and the folders, when they were made here) unless commit() is reached, so a failure leaves
+// nothing half-written. A file is counted as written only once it is complete, so what stood
+// there before (a folder of that name) is never removed. Errors are sinew::Error naming the
+// flag.
 #include <sinew/raster/image.hpp>
 
 #include <filesystem>
@@ -23,8 +24,6 @@ public:
     const std::filesystem::path& path() const { return folder_; }
     void write_text(const std::string& name, const std::string& content);
     void write_image(const std::string& name, const raster::Image& image);
-    // A file of the folder that something else wrote, to remove with the rest.
-    void adopt(const std::string& name) { written_.push_back(folder_ / name); }
     void commit() { committed_ = true; }
 
 private:

@@ -231,9 +231,8 @@ glm::vec3 unit_light_direction(glm::vec3 direction) {
     // length (1e20 squared is past float).
     const float largest = std::max({std::abs(direction.x), std::abs(direction.y), std::abs(direction.z)});
     if (!std::isfinite(largest) || !(largest > 0.0f)) return {0, -1, 0};
-    const glm::vec3 scaled = direction / largest;
-    const float length = glm::length(scaled);
-    return length > 1e-6f ? scaled / length : glm::vec3(0, -1, 0);
+    const glm::vec3 scaled = direction / largest;  // its length is 1 to sqrt(3)
+    return scaled / glm::length(scaled);
 }
 
 Aabb usable_bounds(const Aabb& bounds) {

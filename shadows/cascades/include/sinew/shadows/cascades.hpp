@@ -138,9 +138,9 @@ std::array<glm::vec3, 8> frustum_slice_corners(const CascadeCamera& camera, floa
 // Fits every cascade. scene_bounds (world) holds every caster and every receiver: each light box
 // reaches toward the light far enough to include the casters, so one outside a slice still
 // shadows it, and culling cuts each slice to the bounds (the sky and the ground's underside
-// receive nothing). Empty (or not finite) bounds: no cut. Call validate() on the settings first; invalid
-// settings give count 0, and so do depth-fitted ones without bounds. Bounds that miss the
-// frustum leave depth-fitted splits on the camera's near..far.
+// receive nothing). Empty (or not finite) bounds: no cut. Call validate() on the settings
+// first; invalid settings or camera give count 0, and so do depth-fitted settings without
+// bounds. Bounds that miss the frustum leave depth-fitted splits on the camera's near..far.
 CascadeSet compute_cascades(const CascadeSettings& settings, const CascadeCamera& camera, glm::vec3 light_direction,
                             const Aabb& scene_bounds = {});
 
