@@ -1,6 +1,7 @@
 #include <sinew/animation/error.hpp>
 #include <sinew/raster/raster.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -10,6 +11,7 @@ using detail::ProjectedVertex;
 using detail::WindowVertex;
 
 Color get_pixel(const Image& image, int x, int y) {
+    if (x < 0 || y < 0 || x >= image.width || y >= image.height) return {0, 0, 0, 0};
     const std::uint8_t* p = image.pixel(x, y);
     return {p[0], p[1], p[2], p[3]};
 }
@@ -52,13 +54,15 @@ constexpr float min_w = 1e-5f;
 enum : std::uint32_t { left = 1, right = 2, bottom = 4, top = 8, near_plane = 16, far_plane = 32 };
 // Clip bits: planes the clipper must apply before the divide.
 enum : std::uint32_t {
-    clip_w = 1, clip_near = 2, clip_far = 4, clip_gx0 = 8, clip_gx1 = 16, clip_gy0 = 32, clip_gy1 = 64
+    clip_w = 1, clip_near = 2, clip_far = 4, clip_gx0 = 8, clip_gx1 = 16, clip_gy0 = 32, clip_gy1 = 64,
+    not_finite = 128  // not a plane: a vertex with a NaN or infinite coordinate, whose triangle is dropped
 };
 constexpr int clip_planes = 7;
 
 // The guard band keeps window coordinates within about +-16k pixels, so 1/256-pixel snapped
 // coordinates fit 32 bits and edge products 64 bits; only triangles beyond it are clipped in x/y.
-float guard_band(int width, int height) { return 16384.0f / float(std::max({width, height, 1})); }
+// At least the viewport itself (1), for targets wider than 16384.
+float guard_band(int width, int height) { return std::max(1.0f, 16384.0f / float(std::max({width, height, 1}))); }
 
 inline std::uint32_t reject_bits(const glm::vec4& p) {
     return (p.x < -p.w ? left : 0u) | (p.x > p.w ? right : 0u) | (p.y < -p.w ? bottom : 0u) |
@@ -66,15 +70,20 @@ inline std::uint32_t reject_bits(const glm::vec4& p) {
 }
 
 inline std::uint32_t clip_bits(const glm::vec4& p, float guard) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.w)) return not_finite;
     const float g = guard * p.w;
     return (p.w < min_w ? clip_w : 0u) | (p.z < -p.w ? clip_near : 0u) | (p.z > p.w ? clip_far : 0u) |
            (p.x < -g ? clip_gx0 : 0u) | (p.x > g ? clip_gx1 : 0u) | (p.y < -g ? clip_gy0 : 0u) |
            (p.y > g ? clip_gy1 : 0u);
 }
 
-float plane_distance(int plane, const glm::vec4& p, float guard) {
+// In double: with a vertex far out (1e12 in clip space) a float sum loses the guard band's
+// few hundred units, and the clipped edge lands in the wrong place.
+double plane_distance(int plane, const glm::vec4& v, float guard_band) {
+    const glm::dvec4 p(v);
+    const double guard = guard_band;
     switch (plane) {
-        case 0: return p.w - min_w;
+        case 0: return p.w - double(min_w);
         case 1: return p.z + p.w;
         case 2: return p.w - p.z;
         case 3: return p.x + guard * p.w;
@@ -101,12 +110,16 @@ int clip_polygon(ClipVertexInternal* poly, int count, std::uint32_t planes, floa
         for (int i = 0; i < count; ++i) {
             const ClipVertexInternal& cur = poly[i];
             const ClipVertexInternal& prev = poly[(i + count - 1) % count];
-            const float dc = plane_distance(plane, cur.position, guard);
-            const float dp = plane_distance(plane, prev.position, guard);
-            auto cross = [&](const ClipVertexInternal& in, float din, const ClipVertexInternal& outside, float dout) {
-                const float t = din / (din - dout);
-                buffer[out++] = {in.position + t * (outside.position - in.position),
-                                 in.attributes + t * (outside.attributes - in.attributes)};
+            const double dc = plane_distance(plane, cur.position, guard);
+            const double dp = plane_distance(plane, prev.position, guard);
+            // In double too: the differences of finite clip coordinates near the float limit
+            // (3e38) are past it, and 0 * inf would make the new vertex NaN.
+            auto cross = [&](const ClipVertexInternal& in, double din, const ClipVertexInternal& outside, double dout) {
+                const double t = din / (din - dout);
+                const auto lerp = [t](const glm::vec4& a, const glm::vec4& b) {
+                    return glm::vec4(glm::dvec4(a) + t * (glm::dvec4(b) - glm::dvec4(a)));
+                };
+                buffer[out++] = {lerp(in.position, outside.position), lerp(in.attributes, outside.attributes)};
             };
             if (dc >= 0) {
                 if (dp < 0) cross(cur, dc, prev, dp);
@@ -235,10 +248,10 @@ Color scaled(Color base, float intensity) {
 std::size_t draw_clipped_segment(Image& image, glm::vec4 a, glm::vec4 b, std::uint32_t planes, float guard, Color color) {
     for (int plane = 0; plane < clip_planes; ++plane) {
         if (!(planes & (1u << plane))) continue;
-        const float da = plane_distance(plane, a, guard), db = plane_distance(plane, b, guard);
+        const double da = plane_distance(plane, a, guard), db = plane_distance(plane, b, guard);
         if (da < 0 && db < 0) return 0;
-        if (da < 0) a = b + (db / (db - da)) * (a - b);
-        if (db < 0) b = a + (da / (da - db)) * (b - a);
+        if (da < 0) a = glm::vec4(glm::dvec4(b) + (db / (db - da)) * (glm::dvec4(a) - glm::dvec4(b)));
+        if (db < 0) b = glm::vec4(glm::dvec4(a) + (da / (da - db)) * (glm::dvec4(b) - glm::dvec4(a)));
     }
     const WindowVertex wa = to_window(a, {}, float(image.width), float(image.height));
     const WindowVertex wb = to_window(b, {}, float(image.width), float(image.height));
@@ -382,6 +395,10 @@ RasterStats render_mesh(RasterTarget& target, const RasterMesh& mesh, const glm:
             continue;
         }
         const std::uint32_t planes = a.clip_bits | b.clip_bits | c.clip_bits;
+        if (planes & not_finite) {
+            ++stats.culled;
+            continue;
+        }
 
         if (options.mode == ShadeMode::wireframe) {
             if (planes == 0) {
@@ -465,6 +482,7 @@ void draw_triangle(RasterTarget& target, const std::array<ClipVertex, 3>& vertic
                                       {vertices[1].position, vertices[1].attributes},
                                       {vertices[2].position, vertices[2].attributes}};
     const std::uint32_t planes = clip_bits(in[0].position, guard) | clip_bits(in[1].position, guard) | clip_bits(in[2].position, guard);
+    if (planes & not_finite) return;
     if (planes == 0) {
         const WindowVertex w0 = to_window(in[0].position, in[0].attributes, float(width), float(height));
         const WindowVertex w1 = to_window(in[1].position, in[1].attributes, float(width), float(height));

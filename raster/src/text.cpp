@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 
 namespace sinew::raster {
 
@@ -147,6 +148,10 @@ bool glyph_ink(char c, int col, int row) {
     return (glyphs()[std::size_t(glyph_index(c))][std::size_t(row)] >> col) & 1u;
 }
 
+namespace {
+int clamp_to_int(std::int64_t v) { return int(std::min<std::int64_t>(v, std::numeric_limits<int>::max())); }
+}  // namespace
+
 int text_width(std::string_view text, int scale) {
     if (scale < 1) return 0;
     std::size_t longest = 0, current = 0;
@@ -155,36 +160,43 @@ int text_width(std::string_view text, int scale) {
         longest = std::max(longest, current);
     }
     // The last column of spacing after the final glyph is not part of the text.
-    return longest == 0 ? 0 : (int(longest) * glyph_advance - 1) * scale;
+    return longest == 0 ? 0 : clamp_to_int((std::int64_t(longest) * glyph_advance - 1) * std::int64_t(scale));
 }
 
 int text_height(std::string_view text, int scale) {
     if (scale < 1 || text.empty()) return 0;
-    const int lines = 1 + int(std::count(text.begin(), text.end(), '\n'));
-    return lines * line_height * scale;
+    const std::int64_t lines = 1 + std::int64_t(std::count(text.begin(), text.end(), '\n'));
+    return clamp_to_int(lines * line_height * std::int64_t(scale));
 }
 
 int draw_text(Image& image, int x, int y, std::string_view text, Color color, int scale) {
     if (scale < 1) return 0;
     const GlyphBits& bits = glyphs();
-    int pen_x = x, pen_y = y;
+    // 64-bit pens, and each ink cell cut to the image: the work is bounded by the pixels drawn,
+    // not by the scale, and a pen far off the image cannot overflow.
+    const std::int64_t s = scale;
+    std::int64_t pen_x = x, pen_y = y;
     for (char c : text) {
         if (c == '\n') {
             pen_x = x;
-            pen_y += line_height * scale;
+            pen_y += line_height * s;
             continue;
         }
         const auto& glyph = bits[std::size_t(glyph_index(c))];
         for (int row = 0; row < rows_per_glyph; ++row) {
             if (!glyph[std::size_t(row)]) continue;
+            const std::int64_t y0 = std::max<std::int64_t>(pen_y + row * s, 0);
+            const std::int64_t y1 = std::min<std::int64_t>(pen_y + (row + 1) * s, image.height);
+            if (y0 >= y1) continue;
             for (int col = 0; col < glyph_width; ++col) {
                 if (!((glyph[std::size_t(row)] >> col) & 1u)) continue;
-                for (int sy = 0; sy < scale; ++sy)
-                    for (int sx = 0; sx < scale; ++sx)
-                        set_pixel(image, pen_x + col * scale + sx, pen_y + row * scale + sy, color);
+                const std::int64_t x0 = std::max<std::int64_t>(pen_x + col * s, 0);
+                const std::int64_t x1 = std::min<std::int64_t>(pen_x + (col + 1) * s, image.width);
+                for (std::int64_t py = y0; py < y1; ++py)
+                    for (std::int64_t px = x0; px < x1; ++px) set_pixel(image, int(px), int(py), color);
             }
         }
-        pen_x += glyph_advance * scale;
+        pen_x += glyph_advance * s;
     }
     return text_width(text, scale);
 }

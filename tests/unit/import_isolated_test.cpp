@@ -125,6 +125,21 @@ constexpr bool address_sanitizer = true;
 constexpr bool address_sanitizer = false;
 #endif
 
+// Limits valid by their own checks but past what the arithmetic holds: a time limit of 1e10 s
+// was a duration_cast out of int64's range (UB), and 2^44 MiB wrapped the address-space limit
+// to nothing (the importer died with signal 11). Both are no limit.
+TEST(ImportIsolated, LimitsPastTheirArithmeticAreNoLimit) {
+    const std::string file = std::string(SINEW_ASSIMP_MODELS) + "/glTF2/simple_skin/simple_skin.gltf";
+    for (const double seconds : {1e10, 1e300}) {
+        import::Isolation isolation;
+        isolation.seconds = seconds;
+        EXPECT_NO_THROW(import::load_isolated(file, {}, isolation)) << seconds;
+    }
+    import::Isolation isolation;
+    isolation.memory_mib = std::size_t(1) << 44;
+    EXPECT_NO_THROW(import::load_isolated(file, {}, isolation));
+}
+
 }  // namespace
 
 TEST(ImportIsolated, SameModelAsInProcessForRealFiles) {

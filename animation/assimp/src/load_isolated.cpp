@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -56,7 +57,8 @@ std::size_t mapped_bytes() {
     std::cout.rdbuf(nullptr);
     rlimit none{0, 0};
     setrlimit(RLIMIT_CORE, &none);
-    if (isolation.memory_mib) {
+    // A limit past what the address space can hold (2^44 MiB wrapped to 0 bytes) is none.
+    if (isolation.memory_mib && isolation.memory_mib < (std::size_t(1) << 40)) {
         const rlim_t limit = rlim_t(mapped_bytes()) + rlim_t(isolation.memory_mib) * 1024 * 1024;
         rlimit memory{limit, limit};
         setrlimit(RLIMIT_AS, &memory);
@@ -112,7 +114,9 @@ animation::Model load_isolated(const std::string& path, const Options& options, 
     ::close(fds[1]);
 
     using clock = std::chrono::steady_clock;
-    const auto deadline = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(isolation.seconds));
+    // Held under a century: past about 292 years the nanosecond count leaves 64 bits.
+    const double seconds = std::min(isolation.seconds, 3.0e9);
+    const auto deadline = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds));
     std::vector<std::uint8_t> reply;
     bool timed_out = false, read_error = false;
     std::uint8_t chunk[65536];

@@ -58,7 +58,10 @@ float texel_density_for(const Scene& scene, double texels) {
         }
     }
     // validate() has refused degenerate triangles and scenes without a receiver.
-    return float(std::sqrt(texels / area));
+    const float density = float(std::sqrt(texels / area));
+    if (!std::isfinite(density) || !(density > 0.0f))
+        throw Error("lightmap: a budget of " + std::to_string(texels) + " texels gives no usable texel density for this scene");
+    return density;
 }
 
 Atlas build_atlas(const Scene& scene, const AtlasSettings& settings) {
@@ -68,6 +71,10 @@ Atlas build_atlas(const Scene& scene, const AtlasSettings& settings) {
         throw Error(std::string("lightmap: texel density '") + text + "' is not a finite positive number of texels per unit");
     }
     if (settings.gutter < 2) throw Error("lightmap: a gutter of " + std::to_string(settings.gutter) + " texels is under the 2 bilinear filtering needs");
+    // Bounded so that every sum of the packer stays within int.
+    if (settings.gutter > 64) throw Error("lightmap: a gutter of " + std::to_string(settings.gutter) + " texels is over 64");
+    if (settings.max_size < 1 || settings.max_size > 16384)
+        throw Error("lightmap: an atlas side limit of " + std::to_string(settings.max_size) + " is outside 1..16384");
     validate(scene);
 
     Atlas atlas;

@@ -13,6 +13,7 @@
 namespace sinew::lightmap {
 
 glm::vec3 Lightmap::sample(glm::vec2 uv) const {
+    if (light.empty() || light.size() != std::size_t(width()) * std::size_t(height())) return glm::vec3(0.0f);
     const float fx = uv.x * float(width()) - 0.5f, fy = uv.y * float(height()) - 0.5f;
     const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
     const float ax = fx - float(x0), ay = fy - float(y0);
@@ -95,6 +96,9 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
     if (!(settings.ao_distance > 0.0f)) throw Error("lightmap: AO distance must be positive");
     if (!std::isfinite(settings.ray_offset) || settings.ray_offset < 0.0f) throw Error("lightmap: ray offset must be finite and non-negative");
     if (settings.bounce_samples < 0) throw Error("lightmap: bounce sample count " + std::to_string(settings.bounce_samples) + " is negative");
+    for (int c = 0; c < 3; ++c)
+        if (!std::isfinite(settings.ambient[c]) || settings.ambient[c] < 0.0f)
+            throw Error("lightmap: ambient light must be finite and non-negative");
     Lightmap map;
     map.atlas = build_atlas(scene, settings.atlas);
     const int W = map.atlas.width, H = map.atlas.height;
@@ -162,6 +166,7 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
             }
     };
 
+    const float half_texel = 0.5f / map.atlas.settings.texels_per_unit;
     const auto direct_texel = [&](std::size_t at, int worker) {
         const TexelSample& s = samples[at];
         const glm::vec3 n = s.normal;
@@ -180,7 +185,9 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
         }
         for (const auto& light : scene.points) {
             const glm::vec3 d = light.position - s.point;
-            const float r2 = glm::dot(d, d);
+            // No closer than half a texel: a texel is an area, and a light on the surface
+            // would be 1 / 0 at its centre.
+            const float r2 = std::max(glm::dot(d, d), half_texel * half_texel);
             const float cosine = glm::dot(n, d) / std::sqrt(r2);
             if (!(cosine > 0.0f)) continue;
             ++shadow_rays[std::size_t(worker)];
@@ -257,14 +264,20 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
     // read the face's own light.
     std::vector<std::uint8_t> in_chart;
     const auto dilate = [&](auto&& copy_mean) {
-        std::vector<std::uint8_t> set(map.covered), next;
+        std::vector<std::uint8_t> set(map.covered);
+        std::vector<std::size_t> next;  // the texels a pass sets, marked after it: the chart's work, not the atlas's
         const int g = map.atlas.settings.gutter;
         int from[8];
         for (const Chart& chart : map.atlas.charts) {
             const int x0 = chart.x - g, y0 = chart.y - g, x1 = chart.x + chart.width + g, y1 = chart.y + chart.height + g;
-            for (bool changed = true; changed;) {
+            // At most a gutter's width of passes: every texel a bilinear lookup on a face can
+            // read is within that of a texel the face touches. Beyond (the empty inside of a chart
+            // whose coplanar faces lie far apart) nothing reads, and filling it ring by ring was
+            // most of the bake of a mesh with many charts.
+            bool changed = true;
+            for (int pass = 0; changed && pass < g; ++pass) {
                 changed = false;
-                next = set;
+                next.clear();
                 for (int y = y0; y < y1; ++y)
                     for (int x = x0; x < x1; ++x) {
                         const std::size_t at = map.index(x, y);
@@ -280,12 +293,12 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
                                 }
                             if (n == 0) continue;
                             copy_mean(at, std::span<const int>(from, std::size_t(n)));
-                            next[at] = 1;
+                            next.push_back(at);
                             changed = true;
                             break;
                         }
                     }
-                set.swap(next);
+                for (const std::size_t at : next) set[at] = 1;
             }
         }
         in_chart = std::move(set);
@@ -311,7 +324,11 @@ Lightmap bake(const Scene& scene, const BakeSettings& settings) {
     map.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (settings.progress) settings.progress(1.0f);
     for (std::size_t i = 0; i < texels; ++i)
-        if (in_chart[i]) map.light[i] = map.direct[i] + settings.ambient * map.ao[i] + map.indirect[i];
+        if (in_chart[i]) {
+            map.light[i] = map.direct[i] + settings.ambient * map.ao[i] + map.indirect[i];
+            if (!std::isfinite(map.light[i].x + map.light[i].y + map.light[i].z))
+                throw Error("lightmap: the baked light overflows floats (a light too bright for the scene's scale?)");
+        }
     map.stats.threads = threads;
     for (int i = 0; i < threads; ++i) {
         map.stats.shadow_rays += shadow_rays[std::size_t(i)];

@@ -100,7 +100,10 @@ std::uint32_t Bvh::build(std::uint32_t first, std::uint32_t count, int depth, st
     if (!(extent[axis] > 0.0f)) return index;  // every centroid in one place: a leaf
     const float scale = float(bins) / extent[axis];
     const auto bin_of = [&](std::uint32_t i) {
-        return std::min(bins - 1, int((centroids[i][axis] - centre_box.min[axis]) * scale));
+        // Clamped as a float: a centroid that is not finite (or overflows) goes to bin 0, not
+        // to an int conversion of NaN.
+        const float at = (centroids[i][axis] - centre_box.min[axis]) * scale;
+        return at >= 0.0f ? int(std::min(at, float(bins - 1))) : 0;
     };
     std::array<Box, bins> bin_box{};
     std::array<std::uint32_t, bins> bin_count{};

@@ -56,7 +56,8 @@ void draw_line(Image& image, glm::ivec2 a, glm::ivec2 b, Color color);
 
 // ---- Triangle coverage (window coordinates, pixels, y down, any winding) ----------------
 // Edge functions on 8-bit sub-pixel fixed point with the top-left rule; plot(x, y) once per
-// covered pixel inside [0, size.x) x [0, size.y).
+// covered pixel inside [0, size.x) x [0, size.y). Vertices within +-2^21 pixels; a triangle
+// with one beyond (or not finite) draws nothing.
 template <class Plot>
 void for_each_triangle_pixel(glm::vec2 a, glm::vec2 b, glm::vec2 c, glm::ivec2 size, Plot&& plot);
 
@@ -223,6 +224,10 @@ struct EdgeSetup {
     std::int64_t step_y[3] = {};
 };
 
+// The largest window coordinate (pixels) the edge setup takes: 2^21 at 1/256 pixel keeps its
+// products within 64 bits.
+inline constexpr float max_window_coordinate = 2097152.0f;
+
 // Round half up to 1/256 pixel; truncation plus a fix-up inlines where llrint/floor do not.
 inline std::int64_t snap(float v) {
     const double r = double(v) * double(subpixel_one) + 0.5;
@@ -301,16 +306,22 @@ void walk_triangle(const EdgeSetup& s, Plot& plot) {
 inline std::int64_t floor_div(std::int64_t n, std::int64_t d) { return -ceil_div(-n, d); }
 
 // x on the segment a-b at row y (a.y != b.y), rounded to nearest (ties up), exact integers.
+// 128-bit products: int vertices span up to 2^32, their products 2^64.
 inline int sweep_x(glm::ivec2 a, glm::ivec2 b, int y) {
-    std::int64_t num = (std::int64_t(b.x) - a.x) * (std::int64_t(y) - a.y), den = std::int64_t(b.y) - a.y;
+    __int128 num = __int128(std::int64_t(b.x) - a.x) * (std::int64_t(y) - a.y);
+    __int128 den = std::int64_t(b.y) - a.y;
     if (den < 0) num = -num, den = -den;
-    return int(a.x + floor_div(2 * num + den, 2 * den));
+    // floor((2 num + den) / (2 den)), and x between a.x and b.x, so it fits int.
+    const __int128 n = 2 * num + den, d = 2 * den;
+    const __int128 q = n / d - ((n % d != 0) && ((n < 0) != (d < 0)) ? 1 : 0);
+    return int(a.x + q);
 }
 
 template <class Span>
 void sweep_spans(glm::ivec2 t0, glm::ivec2 t1, glm::ivec2 t2, glm::ivec2 size, Span& span) {
     // The handbook only rejects three equal y; any zero-area triangle draws nothing here.
-    if ((std::int64_t(t1.x) - t0.x) * (std::int64_t(t2.y) - t0.y) == (std::int64_t(t1.y) - t0.y) * (std::int64_t(t2.x) - t0.x))
+    if (__int128(std::int64_t(t1.x) - t0.x) * (std::int64_t(t2.y) - t0.y) ==
+        __int128(std::int64_t(t1.y) - t0.y) * (std::int64_t(t2.x) - t0.x))
         return;
     if (t0.y > t1.y) std::swap(t0, t1);
     if (t0.y > t2.y) std::swap(t0, t2);
@@ -345,6 +356,11 @@ void for_each_line_pixel(glm::ivec2 a, glm::ivec2 b, glm::ivec2 size, Plot&& plo
 template <class Plot>
 void for_each_triangle_pixel(glm::vec2 a, glm::vec2 b, glm::vec2 c, glm::ivec2 size, Plot&& plot) {
     using detail::snap;
+    // Past 2^21 pixels the 1/256-pixel edge products near 64 bits: such a triangle (or one
+    // with a coordinate that is not finite) draws nothing. The mesh paths clip to a guard band
+    // before they get here.
+    for (const float v : {a.x, a.y, b.x, b.y, c.x, c.y})
+        if (!(std::abs(v) <= detail::max_window_coordinate)) return;
     detail::EdgeSetup setup;
     if (detail::setup_triangle(snap(a.x), snap(a.y), snap(b.x), snap(b.y), snap(c.x), snap(c.y), size, setup))
         detail::walk_triangle(setup, plot);

@@ -14,8 +14,9 @@
 namespace sinew::lightmap {
 
 std::vector<std::uint8_t> preview_rgba8(const Lightmap& map, float exposure) {
-    std::vector<std::uint8_t> rgba(std::size_t(map.width()) * std::size_t(map.height()) * 4);
-    for (std::size_t i = 0; i < map.light.size(); ++i) {
+    const std::size_t texels = std::size_t(map.width()) * std::size_t(map.height());
+    std::vector<std::uint8_t> rgba(texels * 4);
+    for (std::size_t i = 0; i < std::min(texels, map.light.size()); ++i) {
         for (int c = 0; c < 3; ++c)
             rgba[4 * i + std::size_t(c)] = std::uint8_t(std::lround(std::clamp(map.light[i][c] * exposure, 0.0f, 1.0f) * 255.0f));
         rgba[4 * i + 3] = 255;
@@ -50,8 +51,12 @@ std::filesystem::path write_partial(OIIO::ImageBuf& buffer, const std::filesyste
 
 void write_lightmap(const Lightmap& map, const std::filesystem::path& folder, const std::string& name,
                     std::uint64_t scene_hash, float exposure) {
-    if (map.light.size() != std::size_t(map.width()) * std::size_t(map.height()) || map.light.empty())
-        throw Error("lightmap: " + (folder / name).string() + ": nothing to write (empty lightmap)");
+    if (name.empty()) throw Error("lightmap: " + folder.string() + ": no file name to write the lightmap as");
+    const std::size_t texels = std::size_t(map.width()) * std::size_t(map.height());
+    if (map.light.empty()) throw Error("lightmap: " + (folder / name).string() + ": nothing to write (empty lightmap)");
+    if (map.light.size() != texels || map.ao.size() != texels || map.sun_visibility.size() != texels)
+        throw Error("lightmap: " + (folder / name).string() + ": its light, AO and sun channels are not " +
+                    std::to_string(map.width()) + "x" + std::to_string(map.height()) + " each");
     std::error_code ec;
     std::filesystem::create_directories(folder, ec);
     if (ec) throw Error("lightmap: cannot create " + folder.string() + " (" + ec.message() + ")");

@@ -39,9 +39,11 @@ struct Options {
 animation::Model load(const std::string& path, const Options& options = {});
 
 struct Isolation {
-    // Wall-clock limit for the whole import; the child is killed past it.
+    // Wall-clock limit for the whole import; the child is killed past it (a limit past about
+    // 95 years is taken as 95 years).
     double seconds = 20.0;
-    // Address space the child may add to what the caller's process had mapped at the fork.
+    // Address space the child may add to what the caller's process had mapped at the fork; 0,
+    // or 2^40 MiB and more (past any address space), is no limit.
     std::size_t memory_mib = 4096;
 };
 

@@ -16,8 +16,8 @@ namespace sinew::lightmap {
 
 struct AtlasSettings {
     float texels_per_unit = 8.0f;  // texel density in world units; finite, > 0
-    int gutter = 2;                // texels around each chart, >= 2
-    int max_size = 8192;           // the atlas side may not exceed this
+    int gutter = 2;                // texels around each chart, 2..64
+    int max_size = 8192;           // the atlas side may not exceed this, 1..16384
 };
 
 struct Chart {
