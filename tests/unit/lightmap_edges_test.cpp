@@ -40,6 +40,19 @@ void expect_refused_or_finite(const Scene& scene, const BakeSettings& settings) 
     EXPECT_EQ(bad_indirect, 0u) << "texels of indirect that are NaN or inf";
 }
 
+// A 2 x 2 ground under the default sun, and settings for one thread.
+Scene sunlit_ground() {
+    Scene scene;
+    scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
+    scene.suns.push_back({});
+    return scene;
+}
+BakeSettings one_thread() {
+    BakeSettings settings;
+    settings.threads = 1;
+    return settings;
+}
+
 // Six small triangles, a BVH's worth (more than one leaf of 4).
 std::vector<Triangle> some_triangles() {
     std::vector<Triangle> t;
@@ -52,13 +65,10 @@ std::vector<Triangle> some_triangles() {
 
 }  // namespace
 
-// BakeSettings::ambient is never checked: a NaN (or inf) ambient makes every texel NaN.
+// BakeSettings::ambient was not checked: a NaN (or inf) ambient made every texel NaN.
 TEST(LightmapEdges, NonFiniteAmbientIsRefusedOrHarmless) {
-    Scene scene;
-    scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
-    scene.suns.push_back({});
-    BakeSettings settings;
-    settings.threads = 1;
+    const Scene scene = sunlit_ground();
+    BakeSettings settings = one_thread();
     settings.ambient = glm::vec3(std::nanf(""));
     expect_refused_or_finite(scene, settings);
     settings.ambient = glm::vec3(std::numeric_limits<float>::infinity());
@@ -66,7 +76,7 @@ TEST(LightmapEdges, NonFiniteAmbientIsRefusedOrHarmless) {
 }
 
 // A point light a hair above a face (on its texel centre, 1e-20 up): intensity * cos / r^2 with
-// r^2 = 1e-40 overflows, and the inf spreads through dilation and the bounce.
+// r^2 = 1e-40 overflowed, and the inf spread through dilation and the bounce.
 TEST(LightmapEdges, PointLightJustAboveASurfaceGivesFiniteLight) {
     Scene scene;
     scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
@@ -80,7 +90,7 @@ TEST(LightmapEdges, PointLightJustAboveASurfaceGivesFiniteLight) {
     expect_refused_or_finite(scene, settings);
 }
 
-// validate() accepts any finite intensity; 1e38 at half a unit is inf irradiance.
+// validate() accepts any finite intensity; 1e38 at half a unit was inf irradiance.
 TEST(LightmapEdges, HugeFiniteLightGivesFiniteLight) {
     Scene scene;
     scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
@@ -91,7 +101,7 @@ TEST(LightmapEdges, HugeFiniteLightGivesFiniteLight) {
 }
 
 // Bvh's public constructor: a triangle with a NaN (or infinite, or overflowing-centroid) vertex
-// among more than a leaf's worth makes bin_of convert NaN to int: an index of INT_MIN into the
+// among more than a leaf's worth made bin_of convert NaN to int: an index of INT_MIN into the
 // bins array, a segfault.
 TEST(LightmapEdges, BvhOverANonFiniteTriangleDoesNotCrash) {
     for (const float bad : {std::nanf(""), std::numeric_limits<float>::infinity(), 3e38f}) {
@@ -103,8 +113,8 @@ TEST(LightmapEdges, BvhOverANonFiniteTriangleDoesNotCrash) {
     }
 }
 
-// The gutter is only checked for >= 2; 2 * gutter overflows int in the packer, the atlas comes
-// out 0x0 with a chart at x = 2^30, and bake() writes far past its vectors.
+// The gutter was only checked for >= 2; 2 * gutter overflowed int in the packer, the atlas came
+// out 0x0 with a chart at x = 2^30, and bake() wrote far past its vectors.
 TEST(LightmapEdges, HugeGutterIsRefused) {
     Scene scene;
     scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
@@ -122,8 +132,8 @@ TEST(LightmapEdges, HugeGutterIsRefused) {
     EXPECT_THROW(bake(scene, settings), Error);
 }
 
-// max_size may be raised to INT_MAX; a huge density then gives charts of INT_MAX texels, and
-// c.width + 2 * gutter overflows (UB) instead of the "lower the texel density" error.
+// max_size could be raised to INT_MAX; a huge density then gave charts of INT_MAX texels, and
+// c.width + 2 * gutter overflowed (UB) instead of the "lower the texel density" error.
 TEST(LightmapEdges, HugeDensityWithNoSizeLimitIsRefused) {
     Scene scene;
     scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
@@ -137,8 +147,8 @@ TEST(LightmapEdges, HugeDensityWithNoSizeLimitIsRefused) {
     }
 }
 
-// texel_density_for promises a density for any finite budget > 0, but returns inf for a big
-// one and 0 for a tiny one (both refused by build_atlas as "not a finite positive number").
+// texel_density_for returned inf for a huge budget and 0 for a tiny one (both refused later by
+// build_atlas as "not a finite positive number"): it refuses them itself.
 TEST(LightmapEdges, DensityForABudgetIsFinitePositive) {
     Scene scene;
     scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
@@ -151,8 +161,8 @@ TEST(LightmapEdges, DensityForABudgetIsFinitePositive) {
     }
 }
 
-// write_lightmap checks light's size but reads ao and sun_visibility for each texel: a map
-// whose other channels are short is read past their end (a segfault for empty ones).
+// write_lightmap checked light's size but read ao and sun_visibility for each texel: a map
+// whose other channels were short was read past their end (a segfault for empty ones).
 TEST(LightmapEdges, WriteLightmapWithShortChannelsIsRefused) {
     Lightmap map;
     map.atlas.width = 4;
@@ -162,15 +172,12 @@ TEST(LightmapEdges, WriteLightmapWithShortChannelsIsRefused) {
     EXPECT_THROW(write_lightmap(map, folder, "short", 0), Error);
 }
 
-// An empty name: DIR/.exr has no extension (a dot file), so the temporary is DIR/.exr.partial,
-// which OpenImageIO cannot pick a format for, and the error says nothing after its colon:
+// An empty name: DIR/.exr has no extension (a dot file), so the temporary was DIR/.exr.partial,
+// which OpenImageIO cannot pick a format for, and the error said nothing after its colon:
 // "lightmap: DIR/.exr: ".
 TEST(LightmapEdges, WriteLightmapWithAnEmptyNameSaysWhatIsWrong) {
-    Scene scene;
-    scene.meshes.push_back(make_ground("ground", -1, -1, 1, 1));
-    scene.suns.push_back({});
-    BakeSettings settings;
-    settings.threads = 1;
+    const Scene scene = sunlit_ground();
+    BakeSettings settings = one_thread();
     const Lightmap map = bake(scene, settings);
     const auto folder = std::filesystem::path(SINEW_TEST_OUT) / "lightmap_edges";
     std::string message = "(written)";
@@ -184,7 +191,7 @@ TEST(LightmapEdges, WriteLightmapWithAnEmptyNameSaysWhatIsWrong) {
     EXPECT_EQ(message.find('\n'), std::string::npos);
 }
 
-// preview_rgba8 sizes its output by width * height but loops over light.size().
+// preview_rgba8 sized its output by width * height but looped over light.size().
 TEST(LightmapEdges, PreviewOfAMapWhoseLightIsLongerThanItsAtlas) {
     Lightmap map;  // 0 x 0 atlas
     map.light.assign(16, glm::vec3(0.5f));
@@ -192,7 +199,7 @@ TEST(LightmapEdges, PreviewOfAMapWhoseLightIsLongerThanItsAtlas) {
     EXPECT_EQ(rgba.size(), 0u);
 }
 
-// Lightmap::sample on an empty (default) map: clamp(x, 0, -1) and light[0] of an empty vector.
+// Lightmap::sample on an empty (default) map was clamp(x, 0, -1) and light[0] of an empty vector.
 TEST(LightmapEdges, SampleOfAnEmptyMapDoesNotCrash) {
     const Lightmap map;
     const glm::vec3 v = map.sample({0.5f, 0.5f});

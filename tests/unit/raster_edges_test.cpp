@@ -25,8 +25,8 @@ std::size_t lit_pixels(const Image& image, int x0, int x1) {
 
 }  // namespace
 
-// get_pixel has no bounds check (set_pixel has): outside the image, or on an empty one, it
-// reads past the buffer (ASan: heap-buffer-overflow) or dereferences null.
+// get_pixel had no bounds check (set_pixel has): outside the image, or on an empty one, it
+// read past the buffer (ASan: heap-buffer-overflow) or dereferenced null.
 TEST(RasterEdges, GetPixelOutsideTheImageDoesNotReadPastIt) {
     const Image image(2, 2);
     const Color outside = get_pixel(image, 7, 9);
@@ -36,9 +36,9 @@ TEST(RasterEdges, GetPixelOutsideTheImageDoesNotReadPastIt) {
     EXPECT_EQ(none.a, 0);
 }
 
-// A vertex with NaN passes reject_bits and clip_bits (every comparison false), and snap(NaN)
-// converts NaN to int64 (UB; on x86 INT64_MIN, which the int32 cast makes 0): the vertex lands
-// on window (0, 0) and the triangle paints a wedge to the top-left corner.
+// A vertex with NaN passed reject_bits and clip_bits (every comparison false), and snap(NaN)
+// converted NaN to int64 (UB; on x86 INT64_MIN, which the int32 cast makes 0): the vertex landed
+// on window (0, 0) and the triangle painted a wedge to the top-left corner.
 TEST(RasterEdges, MeshTriangleWithANanVertexDrawsNothing) {
     RasterTarget target(32, 32);
     target.clear();
@@ -54,7 +54,7 @@ TEST(RasterEdges, MeshTriangleWithANanVertexDrawsNothing) {
     EXPECT_EQ(lit_pixels(target.color, 0, 16), 0u) << "pixels painted in the left half";
 }
 
-// draw_triangle with a NaN vertex and depth_test off writes NaN into the depth buffer.
+// draw_triangle with a NaN vertex and depth_test off wrote NaN into the depth buffer.
 TEST(RasterEdges, DrawTriangleWithANanVertexLeavesTheDepthBufferFinite) {
     RasterTarget target(16, 16);
     target.clear();
@@ -69,8 +69,8 @@ TEST(RasterEdges, DrawTriangleWithANanVertexLeavesTheDepthBufferFinite) {
     EXPECT_EQ(nan_depths, 0u) << "of " << fragments << " fragments";
 }
 
-// A vertex at x = +inf (w = 1) is clipped against the guard band: t = 0 and 0 * inf = NaN, so
-// the clipped polygon gets NaN vertices, which land on (0, 0) as above.
+// A vertex at x = +inf (w = 1) was clipped against the guard band: t = 0 and 0 * inf = NaN, so
+// the clipped polygon got NaN vertices, which landed on (0, 0) as above.
 TEST(RasterEdges, DrawTriangleWithAnInfiniteVertexDrawsNothingOnTheFarSide) {
     RasterTarget target(32, 32);
     target.clear();
@@ -120,7 +120,7 @@ TEST(RasterEdges, TrianglePixelsOfAHugeWindowTriangle) {
 }
 
 // fill_triangle_sweep with vertices at the int limits: (t1.x - t0.x) * (t2.y - t0.y) is 2^64
-// (the degenerate test) and sweep_x's 2 * num overflows int64 (UB), unlike walk_line's 128-bit.
+// (the degenerate test) and sweep_x's 2 * num overflowed int64 (UB); both are 128-bit now.
 TEST(RasterEdges, SweepOfATriangleAtTheIntLimits) {
     Image image(4, 4);
     const int lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
@@ -129,8 +129,8 @@ TEST(RasterEdges, SweepOfATriangleAtTheIntLimits) {
     EXPECT_EQ(lit_pixels(image, 0, 4), 16u);
 }
 
-// The guard band is 16384 / max(width, height) in NDC: under 1 for a target wider than 16384,
-// so the clipper cuts away visible parts of the screen.
+// The guard band was 16384 / max(width, height) in NDC: under 1 for a target wider than 16384,
+// so the clipper cut away visible parts of the screen.
 TEST(RasterEdges, WideTargetIsCoveredToItsEdges) {
     const int width = 40000, height = 2;
     RasterTarget target(width, height);
@@ -146,7 +146,7 @@ TEST(RasterEdges, WideTargetIsCoveredToItsEdges) {
     EXPECT_NE(get_pixel(target.color, width - 1, 1).r, 0) << "the right edge is not drawn";
 }
 
-// text_width multiplies in int: at scale 2^29 one glyph is 5 * 2^29 pixels, which wraps to a
+// text_width multiplied in int: at scale 2^29 one glyph is 5 * 2^29 pixels, which wrapped to a
 // negative width (UB); draw_text returns the same.
 TEST(RasterEdges, TextWidthAtAHugeScaleIsNotNegative) {
     EXPECT_GE(text_width("A", 1 << 29), 0);
@@ -161,7 +161,7 @@ TEST(RasterEdges, TextAtAHugeScaleIsBoundedByTheImage) {
     EXPECT_EQ(lit_pixels(image, 0, 4), 16u);  // the top-left of M's first column is ink
 }
 
-// Text placed just left of INT_MAX: pen_x + col * scale overflows int (UB; UBSan reports it).
+// Text placed just left of INT_MAX: pen_x + col * scale overflowed int (UB; UBSan reported it).
 // Nothing is inside the image, so nothing may be drawn and nothing may overflow.
 TEST(RasterEdges, TextFarOffTheImageDrawsNothing) {
     Image image(4, 4);

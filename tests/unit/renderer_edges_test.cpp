@@ -207,9 +207,9 @@ TEST_P(GlEdges, TextureFromBadImagesLeavesNoGlError) {
     log_.clear();
 }
 
-// An Image whose fields disagree (the struct is public: width, height, rgba): glTexImage2D reads
-// width * height * 4 bytes from rgba.data(), past the end of the vector. Under ASan:
-// heap-buffer-overflow; without it the texture silently holds heap garbage.
+// An Image whose fields disagree (the struct is public: width, height, rgba): glTexImage2D read
+// width * height * 4 bytes from rgba.data(), past the end of the vector (under ASan a
+// heap-buffer-overflow; without it the texture silently held heap garbage).
 TEST_P(GlEdges, TextureFromInconsistentImageIsRefused) {
     engine::Image image;
     image.width = 256;
@@ -391,9 +391,9 @@ TEST_P(GlEdges, RenderWithBadLightsIsNoGlErrorAndNoNaNCascades) {
     }
 }
 
-// The light direction (inf, -1, 0): the light space falls back to straight down, but the set's
-// light_direction (the shader's uShadowLightDirection, the receiver culling's sweep) is NaN, so
-// the frame is not the one the straight-down light space draws.
+// The light direction (inf, -1, 0): the light space fell back to straight down, but the set's
+// light_direction (the shader's uShadowLightDirection, the receiver culling's sweep) was NaN, so
+// the frame was not the one the straight-down light space draws.
 TEST_P(GlEdges, InfiniteLightDirectionDrawsTheFallbackLight) {
     engine::ShaderLibrary shaders;
     Scene scene;
