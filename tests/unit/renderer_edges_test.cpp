@@ -234,7 +234,7 @@ TEST_P(GlEdges, DrawingAMovedFromMeshIsNoGlErrorNorCrash) {
             engine::ShaderLibrary shaders;
             const auto program = engine::build_program(shaders, api, {"triangle.vert", "triangle.frag"});
             program.use();
-            cube.draw();  // moved from: VAO 0, but still index_count 36
+            cube.draw();  // moved from: no vertex array (its count was still 36)
             std::exit(context->check_errors("moved-from draw") == 0 ? 0 : 3);
         },
         ::testing::ExitedWithCode(0), "");
