@@ -440,6 +440,74 @@ TEST(LightmapAtlas, DensityForABudgetCoversTheReceivingSurface) {
         EXPECT_THROW(texel_density_for(scene, budget), sinew::Error);
 }
 
+// Charts are looked up through cells of normal and plane offset, which must give what the plain
+// rule gives: a triangle joins the first chart made whose normal is within dot 1 - 1e-5 (0.0045
+// rad) of its own and whose offset is within the tolerance. 3000 triangles about 12 planes, half
+// of them parallel to their plane but moved off it by up to twice the tolerance, half turned by
+// up to twice the angle about a point of it, so that many fall on either side of both
+// thresholds and of the cells' borders, against that rule written out.
+TEST(LightmapAtlas, ChartLookupIsTheFirstMatchingChart) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    const auto axes = [](glm::vec3 n, glm::vec3& u, glm::vec3& v) {
+        u = glm::normalize(glm::cross(n, std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
+        v = glm::cross(n, u);
+    };
+    // The mesh's box is about 8 x 8 x 8 (corners up to 4 out on each plane): its tolerance.
+    const float tolerance = 1e-5f * 8.0f * std::sqrt(3.0f);
+    Mesh mesh;
+    mesh.name = "planes";
+    std::vector<glm::vec3> normals;
+    std::vector<float> offsets;
+    for (int p = 0; p < 12; ++p) {
+        normals.push_back(glm::normalize(glm::vec3(unit(rng), unit(rng), unit(rng))));
+        offsets.push_back(unit(rng));
+    }
+    for (std::uint32_t t = 0; t < 3000; ++t) {
+        const std::size_t p = t % normals.size();
+        glm::vec3 u, v, n = normals[p];
+        axes(n, u, v);
+        glm::vec3 centre;
+        if (t % 2 == 0) {
+            centre = n * (offsets[p] + 2.0f * tolerance * unit(rng)) + u * (4.0f * unit(rng)) + v * (4.0f * unit(rng));
+        } else {
+            centre = n * offsets[p] + u * (0.01f * unit(rng)) + v * (0.01f * unit(rng));
+            const float angle = 0.009f * 0.5f * (unit(rng) + 1.0f), turn = 3.14159265f * unit(rng);
+            n = glm::normalize(n + angle * (std::cos(turn) * u + std::sin(turn) * v));
+            axes(n, u, v);
+        }
+        for (const glm::vec2 corner : {glm::vec2(0, 0), glm::vec2(0.5f, 0), glm::vec2(0, 0.5f)})
+            mesh.positions.push_back(centre + u * corner.x + v * corner.y);
+        mesh.indices.insert(mesh.indices.end(), {3 * t, 3 * t + 1, 3 * t + 2});
+    }
+    Scene scene;
+    scene.meshes.push_back(mesh);
+    const Atlas atlas = build_atlas(scene, {});
+
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const float rule_tolerance = 1e-5f * std::max(1.0f, glm::length(hi - lo));  // build_atlas's
+    std::vector<glm::vec3> chart_normal;
+    std::vector<float> chart_offset;
+    int differ = 0;
+    for (std::uint32_t t = 0; t < 3000; ++t) {
+        const glm::vec3 a = mesh.positions[3 * t], b = mesh.positions[3 * t + 1], c = mesh.positions[3 * t + 2];
+        const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+        const float d = glm::dot(n, a);
+        std::size_t chart = 0;
+        while (chart < chart_normal.size() &&
+               !(glm::dot(chart_normal[chart], n) > 1.0f - 1e-5f && std::fabs(chart_offset[chart] - d) <= rule_tolerance))
+            ++chart;
+        if (chart == chart_normal.size()) chart_normal.push_back(n), chart_offset.push_back(d);
+        differ += atlas.triangle_chart[0][t] != chart;
+    }
+    EXPECT_EQ(atlas.charts.size(), chart_normal.size());
+    EXPECT_EQ(differ, 0) << "triangles in another chart than the rule's";
+    // The test means something only if the rule both merged and split.
+    EXPECT_GT(chart_normal.size(), 12u);
+    EXPECT_LT(chart_normal.size(), 2000u);
+}
+
 TEST(LightmapBadInput, PointLightInsideGeometry) {
     Scene scene;
     scene.meshes.push_back(make_ground("ground", -4, -4, 4, 4));

@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <numeric>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 namespace sinew::lightmap {
 
@@ -42,6 +45,25 @@ int texels_along(float extent, float density) {
     // caller refuses anything past its max_size.
     return int(std::clamp(std::ceil(double(extent) * double(density) - 1e-4), 1.0, double(std::numeric_limits<int>::max())));
 }
+
+// Normal cells a side: the largest change of a component between normals that still match
+// (dot > 1 - 1e-5) is under 0.0045.
+constexpr float normal_cell = 0.01f;
+
+struct Cell {
+    int nx, ny, nz;
+    std::int64_t d;
+    bool operator==(const Cell&) const = default;
+};
+struct CellHash {
+    std::size_t operator()(const Cell& c) const {
+        std::uint64_t h = 1469598103934665603ull;
+        for (const std::uint64_t v : {std::uint64_t(std::uint32_t(c.nx)), std::uint64_t(std::uint32_t(c.ny)),
+                                      std::uint64_t(std::uint32_t(c.nz)), std::uint64_t(c.d)})
+            h = (h ^ v) * 1099511628211ull;
+        return std::size_t(h);
+    }
+};
 
 }  // namespace
 
@@ -93,17 +115,37 @@ Atlas build_atlas(const Scene& scene, const AtlasSettings& settings) {
             hi = glm::max(hi, p);
         }
         const float tolerance = 1e-5f * std::max(1.0f, glm::length(hi - lo));
+        // A triangle joins the first chart made (of this mesh) whose plane it lies in. Charts are
+        // found through cells of their normal and offset, larger than what still matches (a
+        // normal within 0.0045 rad moves each component less than a normal cell, an offset
+        // within the tolerance less than an offset cell), so the 3 x 3 x 3 x 3 cells around a
+        // triangle's hold every chart that can match: a mesh of many planes is not quadratic.
+        const auto cell = [&](glm::vec3 n, float d) {
+            const glm::ivec3 nc(glm::floor(n / normal_cell));
+            const double dc = std::clamp(std::floor(double(d) / (4.0 * double(tolerance))), -0x1p62, 0x1p62);
+            return Cell{nc.x, nc.y, nc.z, std::int64_t(dc)};
+        };
+        std::unordered_map<Cell, std::vector<std::uint32_t>, CellHash> charts_in;
         for (std::uint32_t t = 0; t < count; ++t) {
             const glm::vec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
                             c = mesh.positions[mesh.indices[3 * t + 2]];
             const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
             const float d = glm::dot(n, a);
-            std::size_t chart = first_chart;
-            for (; chart < atlas.charts.size(); ++chart)
-                if (glm::dot(atlas.charts[chart].normal, n) > 1.0f - 1e-5f &&
-                    std::fabs(atlas.charts[chart].plane_offset - d) <= tolerance)
-                    break;
+            std::size_t chart = atlas.charts.size();
+            const Cell home = cell(n, d);
+            for (int i = 0; i < 81; ++i) {
+                const Cell near{home.nx + i % 3 - 1, home.ny + i / 3 % 3 - 1, home.nz + i / 9 % 3 - 1, home.d + i / 27 - 1};
+                const auto found = charts_in.find(near);
+                if (found == charts_in.end()) continue;
+                for (const std::uint32_t k : found->second)
+                    if (k < chart && glm::dot(atlas.charts[k].normal, n) > 1.0f - 1e-5f &&
+                        std::fabs(atlas.charts[k].plane_offset - d) <= tolerance) {
+                        chart = k;
+                        break;  // each cell's list is in the order the charts were made
+                    }
+            }
             if (chart == atlas.charts.size()) {
+                charts_in[home].push_back(std::uint32_t(chart));
                 Chart fresh;
                 fresh.mesh = m;
                 fresh.normal = n;
