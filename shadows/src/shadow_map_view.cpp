@@ -5,7 +5,6 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
-#include <string>
 
 namespace sinew::shadows {
 
@@ -14,10 +13,7 @@ ShadowMapView::ShadowMapView(const engine::ShaderLibrary& library, engine::Api a
       empty_vao_(engine::make_vertex_array()) {}
 
 raster::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, int count) const {
-    // Checked before anything is changed: the array's compare mode is put back only at the end.
     if (maps.layers() < 1) throw Error("shadows: the map view has no cascade array to show");
-    if (cell_size < 1 || cell_size > 8192)
-        throw Error("shadows: map view cell size " + std::to_string(cell_size) + " is outside 1..8192");
     const int layers = count <= 0 ? maps.layers() : std::min(count, maps.layers());
     const int gap = 4;
     raster::Image out(layers * cell_size + (layers - 1) * gap, cell_size);
@@ -28,6 +24,8 @@ raster::Image ShadowMapView::render(const ShadowMapArray& maps, int cell_size, i
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
     glGetIntegerv(GL_VIEWPORT, viewport);
     const GLboolean depth_test = glIsEnabled(GL_DEPTH_TEST);
+    // Made (and its size refused) before anything is changed: the array's compare mode is put
+    // back only at the end.
     engine::RenderTarget target(cell_size, cell_size);
 
     // Plain depth reads need compare mode off, and GLES 3.0 needs NEAREST for them.

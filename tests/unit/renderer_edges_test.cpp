@@ -166,6 +166,7 @@ TEST_P(GlEdges, ShadowMapsImageWithBadCellSizeLeavesNoGlErrorAndRestoresCompareM
         SCOPED_TRACE("cell_size " + std::to_string(cell));
         try {
             (void)r.shadow_maps_image(cell);
+            ADD_FAILURE() << "drew cells of " << cell << " pixels";
         } catch (const Error& e) {
             EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
         }
